@@ -10,7 +10,7 @@ function(minorctl_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area core canopen socketcan hil target)
+foreach(area core canopen socketcan hil target fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,16 @@
+# Sourced by the scripts: ensure_packages pkg... installs the Debian packages that are missing.
+ensure_packages() {
+  local missing=()
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "installing Debian packages: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+# Packages of the host build and the unit tests.
+MINORCTL_HOST_PACKAGES=(build-essential cmake libeigen3-dev libgtest-dev libgmock-dev libcli11-dev python3 python3-numpy python3-matplotlib)
