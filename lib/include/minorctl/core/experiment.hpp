@@ -1,0 +1,79 @@
+#pragma once
+// The paper's experiment (Sec. 4) as data, and the closed loop that runs a law against the
+// simulated plant. Shared by minorctl-sim, the tests, the benchmarks and the firmware image.
+#include "minorctl/core/any_law.hpp"
+#include "minorctl/core/planar_arm.hpp"
+#include "minorctl/core/rk4.hpp"
+#include "minorctl/core/trajectory.hpp"
+
+namespace minorctl {
+
+template <typename Scalar, int N>
+struct Scenario {
+  PlanarArm<N, Scalar> arm{};
+  Vec<Scalar, N> q0_rad = Vec<Scalar, N>::Zero();
+  Vec<Scalar, N> dq0_radps = Vec<Scalar, N>::Zero();
+  Vec<Scalar, 2> accel_mps2 = Vec<Scalar, 2>::Zero();  // +a over the first half, -a over the second
+  Scalar duration_s = Scalar(3);
+  LawConfig<Scalar, N> law{};
+
+  int sample_count() const;  // samples at t = 0, dt, ..., T
+};
+
+template <typename Scalar, int N>
+int Scenario<Scalar, N>::sample_count() const {
+  return static_cast<int>(duration_s / law.period_s + Scalar(0.5)) + 1;
+}
+
+// Sec. 4: three uniform thin rods of 1 m and 10 kg, theta^0 = [140, -50, -10] deg, dtheta^0 = 0,
+// ddx_d = [+-1.4, -+1.1] m/s^2, T = 3 s, dt = 2 ms, kappa = 0.001. Gravity 9.81 m/s^2 along -y;
+// gains 400 s^-2 and 40 s^-1 (critically damped at 20 rad/s; the paper gives none).
+template <typename Scalar>
+Scenario<Scalar, 3> paper_scenario(Scalar gravity_mps2 = Scalar(9.81)) {
+  Scenario<Scalar, 3> s;
+  s.arm = PlanarArm<3, Scalar>::uniform_rods(Scalar(1), Scalar(10), gravity_mps2);
+  const Scalar deg = Scalar(3.14159265358979323846) / Scalar(180);
+  s.q0_rad = Vec<Scalar, 3>(Scalar(140) * deg, Scalar(-50) * deg, Scalar(-10) * deg);
+  s.accel_mps2 = Vec<Scalar, 2>(Scalar(1.4), Scalar(-1.1));
+  return s;
+}
+
+template <typename Scalar, int N>
+struct Sample {
+  int index = 0;
+  Scalar t_s = 0;
+  JointState<PlanarArm<N, Scalar>> state{};  // measured at t_s
+  StepInput<Scalar, N, 2> input{};
+  StepOutput<Scalar, N> output{};
+};
+
+// Runs one law over the scenario: at each sample the law sees the plant state, its torque is held
+// over the sample by RK4. sink(const Sample&) is called for every sample and may return false to
+// stop. The loop stops at the first fault status (the sink sees that sample). Returns the worst
+// status met.
+template <typename Scalar, int N, typename Sink>
+StepStatus simulate(const Scenario<Scalar, N>& sc, Method method, Sink&& sink) {
+  using Arm = PlanarArm<N, Scalar>;
+  AnyLaw<Arm> law(method, sc.arm, sc.law);
+  const StraightLineTrajectory<Scalar, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
+  Sample<Scalar, N> s;
+  s.state.q_rad = sc.q0_rad;
+  s.state.dq_radps = sc.dq0_radps;
+  StepStatus worst_status = StepStatus::kOk;
+  const int count = sc.sample_count();
+  for (int i = 0; i < count; ++i) {
+    s.index = i;
+    s.t_s = Scalar(i) * sc.law.period_s;
+    s.input.q_rad = s.state.q_rad;
+    s.input.dq_radps = s.state.dq_radps;
+    s.input.target = path.at(s.t_s);
+    const StepStatus st = law.step(s.input, s.output);
+    worst_status = worst(worst_status, st);
+    if (!sink(static_cast<const Sample<Scalar, N>&>(s))) break;
+    if (is_fault(st)) break;
+    s.state = rk4_step(sc.arm, s.state, s.output.torque_Nm, sc.law.period_s);
+  }
+  return worst_status;
+}
+
+}  // namespace minorctl

@@ -1,0 +1,47 @@
+#pragma once
+// Khatib's inertia-weighted pseudoinverse, Eqs. (2)-(3), with tau = M ddtheta_d + N (Eq. (1)).
+#include "minorctl/core/arm_model.hpp"
+#include "minorctl/core/pseudoinverse.hpp"
+#include "minorctl/core/step_guard.hpp"
+#include "minorctl/core/task_command.hpp"
+
+namespace minorctl {
+
+template <ArmModel Arm>
+class KhatibLaw {
+ public:
+  using Scalar = typename Arm::Scalar;
+  static constexpr int N = Arm::kJoints;
+  static constexpr int M = Arm::kTaskDim;
+  using Input = StepInput<Scalar, N, M>;
+  using Output = StepOutput<Scalar, N>;
+  using Config = LawConfig<Scalar, N>;
+
+  KhatibLaw(const Arm& arm, const Config& cfg) : arm_(arm), cfg_(cfg) {}
+  void reset() {}
+
+  StepStatus step(const Input& in, Output& out) {
+    out.rdc_subset = -1;
+    if (!inputs_finite(in)) {
+      fail_step(out, StepStatus::kInvalidInput);
+      return out.status;
+    }
+    const auto J = arm_.jacobian(in.q_rad);
+    const auto mass = arm_.mass_matrix(in.q_rad);
+    const Vec<Scalar, M> ddx = task_acceleration_command<Scalar, N, M>(
+        in.target, arm_.forward_kinematics(in.q_rad), J, in.dq_radps, arm_.jacobian_dot_qdot(in.q_rad, in.dq_radps),
+        cfg_.task);
+    const auto pinv = inertia_weighted_pseudo_inverse(J, mass, cfg_.damping);  // Eq. (2)
+    out.sigma_min = pinv.sigma_min;
+    out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
+    out.ddq_command_radps2 = pinv.matrix * ddx;  // Eq. (3)
+    finish_step(cfg_, Vec<Scalar, N>(mass * out.ddq_command_radps2 + arm_.bias_torque(in.q_rad, in.dq_radps)), out);
+    return out.status;
+  }
+
+ private:
+  Arm arm_;
+  Config cfg_;
+};
+
+}  // namespace minorctl

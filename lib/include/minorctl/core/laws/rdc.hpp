@@ -1,0 +1,91 @@
+#pragma once
+// Hirose and Ma's redundancy decomposition control (Sec. 2): for each of the C(N, M) joint
+// subsets, the other N - M joints keep their velocity over the sample (zero acceleration) and
+// the subset's accelerations solve J_s ddtheta_s = ddx* with its M x M sub-Jacobian; the torque
+// tau = M ddtheta + N (Eq. (1)) of smallest norm wins.
+#include <Eigen/LU>
+
+#include "minorctl/core/arm_model.hpp"
+#include "minorctl/core/combinatorics.hpp"
+#include "minorctl/core/minors.hpp"
+#include "minorctl/core/pseudoinverse.hpp"
+#include "minorctl/core/step_guard.hpp"
+#include "minorctl/core/task_command.hpp"
+
+namespace minorctl {
+
+template <ArmModel Arm>
+class RdcLaw {
+ public:
+  using Scalar = typename Arm::Scalar;
+  static constexpr int N = Arm::kJoints;
+  static constexpr int M = Arm::kTaskDim;
+  using Input = StepInput<Scalar, N, M>;
+  using Output = StepOutput<Scalar, N>;
+  using Config = LawConfig<Scalar, N>;
+
+  RdcLaw(const Arm& arm, const Config& cfg) : arm_(arm), cfg_(cfg) {}
+  void reset() {}
+
+  StepStatus step(const Input& in, Output& out) {
+    using Sets = Subsets<N, M>;
+    out.rdc_subset = -1;
+    if (!inputs_finite(in)) {
+      fail_step(out, StepStatus::kInvalidInput);
+      return out.status;
+    }
+    const auto J = arm_.jacobian(in.q_rad);
+    const auto mass = arm_.mass_matrix(in.q_rad);
+    const Vec<Scalar, N> bias = arm_.bias_torque(in.q_rad, in.dq_radps);
+    const Vec<Scalar, M> ddx = task_acceleration_command<Scalar, N, M>(
+        in.target, arm_.forward_kinematics(in.q_rad), J, in.dq_radps, arm_.jacobian_dot_qdot(in.q_rad, in.dq_radps),
+        cfg_.task);
+    const Scalar s0 = cfg_.damping.singular_value_threshold;
+    // A subset whose minor is below sigma_0^M is treated as singular and skipped.
+    Scalar det_tolerance = Scalar(1);
+    for (int i = 0; i < M; ++i) det_tolerance *= s0;
+    out.sigma_min = smallest_singular_value(J);
+    out.status = StepStatus::kOk;
+
+    Scalar best_norm = Scalar(0);
+    Vec<Scalar, N> best_tau = Vec<Scalar, N>::Zero();
+    for (int c = 0; c < Sets::kCount; ++c) {
+      const Mat<Scalar, M, M> A = sub_jacobian(J, Sets::kAll[c]);
+      const Scalar det = A.determinant();
+      if (!(det > det_tolerance || det < -det_tolerance)) continue;
+      const Vec<Scalar, M> dds = A.partialPivLu().solve(ddx);
+      Vec<Scalar, N> ddq = Vec<Scalar, N>::Zero();
+      for (int i = 0; i < M; ++i) ddq[Sets::kAll[c][i]] = dds[i];
+      const Vec<Scalar, N> tau = mass * ddq + bias;
+      const Scalar norm = tau.norm();
+      if (out.rdc_subset < 0 || norm < best_norm) {
+        best_norm = norm;
+        best_tau = tau;
+        out.rdc_subset = c;
+        out.ddq_command_radps2 = ddq;
+      }
+    }
+    if (out.rdc_subset < 0) {
+      // Every subset singular: fall back to the damped pseudoinverse of the whole J.
+      const auto pinv = pseudo_inverse(J, cfg_.damping);
+      out.ddq_command_radps2 = pinv.matrix * ddx;
+      best_tau = mass * out.ddq_command_radps2 + bias;
+      out.status = StepStatus::kNearSingular;
+    } else if (out.sigma_min < s0) {
+      out.status = StepStatus::kNearSingular;
+    }
+    finish_step(cfg_, best_tau, out);
+    return out.status;
+  }
+
+ private:
+  static Scalar smallest_singular_value(const Mat<Scalar, M, N>& J) {
+    using std::sqrt;
+    const Scalar ev = smallest_eigenvalue<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()));
+    return ev > Scalar(0) ? sqrt(ev) : Scalar(0);
+  }
+  Arm arm_;
+  Config cfg_;
+};
+
+}  // namespace minorctl

@@ -1,0 +1,135 @@
+#pragma once
+// Right pseudoinverses of a full-row-rank Jacobian, the null-space projector and an orthonormal
+// null-space basis, with a damped fallback near singular J J^T.
+//
+// Damping (damped least squares): with sigma_min the smallest singular value of J and sigma_0
+// the configured threshold, J^+ = J^T (J J^T + lambda^2 I)^-1 where
+// lambda^2 = max(0, sigma_0^2 - sigma_min^2). Above the threshold this is exactly J^T (J J^T)^-1;
+// below it the smallest eigenvalue of J J^T + lambda^2 I is held at sigma_0^2, so joint
+// velocities stay bounded at a singularity at the price of a task-space error along the
+// singular direction. The result reports whether damping was applied.
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "minorctl/core/combinatorics.hpp"
+#include "minorctl/core/types.hpp"
+
+namespace minorctl {
+
+template <typename Scalar>
+struct DampingConfig {
+  // sigma_0 in the unit of J (m/rad for a positioning arm).
+  Scalar singular_value_threshold = Scalar(1e-3);
+};
+
+// Smallest eigenvalue of a symmetric positive semi-definite M x M matrix.
+template <typename Scalar, int M>
+Scalar smallest_eigenvalue(const Mat<Scalar, M, M>& G) {
+  using std::sqrt;
+  if constexpr (M == 1) {
+    return G(0, 0);
+  } else if constexpr (M == 2) {
+    const Scalar mean = (G(0, 0) + G(1, 1)) / Scalar(2);
+    const Scalar half_diff = (G(0, 0) - G(1, 1)) / Scalar(2);
+    return mean - sqrt(half_diff * half_diff + G(0, 1) * G(0, 1));
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat<Scalar, M, M>> es;
+    if constexpr (M == 3) {
+      es.computeDirect(G, Eigen::EigenvaluesOnly);
+    } else {
+      es.compute(G, Eigen::EigenvaluesOnly);
+    }
+    return es.eigenvalues()[0];
+  }
+}
+
+template <typename Scalar, int M, int N>
+struct PseudoInverse {
+  Mat<Scalar, N, M> matrix;
+  Scalar sigma_min = 0;  // smallest singular value of J
+  bool damped = false;
+};
+
+// J^+ = J^T (J J^T)^-1, damped below the threshold.
+template <typename Scalar, int M, int N>
+PseudoInverse<Scalar, M, N> pseudo_inverse(const Mat<Scalar, M, N>& J,
+                                           const DampingConfig<Scalar>& cfg = {}) {
+  using std::sqrt;
+  PseudoInverse<Scalar, M, N> out;
+  Mat<Scalar, M, M> G = J * J.transpose();
+  const Scalar ev = smallest_eigenvalue<Scalar, M>(G);
+  out.sigma_min = ev > Scalar(0) ? sqrt(ev) : Scalar(0);
+  const Scalar s0 = cfg.singular_value_threshold;
+  if (out.sigma_min < s0) {
+    G.diagonal().array() += s0 * s0 - out.sigma_min * out.sigma_min;
+    out.damped = true;
+  }
+  const Eigen::LDLT<Mat<Scalar, M, M>> ldlt(G);
+  // Solved column by column: LDLT::solve with a matrix right-hand side can reach a heap path.
+  Mat<Scalar, M, N> X;
+  for (int j = 0; j < N; ++j) X.col(j) = ldlt.solve(J.col(j));  // X = (J J^T)^-1 J
+  out.matrix = X.transpose();
+  return out;
+}
+
+// Eq. (2): J_M^+ = M^-1 J^T (J M^-1 J^T)^-1, the inertia-weighted pseudoinverse. Near a
+// singularity (sigma_min(J) below the threshold) J M^-1 J^T is damped by the same relative
+// amount as J J^T in pseudo_inverse, scaled by tr(J M^-1 J^T) / tr(J J^T) to keep its unit.
+template <typename Scalar, int M, int N>
+PseudoInverse<Scalar, M, N> inertia_weighted_pseudo_inverse(const Mat<Scalar, M, N>& J,
+                                                            const Mat<Scalar, N, N>& mass,
+                                                            const DampingConfig<Scalar>& cfg = {}) {
+  using std::sqrt;
+  PseudoInverse<Scalar, M, N> out;
+  const Eigen::LDLT<Mat<Scalar, N, N>> mass_ldlt(mass);
+  Mat<Scalar, N, M> Y;  // M^-1 J^T
+  for (int i = 0; i < M; ++i) Y.col(i) = mass_ldlt.solve(J.row(i).transpose());
+  Mat<Scalar, M, M> G = J * Y;
+  const Mat<Scalar, M, M> JJt = J * J.transpose();
+  const Scalar ev = smallest_eigenvalue<Scalar, M>(JJt);
+  out.sigma_min = ev > Scalar(0) ? sqrt(ev) : Scalar(0);
+  const Scalar s0 = cfg.singular_value_threshold;
+  if (out.sigma_min < s0) {
+    G.diagonal().array() += (s0 * s0 - out.sigma_min * out.sigma_min) * G.trace() / JJt.trace();
+    out.damped = true;
+  }
+  const Eigen::LDLT<Mat<Scalar, M, M>> ldlt(G);
+  Mat<Scalar, M, M> Ginv;
+  for (int i = 0; i < M; ++i) Ginv.col(i) = ldlt.solve(Mat<Scalar, M, M>::Identity().col(i));
+  out.matrix = Y * Ginv;
+  return out;
+}
+
+// I - J^+ J: projects joint velocities onto the self-motion of the arm.
+template <typename Scalar, int M, int N>
+Mat<Scalar, N, N> null_space_projector(const Mat<Scalar, M, N>& J, const Mat<Scalar, N, M>& pinv) {
+  return Mat<Scalar, N, N>::Identity() - pinv * J;
+}
+
+// An orthonormal basis Z (N x (N-M)) of the null space of J, of exactly rank N - M so that
+// algorithms built on it never invert a spurious 1e-15 singular value. For one degree of
+// redundancy it is the generalised cross product of the rows of J, whose components are the
+// signed minors (d23, -d13, d12 for the 3R arm); otherwise the eigenvectors of J^T J with the
+// N - M smallest eigenvalues.
+template <typename Scalar, int M, int N>
+Mat<Scalar, N, N - M> null_space_basis(const Mat<Scalar, M, N>& J) {
+  constexpr int R = N - M;
+  if constexpr (R == 1) {
+    Vec<Scalar, N> n;
+    for (int k = 0; k < N; ++k) {
+      Mat<Scalar, M, M> A;
+      for (int j = 0, jj = 0; j < N; ++j) {
+        if (j != k) A.col(jj++) = J.col(j);
+      }
+      n[k] = (k % 2 == 0 ? Scalar(1) : Scalar(-1)) * A.determinant();
+    }
+    const Scalar norm = n.norm();
+    if (norm > Scalar(0) && std::isfinite(norm)) return n / norm;
+  }
+  // Rank-deficient J (cross product zero) or more than one degree of redundancy.
+  Eigen::SelfAdjointEigenSolver<Mat<Scalar, N, N>> es(J.transpose() * J);
+  return es.eigenvectors().template leftCols<R>();
+}
+
+}  // namespace minorctl

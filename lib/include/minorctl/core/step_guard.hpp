@@ -1,0 +1,45 @@
+#pragma once
+// The safety checks every law runs on its way in and out of a step.
+#include "minorctl/core/step_types.hpp"
+
+namespace minorctl {
+
+template <typename Scalar, int N, int M>
+bool inputs_finite(const StepInput<Scalar, N, M>& in) {
+  return in.q_rad.allFinite() && in.dq_radps.allFinite() && in.target.position_m.allFinite() &&
+         in.target.velocity_mps.allFinite() && in.target.acceleration_mps2.allFinite();
+}
+
+// Zero torque and the fault status: the defined output of a step that cannot be trusted.
+template <typename Scalar, int N>
+void fail_step(StepOutput<Scalar, N>& out, StepStatus status) {
+  out.torque_Nm.setZero();
+  out.ddq_command_radps2.setZero();
+  out.saturated_mask = 0;
+  out.status = status;
+}
+
+// Checks the law's torque and applies the per-joint limits. Each joint is clamped on its own,
+// as a drive's current limit would do, rather than the vector being scaled.
+template <typename Scalar, int N>
+void finish_step(const LawConfig<Scalar, N>& cfg, const Vec<Scalar, N>& torque_Nm,
+                 StepOutput<Scalar, N>& out) {
+  if (!torque_Nm.allFinite() || !out.ddq_command_radps2.allFinite()) {
+    fail_step(out, StepStatus::kNumericalFailure);
+    return;
+  }
+  out.torque_Nm = torque_Nm;
+  out.saturated_mask = 0;
+  if (cfg.limit_torque) {
+    for (int j = 0; j < N; ++j) {
+      const Scalar limit = cfg.torque_limit_Nm[j];
+      if (out.torque_Nm[j] > limit || out.torque_Nm[j] < -limit) {
+        out.torque_Nm[j] = out.torque_Nm[j] > Scalar(0) ? limit : -limit;
+        out.saturated_mask |= (1u << j);
+      }
+    }
+    if (out.saturated_mask != 0) out.status = worst(out.status, StepStatus::kTorqueSaturated);
+  }
+}
+
+}  // namespace minorctl
