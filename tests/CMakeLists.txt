@@ -1,4 +1,8 @@
-find_package(GTest REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  include(${PROJECT_SOURCE_DIR}/toolchains/googletest.cmake)  # aarch64: no target libgtest in Debian
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
 # minorctl_add_test(<name> LABEL <label> SOURCES ...): one GoogleTest binary, its tests
@@ -11,7 +15,7 @@ function(minorctl_add_test name)
     PROPERTIES LABELS ${T_LABEL} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
-foreach(area core canopen socketcan hil target fuzz)
+foreach(area core canopen socketcan hil target fuzz tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

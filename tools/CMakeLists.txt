@@ -1,3 +1,4 @@
+add_subdirectory(common)
 foreach(tool sim plant ctrl)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
