@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "minorctl/core/experiment.hpp"
@@ -42,6 +43,12 @@ struct ScenarioFlags {
 
   // The scenario; false (with a message) on values the flags' own checks cannot catch.
   bool build(Scenario<double, 3>& sc, std::string& error) const {
+    const std::pair<const char*, double> scalars[] = {
+        {"--gravity", gravity_mps2}, {"--kappa", kappa}, {"--kp", kp_per_s2}, {"--kv", kv_per_s},
+        {"--dt", dt_s}, {"--duration", duration_s}, {"--clik", clik_per_s}, {"--torque-limit", torque_limit_Nm}};
+    for (const auto& [name, v] : scalars) {
+      if (!std::isfinite(v)) { error = std::string(name) + ": value must be finite"; return false; }
+    }
     for (double v : q0_deg) {
       if (!std::isfinite(v)) { error = "--q0: angles must be finite"; return false; }
     }

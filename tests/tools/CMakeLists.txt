@@ -1,0 +1,8 @@
+# Command-line behaviour of the host programs and the consistency of the docs with them.
+if(TARGET minorctl-sim)
+  add_test(NAME ResultsDocMatchesSimulator
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-results.py --sim $<TARGET_FILE:minorctl-sim> --check)
+  set_tests_properties(ResultsDocMatchesSimulator PROPERTIES LABELS sim)
+  add_test(NAME SimCliContract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:minorctl-sim>)
+  set_tests_properties(SimCliContract PROPERTIES LABELS sim)
+endif()

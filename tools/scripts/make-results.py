@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Regenerates the figures and tables of docs/results.md from minorctl-sim.
+
+  make-results.py --sim build/tools/sim/minorctl-sim [--check]
+
+Writes docs/figures/g9.81/*.png and docs/figures/g0/*.png and rewrites the blocks between
+<!-- BEGIN name --> and <!-- END name --> in docs/results.md. With --check it only compares the
+tables with what the simulator prints now and exits 1 on a difference (a CTest runs this).
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DOC = os.path.join(ROOT, "docs", "results.md")
+
+
+def sim(binary, *args):
+    return subprocess.run([binary, *args], check=True, capture_output=True, text=True).stdout
+
+
+def blocks(binary):
+    out = {}
+    for g, name in (("9.81", "summary-g9.81"), ("0", "summary-g0")):
+        out[name] = "```\n" + sim(binary, "--method", "all", "--summary", "--gravity", g) + "```\n"
+    rows = ["| gravity [m/s^2] | kappa | peak \\|tau\\| [N m] | rms \\|tau\\| [N m] | min \\|d12\\| | min \\|d13\\| | min \\|d23\\| | sign change | final error [m] |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for g in ("9.81", "0"):
+        for k in ("0", "0.001", "0.01", "0.1"):
+            line = sim(binary, "--method", "proposed", "--summary", "--gravity", g, "--kappa", k).splitlines()[-1].split()
+            # proposed peak rms d12 d13 d23 flip final m max m status
+            rows.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (g, k, line[1], line[2], line[3], line[4], line[5], line[6], line[7]))
+    out["kappa-ablation"] = "\n".join(rows) + "\n"
+    line = sim(binary, "--method", "proposed", "--summary", "--clik", "10").splitlines()[-1].split()
+    out["clik"] = ("| CLIK gain [1/s] | peak \\|tau\\| [N m] | final error [m] | max error [m] |\n|---|---|---|---|\n"
+                   "| 0 (paper) | %s | %s | %s |\n" % tuple(sim(binary, "--method", "proposed", "--summary").splitlines()[-1].split()[i] for i in (1, 7, 9))
+                   + "| 10 | %s | %s | %s |\n" % (line[1], line[7], line[9]))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--check", action="store_true")
+    args = ap.parse_args()
+    text = open(DOC).read()
+    new = text
+    for name, body in blocks(args.sim).items():
+        pat = re.compile(r"(<!-- BEGIN %s -->\n)(.*?)(<!-- END %s -->)" % (re.escape(name), re.escape(name)), re.S)
+        if not pat.search(new):
+            print("make-results: docs/results.md has no block " + name, file=sys.stderr)
+            return 1
+        new = pat.sub(lambda m: m.group(1) + body + m.group(3), new)
+    if args.check:
+        if new != text:
+            print("make-results: docs/results.md differs from what minorctl-sim prints now; run tools/scripts/make-results.py --sim ...", file=sys.stderr)
+            return 1
+        print("docs/results.md matches minorctl-sim")
+        return 0
+    open(DOC, "w").write(new)
+    for g, d in (("9.81", "g9.81"), ("0", "g0")):
+        with tempfile.TemporaryDirectory() as tmp:
+            sim(args.sim, "--method", "all", "--gravity", g, "--csv", tmp)
+            subprocess.run([sys.executable, os.path.join(ROOT, "tools", "scripts", "plot.py"), tmp,
+                            os.path.join(ROOT, "docs", "figures", d), "--title", "gravity %s m/s^2" % g], check=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
