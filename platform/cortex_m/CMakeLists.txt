@@ -18,7 +18,7 @@ endforeach()
 
 # The board: start-up, vector table, semihosting, handlers. An OBJECT library, because nothing
 # references the vector table and an archive member would be dropped.
-add_library(minorctl_board OBJECT src/startup.cpp src/board.cpp)
+add_library(minorctl_board OBJECT src/startup.cpp src/board.cpp src/print.cpp)
 add_library(minorctl::board ALIAS minorctl_board)
 target_include_directories(minorctl_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(minorctl_board PUBLIC minorctl::core PRIVATE minorctl_policy)

@@ -1,10 +1,12 @@
 // Heap-guard probe: must NOT link (operator new). Built only by the target check that expects the failure.
 #include "minorctl/board/board.hpp"
 
+// The pointer escapes into a volatile: otherwise GCC elides the unused allocation and the probe
+// proves nothing (it did, in the first version of this probe).
+int* volatile g_sink = nullptr;
+
 int main() {
-  volatile int n = 4;
-  int* p = new int[static_cast<unsigned>(n)];
-  p[0] = 1;
-  minorctl::board::print_line("p0", static_cast<std::int64_t>(p[0]));
+  volatile unsigned n = 4;
+  g_sink = new int[n];
   return 0;
 }

@@ -8,10 +8,6 @@ namespace minorctl::board {
 
 namespace {
 std::uint32_t g_zero_torque_count = 0;
-
-using Line = TextBuffer<160>;
-
-void put_name(Line& line, const char* name) noexcept { line.put(name).put(" = "); }
 }  // namespace
 
 void write(const char* text) noexcept { semihosting::call(semihosting::kSysWrite0, text); }
@@ -51,36 +47,6 @@ void stack_repaint(std::size_t margin_bytes) noexcept {
   for (volatile std::uint32_t* word = __stack_start; reinterpret_cast<std::uintptr_t>(word) < limit; ++word) {
     *word = kStackPaint;
   }
-}
-
-void print(const char* text) noexcept { write(text); }
-
-void print_line(const char* name, std::int64_t value) noexcept {
-  Line line;
-  put_name(line, name);
-  line.put_int(value).put('\n');
-  write(line.c_str());
-}
-
-void print_hex(const char* name, std::uint32_t value) noexcept {
-  Line line;
-  put_name(line, name);
-  line.put_hex(value).put('\n');
-  write(line.c_str());
-}
-
-void print_line(const char* name, float value) noexcept {
-  Line line;
-  put_name(line, name);
-  line.put_real(value).put(' ').put_bits(value).put('\n');
-  write(line.c_str());
-}
-
-void print_line(const char* name, double value) noexcept {
-  Line line;
-  put_name(line, name);
-  line.put_real(value).put(' ').put_bits(value).put('\n');
-  write(line.c_str());
 }
 
 }  // namespace minorctl::board
@@ -124,3 +90,11 @@ void* __dso_handle = nullptr;
 [[noreturn]] void abort() { minorctl_assert_handler("?", 0, nullptr, "abort()"); }
 
 }  // extern "C"
+
+// A class with a virtual destructor makes the compiler emit a deleting destructor that references
+// operator delete; newlib's would pull in free() and trip the heap guard. Nothing is ever deleted
+// (nothing can be allocated), so reaching one of these is a bug.
+void operator delete(void*) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete"); }
+void operator delete(void*, std::size_t) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete"); }
+void operator delete[](void*) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete[]"); }
+void operator delete[](void*, std::size_t) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete[]"); }

@@ -1,0 +1,111 @@
+# Target checks (CTest label "target"): run the Cortex-M images under qemu-system-arm, prove the heap
+# guard, inspect the images' symbols, compare their numbers with a host build of the same code, and
+# run the aarch64 unit tests under qemu-aarch64-static. A host project of its own (build dir
+# build-target-host), pointed at the cross build dirs; tools/scripts/target-tests drives it:
+#   cmake -S tests/target/checks -B build-target-host -DMINORCTL_M7_BUILD_DIR=$PWD/build-m7 \
+#         -DMINORCTL_M4F_BUILD_DIR=$PWD/build-m4f -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64
+#   cmake --build build-target-host && ctest --test-dir build-target-host -L target
+# Adding a check for a new image (e.g. the experiment): give it a host reference with
+# minorctl_add_host_reference() and register run + compare tests in minorctl_add_core_checks().
+cmake_minimum_required(VERSION 3.20)
+project(minorctl_target_checks LANGUAGES CXX)
+enable_testing()
+
+get_filename_component(MINORCTL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../../.. ABSOLUTE)
+set(MINORCTL_M7_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-m7.cmake")
+set(MINORCTL_M4F_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-m4f.cmake")
+set(MINORCTL_AARCH64_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/aarch64-linux-gnu.cmake")
+find_program(MINORCTL_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+set(CHECKS ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+add_subdirectory(${MINORCTL_ROOT}/lib ${CMAKE_BINARY_DIR}/minorctl-lib)  # minorctl::core
+
+# Host reference builds: the same flags that make target and host agree bit for bit
+# (docs/decisions/0001): no fused multiply-add, no SIMD reordering in Eigen.
+add_library(minorctl_host_reference INTERFACE)
+target_compile_options(minorctl_host_reference INTERFACE -ffp-contract=off -Wall -Wextra -Wpedantic -Werror)
+target_compile_definitions(minorctl_host_reference INTERFACE EIGEN_DONT_VECTORIZE)
+target_include_directories(minorctl_host_reference INTERFACE ${MINORCTL_ROOT}/platform/cortex_m/include)
+target_link_libraries(minorctl_host_reference INTERFACE minorctl::core)
+
+# minorctl_add_host_reference(<name> SOURCES ...): <name>-double and <name>-float host programs.
+function(minorctl_add_host_reference name)
+  cmake_parse_arguments(R "" "" "SOURCES" ${ARGN})
+  foreach(scalar double float)
+    add_executable(${name}-${scalar} ${R_SOURCES} ${CHECKS}/host_board.cpp
+      ${MINORCTL_ROOT}/platform/cortex_m/src/print.cpp)
+    target_compile_definitions(${name}-${scalar} PRIVATE MINORCTL_TARGET_SCALAR=${scalar})
+    target_link_libraries(${name}-${scalar} PRIVATE minorctl_host_reference)
+  endforeach()
+endfunction()
+
+minorctl_add_host_reference(smoke SOURCES ${MINORCTL_ROOT}/platform/cortex_m/firmware/smoke_main.cpp)
+
+set(ALLOCATION_SYMBOLS "^(malloc|_malloc_r|calloc|_calloc_r|realloc|_realloc_r|free|_free_r|memalign|_memalign_r|aligned_alloc|_sbrk|_sbrk_r|sbrk|_Znw.*|_Zna.*)$")
+set(EXCEPTION_SYMBOLS "^(__cxa_throw|__cxa_allocate_exception|__cxa_begin_catch|__cxa_rethrow|__gxx_personality_v0|__aeabi_unwind_cpp_pr[0-9]|_Unwind_.*|__gnu_unwind_.*)$")
+# libgcc's soft-float double helpers (EABI and GNU names): their presence means double arithmetic.
+set(SOFT_DOUBLE_SYMBOLS "^(__aeabi_d[a-z0-9]+|__aeabi_[a-z0-9]*2d|__[a-z]*df[0-9]?|__[a-z]*dfs[id]|__truncdfsf2)$")
+
+# Registers the checks of one Cortex-M build dir. Runs in a function so that each build's
+# minorctl-target-info.cmake stays in its own scope.
+function(minorctl_add_core_checks build_dir)
+  if(NOT build_dir)
+    return()
+  endif()
+  if(NOT EXISTS ${build_dir}/minorctl-target-info.cmake)
+    message(FATAL_ERROR "${build_dir} is not a configured Cortex-M build (no minorctl-target-info.cmake)")
+  endif()
+  include(${build_dir}/minorctl-target-info.cmake)
+  string(TOUPPER ${MINORCTL_TARGET_CORE} core)
+  set(run ${CHECKS}/run-image.sh ${MINORCTL_QEMU_SYSTEM_ARM} ${MINORCTL_QEMU_MACHINE})
+  set(smoke ${MINORCTL_IMAGE_minorctl_smoke})
+
+  add_test(NAME ${core}.SmokeImageRunsAndPasses COMMAND ${run} ${smoke} 0 "^scalar_bytes = " "^SMOKE PASSED$")
+  add_test(NAME ${core}.SmokeMatchesHostBitForBit
+    COMMAND ${CHECKS}/compare-outputs.sh ${CMAKE_BINARY_DIR}/smoke-${MINORCTL_TARGET_SCALAR}.out
+            ${build_dir}/platform/cortex_m/minorctl-smoke-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
+  set_tests_properties(${core}.SmokeMatchesHostBitForBit PROPERTIES
+    DEPENDS "${core}.SmokeImageRunsAndPasses;Host.SmokeReference${MINORCTL_TARGET_SCALAR}")
+  if(NOT MINORCTL_TARGET_NDEBUG)
+    add_test(NAME ${core}.AssertCommandsZeroTorqueThenExits
+      COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_assert} 2 "^zero torque commanded$" "^ASSERT FAILED: ")
+  endif()
+  add_test(NAME ${core}.FaultCommandsZeroTorqueThenExits
+    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_fault} 3 "^zero torque commanded$" "^FAULT: HardFault")
+
+  foreach(probe new malloc printf)
+    add_test(NAME ${core}.HeapGuardRejects_${probe}
+      COMMAND ${CHECKS}/expect-link-failure.sh ${CMAKE_COMMAND} ${build_dir} minorctl-probe-alloc-${probe}
+              "minorctl heap guard")
+    # one build at a time per build dir
+    set_tests_properties(${core}.HeapGuardRejects_${probe} PROPERTIES RESOURCE_LOCK ${build_dir})
+  endforeach()
+
+  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault})
+  add_test(NAME ${core}.ImagesLinkNoAllocator
+    COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "allocation symbols" "${ALLOCATION_SYMBOLS}" ${images})
+  add_test(NAME ${core}.ImagesLinkNoExceptionHandling
+    COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "exception-handling symbols" "${EXCEPTION_SYMBOLS}" ${images})
+  if(MINORCTL_TARGET_SCALAR STREQUAL "float")
+    add_test(NAME ${core}.ImagesLinkNoSoftDouble
+      COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "soft-float double helpers" "${SOFT_DOUBLE_SYMBOLS}" ${images})
+  endif()
+endfunction()
+
+foreach(scalar double float)
+  add_test(NAME Host.SmokeReference${scalar}
+    COMMAND sh -c "\"$1\" > \"$2\"" sh $<TARGET_FILE:smoke-${scalar}> ${CMAKE_BINARY_DIR}/smoke-${scalar}.out)
+endforeach()
+minorctl_add_core_checks("${MINORCTL_M7_BUILD_DIR}")
+minorctl_add_core_checks("${MINORCTL_M4F_BUILD_DIR}")
+
+if(MINORCTL_AARCH64_BUILD_DIR)
+  add_test(NAME Aarch64.UnitTestsPassUnderQemu
+    COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${MINORCTL_AARCH64_BUILD_DIR} -L unit --output-on-failure)
+endif()
+
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${all_tests} PROPERTIES LABELS target)
