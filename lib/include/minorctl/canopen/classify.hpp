@@ -76,6 +76,8 @@ struct Classified {
   MessageType type = MessageType::kSync;
   std::uint8_t node = 0;        // the sending or addressed node; 0 for NMT and SYNC
   std::int8_t node_index = -1;  // its position in the node list; -1 for NMT and SYNC
+
+  constexpr bool operator==(const Classified&) const = default;
 };
 
 // Which message frame is, by COB-ID and DLC. Errors: kUnknownCobId (id above 0x7FF or a function
@@ -129,6 +131,8 @@ struct Message {
   SdoResponse sdo_response{};
   SdoRequest sdo_request{};
   Heartbeat heartbeat{};
+
+  constexpr bool operator==(const Message&) const = default;
 };
 
 // classify() and then the decoder of that type; out is written only when both succeed.

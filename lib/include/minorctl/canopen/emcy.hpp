@@ -40,6 +40,8 @@ struct Emcy {
   std::uint16_t error_code = emcy_code::kNoError;
   std::uint8_t error_register = 0;
   std::array<std::uint8_t, 5> vendor{};
+
+  constexpr bool operator==(const Emcy&) const = default;
 };
 
 constexpr Status encode_emcy(const Emcy& e, can::Frame& frame) {

@@ -15,6 +15,8 @@ inline constexpr std::uint8_t kHeartbeatDlc = 1;
 struct Heartbeat {
   std::uint8_t node = kMinNodeId;
   NmtState state = NmtState::kBootUp;
+
+  constexpr bool operator==(const Heartbeat&) const = default;
 };
 
 constexpr bool is_nmt_state(std::uint8_t v) { return v == 0x00 || v == 0x04 || v == 0x05 || v == 0x7F; }

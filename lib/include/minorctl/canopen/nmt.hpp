@@ -31,6 +31,8 @@ inline constexpr std::uint8_t kNmtDlc = 2;
 struct NmtMessage {
   NmtCommand command = NmtCommand::kStart;
   std::uint8_t node = kNmtAllNodes;  // 0 = all nodes, else 1..127
+
+  constexpr bool operator==(const NmtMessage&) const = default;
 };
 
 constexpr bool is_nmt_command(std::uint8_t cs) {

@@ -46,6 +46,8 @@ constexpr std::int64_t numeric_value(ObjectType t, std::uint32_t raw) {
 struct ObjectInfo {
   ObjectType type = ObjectType::kU32;
   ObjectAccess access = ObjectAccess::kReadOnly;
+
+  constexpr bool operator==(const ObjectInfo&) const = default;
 };
 
 // find: kNone, kObjectDoesNotExist (no such index) or kSubindexDoesNotExist (index exists).

@@ -22,18 +22,24 @@ struct Rpdo1 {
   std::uint8_t node = kMinNodeId;
   std::uint16_t controlword = 0;
   std::int16_t target_torque_permille = 0;
+
+  constexpr bool operator==(const Rpdo1&) const = default;
 };
 
 struct Tpdo1 {
   std::uint8_t node = kMinNodeId;
   std::int32_t position_actual_inc = 0;
   std::int32_t velocity_actual_inc_per_s = 0;
+
+  constexpr bool operator==(const Tpdo1&) const = default;
 };
 
 struct Tpdo2 {
   std::uint8_t node = kMinNodeId;
   std::uint16_t statusword = 0;
   std::int16_t torque_actual_permille = 0;
+
+  constexpr bool operator==(const Tpdo2&) const = default;
 };
 
 constexpr Status encode_rpdo1(const Rpdo1& p, can::Frame& frame) {

@@ -33,6 +33,8 @@ struct SdoRequest {
   std::uint8_t size = 0;    // download: 1..4 bytes, 0 = size not indicated (4 data bytes sent)
   std::uint32_t value = 0;  // download data, zero-extended
   SdoAbortCode abort_code = SdoAbortCode::kNone;  // abort only
+
+  constexpr bool operator==(const SdoRequest&) const = default;
 };
 
 // Server -> client.
@@ -44,6 +46,8 @@ struct SdoResponse {
   std::uint8_t size = 0;    // upload data: 1..4 bytes, 0 = size not indicated
   std::uint32_t value = 0;  // upload data, zero-extended
   SdoAbortCode abort_code = SdoAbortCode::kNone;  // abort only
+
+  constexpr bool operator==(const SdoResponse&) const = default;
 };
 
 namespace sdo_detail {

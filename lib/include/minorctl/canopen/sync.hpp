@@ -13,6 +13,8 @@ inline constexpr std::uint8_t kSyncCounterMax = 240;
 
 struct Sync {
   std::uint8_t counter = 0;  // 0 = no counter (DLC 0), else 1..240 (DLC 1)
+
+  constexpr bool operator==(const Sync&) const = default;
 };
 
 constexpr Status encode_sync(const Sync& sync, can::Frame& frame) {

@@ -9,9 +9,9 @@
 // Rounding: to nearest, ties away from zero (2.5 -> 3, -2.5 -> -3), computed exactly for the
 // scalar given. Saturation: a value whose rounded result does not fit the integer type is clamped
 // to the type's limit and reported with saturated = true (infinities saturate; NaN is kNotFinite).
-// Templated on the scalar so that a Cortex-M4F build runs in float: with float, a position
-// beyond 2^24 increments (16 revolutions at 2^20 per revolution) is resolved to more than one
-// increment, which is the float's precision, not the conversion's.
+// Templated on the scalar so that a Cortex-M4F build runs in float. A float carries 24 significant
+// bits: beyond about 2^22 increments (4 revolutions at 2^20 per revolution) a float angle no longer
+// resolves single increments; that is the scalar's precision, not the conversion's.
 #include <concepts>
 #include <cstdint>
 #include <limits>
@@ -30,6 +30,8 @@ struct DriveScaling {
   std::uint32_t rated_torque_mNm = 0;
   std::uint32_t encoder_increments = 0;
   std::uint32_t motor_revolutions = 0;
+
+  constexpr bool operator==(const DriveScaling&) const = default;
 };
 
 constexpr Status validate(const DriveScaling& s) {
@@ -41,6 +43,8 @@ template <std::signed_integral I>
 struct Saturating {
   I value = 0;
   bool saturated = false;  // the exact rounded value did not fit I; value is the nearest limit
+
+  constexpr bool operator==(const Saturating&) const = default;
 };
 
 template <typename T>
