@@ -375,6 +375,46 @@ TEST(SocketCanHil, MovedTransportKeepsTheSocketAndTheSourceIsClosed) {
   EXPECT_EQ(::fcntl(fd, F_GETFD), -1) << "close() must release the descriptor";
 }
 
+// A token-bucket qdisc on the interface (with-vcan --iface-throttled) makes the kernel answer a
+// burst with ENOBUFS, as a saturated real bus does; vcan alone never pushes back.
+TEST(SocketCanHil, FullQueueGivesBoundedRetriesThenBufferFullThenRecovers) {
+  SKIP_WITHOUT_CAN();
+  const char* slow = std::getenv("MINORCTL_TEST_THROTTLED_IFACE");
+  if (slow == nullptr || *slow == '\0' || if_nametoindex(slow) == 0) {
+    GTEST_SKIP() << "no MINORCTL_TEST_THROTTLED_IFACE (with-vcan --iface-throttled NAME, needs tc and sch_tbf)";
+  }
+  SocketCanOptions impatient;
+  impatient.send_retry = {3, 100};
+  SocketCan bus = SocketCan::open(slow, impatient);
+  ASSERT_TRUE(bus.is_open()) << bus.error_message();
+
+  // Sends until the queue overflows a few times (frames of an earlier run may still be queued, so
+  // how many pass first is not fixed); the bucket drains one frame per ~0.1 s, far slower than a
+  // send, so this holds even on a loaded machine.
+  int ok = 0;
+  int full = 0;
+  for (int i = 0; i < 200 && full < 5; ++i) {
+    const IoStatus status = bus.send(make_frame(0x181, {1, 2, 3, 4, 5, 6, 7, 8}));
+    ASSERT_TRUE(status == IoStatus::kOk || status == IoStatus::kBufferFull) << static_cast<int>(status);
+    (status == IoStatus::kOk ? ok : full) += 1;
+  }
+  ASSERT_EQ(full, 5) << "the 200-byte queue must have overflowed";
+  const auto& c = bus.counters();
+  EXPECT_EQ(c.tx_buffer_full, static_cast<std::uint64_t>(full));
+  EXPECT_EQ(c.tx_frames, static_cast<std::uint64_t>(ok));
+  // Every give-up used exactly its three retries; a frame accepted after a wait used fewer.
+  EXPECT_GE(c.tx_enobufs_retries + c.tx_eagain_retries, 3u * static_cast<std::uint64_t>(full));
+  EXPECT_EQ(bus.error_number(), ENOBUFS);
+
+  // The queue is full now; a patient policy waits until it drains and gets the frame through.
+  SocketCanOptions patient;
+  patient.send_retry = {400, 10'000};
+  SocketCan bus2 = SocketCan::open(slow, patient);
+  ASSERT_TRUE(bus2.is_open()) << bus2.error_message();
+  EXPECT_EQ(bus2.send(make_frame(0x182, {})), IoStatus::kOk);
+  EXPECT_GT(bus2.counters().tx_enobufs_retries, 0u) << "the frame should have met a full queue first";
+}
+
 TEST(SocketCanHil, MissingInterfaceIsAnErrorThatNamesIt) {
   SKIP_WITHOUT_CAN();
   SocketCan bus = SocketCan::open("nosuchcan7");
