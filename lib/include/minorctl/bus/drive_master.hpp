@@ -1,0 +1,407 @@
+#pragma once
+// The controller's side of the bus: it tracks every configured drive (boot-up and heartbeat, the
+// SDO start-up configuration, TPDO1/TPDO2, EMCY), converts their PDOs to joint units with the
+// scaling each drive reported, and builds the RPDO1s. It holds no clock and no transport: the
+// caller feeds received frames and the time (free-running u32 microseconds, wrap-safe) and sends
+// what lands in the outbox. The sequence is in docs/protocol.md.
+//
+// Start-up configuration per drive, one SDO transfer at a time (drives are configured in parallel):
+//   write 0x1017 = heartbeat period, write 0x6060 = 10 (CST), read 0x6061 (must be 10),
+//   read 0x6076 (rated torque), read 0x608F:01 and 0x608F:02 (encoder scaling).
+// No scaling is assumed: a drive whose scaling has not been read cannot be converted.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "minorctl/bus/outbox.hpp"
+#include "minorctl/can/transport.hpp"
+#include "minorctl/canopen/canopen.hpp"
+
+namespace minorctl::bus {
+
+// Why the bus is not usable; the first one met is kept with the node it concerns.
+enum class BusFault : std::uint8_t {
+  kNone = 0,
+  kSdoAborted,        // a drive refused a configuration transfer (detail: abort code)
+  kSdoTimeout,        // a drive did not answer an SDO request (detail: object index)
+  kModeNotAccepted,   // 0x6061 did not read back 10 (detail: the mode read)
+  kBadScaling,        // 0x6076 or 0x608F read as zero
+  kHeartbeatLost,     // no heartbeat within the timeout
+  kTpdoTimeout,       // no TPDO1 within the timeout
+  kEmergency,         // the drive sent an EMCY (detail: error code)
+  kDriveFault,        // the statusword reports fault or fault reaction
+  kEnableFailed,      // the CiA 402 enabling sequence failed (detail: EnableFailure)
+  kDroppedOut,        // a running drive left operation enabled (detail: statusword)
+  kBusOff,            // the CAN controller went bus-off
+  kErrorPassive,      // the CAN controller is error passive
+  kController,        // the CAN controller reported a problem (overflow, ...)
+};
+
+constexpr const char* to_string(BusFault f) {
+  switch (f) {
+    case BusFault::kNone: return "none";
+    case BusFault::kSdoAborted: return "SDO transfer aborted by the drive";
+    case BusFault::kSdoTimeout: return "SDO timeout";
+    case BusFault::kModeNotAccepted: return "drive did not accept cyclic synchronous torque mode";
+    case BusFault::kBadScaling: return "invalid drive scaling";
+    case BusFault::kHeartbeatLost: return "heartbeat lost";
+    case BusFault::kTpdoTimeout: return "TPDO1 timeout";
+    case BusFault::kEmergency: return "emergency message";
+    case BusFault::kDriveFault: return "drive reports fault";
+    case BusFault::kEnableFailed: return "enabling sequence failed";
+    case BusFault::kDroppedOut: return "drive left operation enabled";
+    case BusFault::kBusOff: return "CAN bus-off";
+    case BusFault::kErrorPassive: return "CAN error passive";
+    case BusFault::kController: return "CAN controller problem";
+  }
+  return "unknown";
+}
+
+struct BusFaultInfo {
+  BusFault fault = BusFault::kNone;
+  std::uint8_t node = 0;      // 0: the bus itself
+  std::uint32_t detail = 0;   // abort code, EMCY code, object index, statusword, ...
+};
+
+struct DriveMasterConfig {
+  std::uint16_t heartbeat_ms = 50;             // written to each drive's 0x1017
+  std::uint32_t heartbeat_timeout_us = 200'000;  // no heartbeat this long after configuration: lost
+  std::uint32_t tpdo_timeout_us = 20'000;      // no TPDO1 this long while cyclic: lost
+  std::uint32_t sdo_timeout_us = 200'000;
+  canopen::EnablerConfig enabler{};
+};
+
+enum class NodePhase : std::uint8_t { kSilent, kBooted, kConfiguring, kConfigured, kFailed };
+
+template <typename Scalar, std::size_t MaxNodes = 8>
+class DriveMaster {
+ public:
+  using Nodes = canopen::NodeList<MaxNodes>;
+
+  struct Node {
+    std::uint8_t id = 0;
+    NodePhase phase = NodePhase::kSilent;
+    canopen::NmtState nmt = canopen::NmtState::kBootUp;
+    std::uint32_t last_heartbeat_us = 0;
+    bool boot_up_seen = false;
+    canopen::SdoClient sdo{};
+    std::uint8_t config_step = 0;
+    canopen::DriveScaling scaling{};
+    canopen::Tpdo1 tpdo1{};
+    bool tpdo1_fresh = false;  // received since the last SYNC
+    bool tpdo1_seen = false;
+    std::uint32_t last_tpdo1_us = 0;
+    std::uint16_t statusword = 0;
+    bool statusword_seen = false;
+    std::int16_t torque_actual_permille = 0;
+    canopen::Cia402Enabler enabler{};
+    std::uint32_t torque_saturations = 0;
+  };
+
+  DriveMaster(const Nodes& nodes, const DriveMasterConfig& cfg) : nodes_(nodes), cfg_(cfg) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      node_[i].id = nodes_[i];
+      node_[i].sdo = canopen::SdoClient(cfg_.sdo_timeout_us);
+      node_[i].enabler = canopen::Cia402Enabler(cfg_.enabler);
+    }
+  }
+
+  std::size_t size() const { return nodes_.size(); }
+  const Node& node(std::size_t i) const { return node_[i]; }
+  const Nodes& nodes() const { return nodes_; }
+  const BusFaultInfo& fault() const { return fault_; }
+  bool faulted() const { return fault_.fault != BusFault::kNone; }
+  std::uint32_t malformed_frames() const { return malformed_; }
+  std::uint32_t foreign_frames() const { return foreign_; }
+
+  // Every received frame.
+  void on_frame(const can::Frame& rx, std::uint32_t now_us, Outbox<>& out) {
+    canopen::Message m;
+    const canopen::Status s = canopen::decode(rx, nodes_, m);
+    if (s == canopen::Status::kUnknownNode || s == canopen::Status::kUnknownCobId) {
+      ++foreign_;
+      return;
+    }
+    if (s != canopen::Status::kOk) {
+      ++malformed_;
+      return;
+    }
+    if (m.what.node_index < 0) return;  // NMT or SYNC of another master: nothing for us
+    Node& n = node_[static_cast<std::size_t>(m.what.node_index)];
+    switch (m.what.type) {
+      case canopen::MessageType::kHeartbeat:
+        n.last_heartbeat_us = now_us;
+        n.nmt = m.heartbeat.state;
+        if (m.heartbeat.state == canopen::NmtState::kBootUp) n.boot_up_seen = true;
+        if (n.phase == NodePhase::kSilent) n.phase = NodePhase::kBooted;
+        break;
+      case canopen::MessageType::kSdoResponse: {
+        can::Frame tx;
+        const canopen::SdoClientStep st = n.sdo.on_frame(rx, tx);
+        if (st.send) out.push(tx);
+        if (st.consumed) advance_configuration(n, now_us, out);
+        break;
+      }
+      case canopen::MessageType::kTpdo1:
+        n.tpdo1 = m.tpdo1;
+        n.tpdo1_fresh = true;
+        n.tpdo1_seen = true;
+        n.last_tpdo1_us = now_us;
+        break;
+      case canopen::MessageType::kTpdo2: {
+        n.statusword = m.tpdo2.statusword;
+        n.statusword_seen = true;
+        n.torque_actual_permille = m.tpdo2.torque_actual_permille;
+        canopen::DriveState ds{};
+        if (canopen::decode_statusword(n.statusword, ds) == canopen::Status::kOk &&
+            (ds == canopen::DriveState::kFault || ds == canopen::DriveState::kFaultReactionActive)) {
+          raise(BusFault::kDriveFault, n.id, n.statusword);
+        }
+        break;
+      }
+      case canopen::MessageType::kEmcy:
+        if (m.emcy.error_code != canopen::emcy_code::kNoError) raise(BusFault::kEmergency, n.id, m.emcy.error_code);
+        break;
+      default:
+        ++foreign_;  // our own kinds of frame echoed by another master, or RPDOs of another controller
+        break;
+    }
+  }
+
+  // A CAN controller event from the transport.
+  void on_bus_event(can::BusEvent e) {
+    switch (e) {
+      case can::BusEvent::kBusOff: raise(BusFault::kBusOff, 0, 0); break;
+      case can::BusEvent::kErrorPassive: raise(BusFault::kErrorPassive, 0, 0); break;
+      case can::BusEvent::kControllerProblem: raise(BusFault::kController, 0, 0); break;
+      default: ++bus_warnings_; break;  // warnings, lost arbitration, no ack: counted, not fatal
+    }
+  }
+  std::uint32_t bus_warnings() const { return bus_warnings_; }
+
+  bool all_booted() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (node_[i].phase == NodePhase::kSilent) return false;
+    }
+    return true;
+  }
+  bool all_configured() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (node_[i].phase != NodePhase::kConfigured) return false;
+    }
+    return true;
+  }
+  // The first node that has not booted, or 0.
+  std::uint8_t first_silent_node() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (node_[i].phase == NodePhase::kSilent) return node_[i].id;
+    }
+    return 0;
+  }
+
+  // Starts the SDO configuration of every booted drive.
+  void start_configuration(std::uint32_t now_us, Outbox<>& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      if (n.phase != NodePhase::kBooted) continue;
+      n.phase = NodePhase::kConfiguring;
+      n.config_step = 0;
+      issue_config_step(n, now_us, out);
+    }
+  }
+
+  // NMT start of every configured node.
+  void start_nodes(Outbox<>& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      can::Frame f;
+      (void)canopen::encode_nmt(canopen::NmtMessage{canopen::NmtCommand::kStart, node_[i].id}, f);
+      out.push(f);
+    }
+  }
+
+  // NMT command to all nodes (e.g. enter pre-operational at the end).
+  void broadcast_nmt(canopen::NmtCommand cmd, Outbox<>& out) {
+    can::Frame f;
+    (void)canopen::encode_nmt(canopen::NmtMessage{cmd, canopen::kNmtAllNodes}, f);
+    out.push(f);
+  }
+
+  // Time-driven checks: SDO timeouts; heartbeats once configured; TPDO1 timeouts once cyclic.
+  void poll(std::uint32_t now_us, bool cyclic, Outbox<>& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      can::Frame tx;
+      const canopen::SdoClientStep st = n.sdo.poll(now_us, tx);
+      if (st.send) {
+        out.push(tx);
+        n.phase = NodePhase::kFailed;
+        raise(BusFault::kSdoTimeout, n.id, n.sdo.index());
+      }
+      if (n.phase == NodePhase::kConfigured &&
+          static_cast<std::uint32_t>(now_us - n.last_heartbeat_us) > cfg_.heartbeat_timeout_us) {
+        raise(BusFault::kHeartbeatLost, n.id, static_cast<std::uint32_t>(now_us - n.last_heartbeat_us));
+      }
+      if (cyclic && n.tpdo1_seen && static_cast<std::uint32_t>(now_us - n.last_tpdo1_us) > cfg_.tpdo_timeout_us) {
+        raise(BusFault::kTpdoTimeout, n.id, static_cast<std::uint32_t>(now_us - n.last_tpdo1_us));
+      }
+    }
+  }
+
+  // Marks the start of a cycle (call when sending SYNC).
+  void begin_cycle() {
+    for (std::size_t i = 0; i < size(); ++i) node_[i].tpdo1_fresh = false;
+  }
+  bool all_tpdo1_fresh() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].tpdo1_fresh) return false;
+    }
+    return true;
+  }
+  // The first node whose TPDO1 of this cycle is missing, or 0.
+  std::uint8_t first_stale_node() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].tpdo1_fresh) return node_[i].id;
+    }
+    return 0;
+  }
+  // Starts the timeout clock of TPDO1 for every node (call at the first cyclic SYNC).
+  void arm_tpdo_timeout(std::uint32_t now_us) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      node_[i].tpdo1_seen = true;
+      node_[i].last_tpdo1_us = now_us;
+    }
+  }
+
+  // The joint state from the latest TPDO1s, in rad and rad/s.
+  template <typename Vector>
+  bool joint_state(Vector& q_rad, Vector& dq_radps) const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      const Node& n = node_[i];
+      Scalar q = 0;
+      Scalar dq = 0;
+      if (canopen::increments_to_rad<Scalar>(n.tpdo1.position_actual_inc, n.scaling, q) != canopen::Status::kOk) return false;
+      if (canopen::increments_per_s_to_rad_per_s<Scalar>(n.tpdo1.velocity_actual_inc_per_s, n.scaling, dq) !=
+          canopen::Status::kOk) {
+        return false;
+      }
+      q_rad[static_cast<int>(i)] = q;
+      dq_radps[static_cast<int>(i)] = dq;
+    }
+    return true;
+  }
+
+  // Starts the CiA 402 enabling sequence of every drive.
+  void start_enabling(std::uint32_t now_us) {
+    for (std::size_t i = 0; i < size(); ++i) node_[i].enabler.start(now_us);
+  }
+  bool all_enabled() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].enabler.enabled()) return false;
+    }
+    return true;
+  }
+
+  // One RPDO1 per drive: the enabler's controlword (or `override_controlword` when non-negative)
+  // and the torque in N m, converted with the drive's rated torque. Saturation at +-32767
+  // per-mille is counted per node and reported through the return value (a bit per node).
+  template <typename Vector>
+  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t now_us, Outbox<>& out, int override_controlword = -1) {
+    std::uint32_t saturated = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      std::uint16_t cw = 0;
+      if (override_controlword >= 0) {
+        cw = static_cast<std::uint16_t>(override_controlword);
+      } else {
+        cw = n.enabler.step(n.statusword, now_us);
+        if (n.enabler.phase() == canopen::EnablePhase::kFailed) {
+          raise(n.enabler.failure() == canopen::EnableFailure::kDroppedOut ? BusFault::kDroppedOut : BusFault::kEnableFailed,
+                n.id, n.enabler.failure() == canopen::EnableFailure::kDroppedOut ? n.statusword
+                                                                                   : static_cast<std::uint32_t>(n.enabler.failure()));
+        }
+      }
+      canopen::Saturating<std::int16_t> permille{};
+      if (canopen::torque_Nm_to_permille<Scalar>(torque_Nm[static_cast<int>(i)], n.scaling, permille) != canopen::Status::kOk) {
+        permille = {};  // NaN or no scaling: zero torque
+      }
+      if (permille.saturated) {
+        saturated |= 1u << i;
+        ++n.torque_saturations;
+      }
+      can::Frame f;
+      (void)canopen::encode_rpdo1(canopen::Rpdo1{n.id, cw, permille.value}, f);
+      out.push(f);
+    }
+    return saturated;
+  }
+
+  // A controller-side fault (a bad law status, a missing frame in a cycle): recorded like the others.
+  void raise(BusFault f, std::uint8_t node, std::uint32_t detail) {
+    if (fault_.fault == BusFault::kNone) fault_ = BusFaultInfo{f, node, detail};
+  }
+
+ private:
+  void issue_config_step(Node& n, std::uint32_t now_us, Outbox<>& out) {
+    namespace obj = canopen::object;
+    can::Frame tx;
+    canopen::Status s = canopen::Status::kOk;
+    switch (n.config_step) {
+      case 0: s = n.sdo.start_download(n.id, obj::kProducerHeartbeatTime, 0, cfg_.heartbeat_ms, 2, now_us, tx); break;
+      case 1:
+        s = n.sdo.start_download(n.id, obj::kModesOfOperation, 0,
+                                 static_cast<std::uint8_t>(obj::kModeCyclicSynchronousTorque), 1, now_us, tx);
+        break;
+      case 2: s = n.sdo.start_upload(n.id, obj::kModesOfOperationDisplay, 0, 1, now_us, tx); break;
+      case 3: s = n.sdo.start_upload(n.id, obj::kMotorRatedTorque, 0, 4, now_us, tx); break;
+      case 4: s = n.sdo.start_upload(n.id, obj::kPositionEncoderResolution, obj::kEncoderIncrementsSub, 4, now_us, tx); break;
+      case 5: s = n.sdo.start_upload(n.id, obj::kPositionEncoderResolution, obj::kMotorRevolutionsSub, 4, now_us, tx); break;
+      default:
+        if (canopen::validate(n.scaling) != canopen::Status::kOk) {
+          n.phase = NodePhase::kFailed;
+          raise(BusFault::kBadScaling, n.id, 0);
+          return;
+        }
+        n.phase = NodePhase::kConfigured;
+        n.last_heartbeat_us = now_us;  // the heartbeat timeout runs from here
+        return;
+    }
+    if (s == canopen::Status::kOk) out.push(tx);
+  }
+
+  void advance_configuration(Node& n, std::uint32_t now_us, Outbox<>& out) {
+    if (n.phase != NodePhase::kConfiguring) return;
+    if (n.sdo.state() == canopen::SdoClientState::kServerAborted || n.sdo.state() == canopen::SdoClientState::kClientAborted) {
+      n.phase = NodePhase::kFailed;
+      raise(BusFault::kSdoAborted, n.id, static_cast<std::uint32_t>(n.sdo.abort_code()));
+      return;
+    }
+    if (!n.sdo.done()) return;
+    const std::uint32_t v = n.sdo.value();
+    switch (n.config_step) {
+      case 2:
+        if (static_cast<std::int8_t>(v) != canopen::object::kModeCyclicSynchronousTorque) {
+          n.phase = NodePhase::kFailed;
+          raise(BusFault::kModeNotAccepted, n.id, v);
+          return;
+        }
+        break;
+      case 3: n.scaling.rated_torque_mNm = v; break;
+      case 4: n.scaling.encoder_increments = v; break;
+      case 5: n.scaling.motor_revolutions = v; break;
+      default: break;
+    }
+    n.sdo.reset();
+    ++n.config_step;
+    issue_config_step(n, now_us, out);
+  }
+
+  Nodes nodes_;
+  DriveMasterConfig cfg_;
+  std::array<Node, MaxNodes> node_{};
+  BusFaultInfo fault_{};
+  std::uint32_t malformed_ = 0;
+  std::uint32_t foreign_ = 0;
+  std::uint32_t bus_warnings_ = 0;
+};
+
+}  // namespace minorctl::bus
