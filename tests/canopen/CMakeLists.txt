@@ -6,3 +6,11 @@ minorctl_add_test(canopen_codec_tests LABEL unit SOURCES
   units_test.cpp
   cia402_test.cpp
   classify_test.cpp)
+
+# The documentation and the ecosystem (docs/protocol.md, docs/minorctl.dbc, Wireshark) against the codec.
+minorctl_add_test(canopen_docs_tests LABEL unit SOURCES
+  dbc_test.cpp
+  tshark_test.cpp
+  protocol_doc_test.cpp)
+target_compile_definitions(canopen_docs_tests PRIVATE
+  MINORCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MINORCTL_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
