@@ -18,6 +18,8 @@
 //    deadline of a free-running timer, never longer.
 //  - the queue's indices are std::atomic<std::uint32_t> (ISR writes head, thread writes tail);
 //    the loopback's RingBuffer is the single-threaded version of the same idea.
+#include <concepts>
+#include <cstddef>
 #include <cstdint>
 
 #include "minorctl/can/frame.hpp"
