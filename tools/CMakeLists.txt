@@ -1,5 +1,8 @@
 add_subdirectory(common)
 foreach(tool sim plant ctrl)
+  if(NOT TARGET minorctl::socketcan AND NOT tool STREQUAL "sim")
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

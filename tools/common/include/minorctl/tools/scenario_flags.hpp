@@ -23,13 +23,14 @@ struct ScenarioFlags {
   double clik_per_s = 0;
   double torque_limit_Nm = 0;  // 0: no limit
 
-  void add_to(CLI::App& app) {
+  // with_dt = false leaves out --dt (minorctl-ctrl takes the period from --rate).
+  void add_to(CLI::App& app, bool with_dt = true) {
     app.add_option("--gravity", gravity_mps2, "gravity along -y in m/s^2 (0: horizontal arm)")
         ->capture_default_str()->check(CLI::Range(0.0, 100.0));
     app.add_option("--kappa", kappa, "null-space gain of Eq. (6)")->capture_default_str()->check(CLI::Range(0.0, 1e3));
     app.add_option("--kp", kp_per_s2, "position gain K_p = K'_p in s^-2")->capture_default_str()->check(CLI::Range(0.0, 1e6));
     app.add_option("--kv", kv_per_s, "velocity gain K_v = K'_v in s^-1")->capture_default_str()->check(CLI::Range(0.0, 1e4));
-    app.add_option("--dt", dt_s, "sampling period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
+    if (with_dt) app.add_option("--dt", dt_s, "sampling period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
     app.add_option("--duration", duration_s, "trajectory duration T in s")->capture_default_str()->check(CLI::Range(1e-3, 3600.0));
     app.add_option("--q0", q0_deg, "initial joint angles in degrees, comma separated (3 values)")
         ->delimiter(',')->expected(3)->capture_default_str();

@@ -1,0 +1,31 @@
+#pragma once
+// --nodes: the CANopen node-id of each joint, in joint order (joint i is node i by default).
+#include <string>
+#include <vector>
+
+#include "minorctl/canopen/classify.hpp"
+
+namespace minorctl::tools {
+
+inline bool build_node_list(const std::vector<int>& ids, std::size_t joints, canopen::NodeList<8>& out,
+                            std::string& error) {
+  if (ids.size() != joints) {
+    error = "--nodes: " + std::to_string(joints) + " node-ids needed (one per joint), got " + std::to_string(ids.size());
+    return false;
+  }
+  canopen::NodeList<8> list;
+  for (int id : ids) {
+    if (id < 1 || id > 127) {
+      error = "--nodes: node-id " + std::to_string(id) + " outside 1..127";
+      return false;
+    }
+    if (list.add(static_cast<std::uint8_t>(id)) != canopen::Status::kOk) {
+      error = "--nodes: node-id " + std::to_string(id) + " given twice";
+      return false;
+    }
+  }
+  out = list;
+  return true;
+}
+
+}  // namespace minorctl::tools

@@ -1,0 +1,367 @@
+// minorctl-ctrl: the controller. Brings the drives up over CANopen (boot-up, SDO configuration,
+// NMT start, CiA 402 enable while holding the arm), then runs the chosen law at the control rate:
+// SYNC, TPDO1 in, law, RPDO1 out. At the end it holds, ramps the torque to zero and disables.
+// Any fault gives a safe stop (zero torque, quick stop, disable voltage) and a non-zero exit status
+// naming the node and the cause. Exit status: 0 done, 1 could not start (interface, a node that
+// never boots, configuration), 2 bad flags, 3 safe stop during the run.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "minorctl/bus/drive_master.hpp"
+#include "minorctl/minorctl.hpp"
+#include "minorctl/platform/socketcan.hpp"
+#include "minorctl/tools/cycle_timing.hpp"
+#include "minorctl/tools/node_flags.hpp"
+#include "minorctl/tools/run_log.hpp"
+#include "minorctl/tools/scenario_flags.hpp"
+
+namespace {
+
+using namespace minorctl;
+constexpr int kN = 3;
+using Arm = PlanarArm<kN, double>;
+using Master = bus::DriveMaster<double, 8>;
+
+std::uint32_t now_us() { return static_cast<std::uint32_t>(tools::monotonic_ns() / 1000); }
+
+struct LoggedCycle {
+  tools::RunRow<kN> row;
+  double period_us = 0;
+  double compute_us = 0;
+};
+
+class Controller {
+ public:
+  Controller(platform::SocketCan& can, Master& master) : can_(can), master_(master) {}
+
+  // Receives for at most timeout_us; feeds the master. False on an I/O error of the interface.
+  bool pump(std::int32_t timeout_us) {
+    can::Received rx;
+    const can::IoStatus st = can_.receive(rx, timeout_us);
+    if (st == can::IoStatus::kTimeout) return true;
+    if (st != can::IoStatus::kOk) {
+      io_error_ = true;
+      return false;
+    }
+    if (rx.event != can::BusEvent::kNone) {
+      ++bus_events_;
+      master_.on_bus_event(rx.event);
+    } else {
+      master_.on_frame(rx.frame, now_us(), out_);
+    }
+    flush();
+    return true;
+  }
+  void flush() { send_failures_ += static_cast<std::uint32_t>(out_.flush(can_)); }
+  bus::Outbox<>& out() { return out_; }
+  bool io_error() const { return io_error_; }
+  std::uint32_t bus_events() const { return bus_events_; }
+  std::uint32_t send_failures() const { return send_failures_; }
+
+  // Zero torque with quick stop, then disable voltage, each twice so a single lost frame does not
+  // leave a drive enabled.
+  void safe_stop() {
+    const Vec<double, kN> zero = Vec<double, kN>::Zero();
+    for (int i = 0; i < 2; ++i) {
+      master_.send_torques(zero, now_us(), out_, canopen::controlword::kQuickStop);
+      flush();
+    }
+    for (int i = 0; i < 2; ++i) {
+      master_.send_torques(zero, now_us(), out_, canopen::controlword::kDisableVoltage);
+      flush();
+    }
+  }
+
+ private:
+  platform::SocketCan& can_;
+  Master& master_;
+  bus::Outbox<> out_;
+  bool io_error_ = false;
+  std::uint32_t bus_events_ = 0;
+  std::uint32_t send_failures_ = 0;
+};
+
+std::string describe(const bus::BusFaultInfo& f) {
+  char buf[160];
+  if (f.node != 0) {
+    std::snprintf(buf, sizeof buf, "node %u: %s (detail 0x%08X)", f.node, bus::to_string(f.fault), f.detail);
+  } else {
+    std::snprintf(buf, sizeof buf, "bus: %s", bus::to_string(f.fault));
+  }
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"minorctl-ctrl: the controller, over CANopen CiA 402 (CST) on SocketCAN", "minorctl-ctrl"};
+  std::string iface = "vcan0";
+  std::vector<int> node_ids{1, 2, 3};
+  std::string method_name = "proposed";
+  double rate_hz = 500;
+  bool lockstep = false;
+  std::string csv_path;
+  double boot_timeout_s = 3.0;
+  double tpdo_timeout_s = 0;  // 0: 10 periods in real time, 0.5 s in lockstep
+  double hold_s = 0.2;
+  double ramp_s = 0.1;
+  int rt_priority = 80;
+  bool summary = true;
+  tools::ScenarioFlags flags;
+  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
+  app.add_option("--nodes", node_ids, "node-id of each joint, comma separated")->delimiter(',')->capture_default_str();
+  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
+  app.add_option("--rate", rate_hz, "control rate in Hz")->capture_default_str()->check(CLI::Range(1.0, 20000.0));
+  app.add_flag("--lockstep", lockstep, "no wall clock: each cycle waits for the drives' TPDO1s");
+  flags.add_to(app, false);
+  app.add_option("--csv", csv_path, "write the run (minorctl-sim's columns plus cycle timing) to FILE");
+  app.add_option("--boot-timeout", boot_timeout_s, "wait this long for every node's boot-up or heartbeat, s")
+      ->capture_default_str()->check(CLI::Range(0.01, 600.0));
+  app.add_option("--tpdo-timeout", tpdo_timeout_s, "TPDO1 timeout in s (0: 10 periods, 0.5 s in lockstep)")
+      ->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  app.add_option("--hold", hold_s, "hold time after the trajectory, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  app.add_option("--ramp", ramp_s, "torque ramp to zero after the hold, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority to request (0: none)")->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_flag("!--no-summary", summary, "do not print the summary");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", app.help().c_str());
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "minorctl-ctrl: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  Method method;
+  if (!parse_method(method_name, method)) {
+    std::fprintf(stderr, "minorctl-ctrl: error: --method: unknown method '%s' (proposed|khatib|hollerbach-suh|rdc)\n",
+                 method_name.c_str());
+    return 2;
+  }
+  canopen::NodeList<8> nodes;
+  std::string error;
+  flags.dt_s = 1.0 / rate_hz;
+  Scenario<double, kN> sc;
+  if (!tools::build_node_list(node_ids, kN, nodes, error) || !flags.build(sc, error)) {
+    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
+    return 2;
+  }
+  const double period_s = sc.law.period_s;
+  if (tpdo_timeout_s <= 0) tpdo_timeout_s = lockstep ? 0.5 : 10 * period_s;
+
+  platform::SocketCan can = platform::SocketCan::open(iface);
+  if (!can.is_open()) {
+    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", can.error_message());
+    return 1;
+  }
+  platform::CanIdFilter filter;
+  std::vector<std::uint8_t> node_bytes;
+  for (int id : node_ids) node_bytes.push_back(static_cast<std::uint8_t>(id));
+  for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u}) filter.add_nodes(fc, node_bytes);
+  if (can.set_filter(filter) != platform::SocketCanError::kNone) {
+    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", can.error_message());
+    return 1;
+  }
+
+  bus::DriveMasterConfig mc;
+  mc.tpdo_timeout_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
+  mc.heartbeat_timeout_us = static_cast<std::uint32_t>(mc.heartbeat_ms * 2500u);  // 2.5 heartbeat periods
+  Master master(nodes, mc);
+  Controller ctl(can, master);
+
+  // 1. Boot-up or heartbeat of every node.
+  const std::int64_t boot_deadline = tools::monotonic_ns() + static_cast<std::int64_t>(boot_timeout_s * 1e9);
+  while (!master.all_booted() && tools::monotonic_ns() < boot_deadline) {
+    if (!ctl.pump(10'000)) break;
+  }
+  if (ctl.io_error()) {
+    std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n", iface.c_str(), can.error_message());
+    return 1;
+  }
+  if (!master.all_booted()) {
+    std::fprintf(stderr, "minorctl-ctrl: error: node %u never booted (no boot-up or heartbeat on %s within %.1f s)\n",
+                 master.first_silent_node(), iface.c_str(), boot_timeout_s);
+    return 1;
+  }
+  // 2. SDO configuration.
+  master.start_configuration(now_us(), ctl.out());
+  ctl.flush();
+  while (!master.all_configured() && !master.faulted()) {
+    if (!ctl.pump(10'000)) break;
+    master.poll(now_us(), false, ctl.out());
+    ctl.flush();
+  }
+  if (master.faulted() || ctl.io_error()) {
+    std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n",
+                 ctl.io_error() ? can.error_message() : describe(master.fault()).c_str());
+    return 1;
+  }
+  for (std::size_t i = 0; i < master.size(); ++i) {
+    const auto& s = master.node(i).scaling;
+    std::fprintf(stderr, "minorctl-ctrl: node %u: rated torque %.3f N m, %u increments per %u revolutions\n",
+                 master.node(i).id, s.rated_torque_mNm / 1000.0, s.encoder_increments, s.motor_revolutions);
+  }
+  // 3. NMT start; 4. cyclic operation.
+  master.start_nodes(ctl.out());
+  ctl.flush();
+
+  const tools::RealtimeSetup rt = lockstep ? tools::RealtimeSetup{} : tools::request_realtime(rt_priority);
+  const int run_cycles = sc.sample_count() + static_cast<int>(hold_s / period_s + 0.5);
+  const int ramp_cycles = static_cast<int>(ramp_s / period_s + 0.5);
+  const int max_enable_cycles = static_cast<int>(5.0 / period_s);
+  std::vector<LoggedCycle> log;
+  log.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + 4));
+  tools::CycleStats stats;
+  stats.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + max_enable_cycles + 8));
+
+  AnyLaw<Arm> law(method, sc.arm, sc.law);
+  StraightLineTrajectory<double, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
+  Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), q_hold = q;
+  Vec<double, kN> tau = Vec<double, kN>::Zero(), hold_tau = tau;
+  StepOutput<double, kN> step_out;
+  StepInput<double, kN, 2> step_in;
+  enum class Phase { kEnabling, kRunning, kRamp, kDisable } phase = Phase::kEnabling;
+  int cycle = 0, run_index = 0, ramp_index = 0, disable_index = 0, enable_cycles = 0;
+  std::uint32_t saturated_mask = 0;
+  std::uint64_t stale_cycles = 0;
+  std::string stop_reason;
+  tools::PeriodicClock clock(static_cast<std::int64_t>(period_s * 1e9));
+  clock.start();
+  bool first = true;
+  std::int64_t last_start_ns = 0;
+
+  while (true) {
+    const bool on_time = lockstep ? true : clock.wait();
+    const std::int64_t start_ns = tools::monotonic_ns();
+    stats.record(start_ns, on_time);
+    const double this_period_us = first ? 0.0 : static_cast<double>(start_ns - last_start_ns) / 1e3;
+    last_start_ns = start_ns;
+    master.begin_cycle();
+    can::Frame sync = canopen::sync_frame();
+    ctl.out().push(sync);
+    ctl.flush();
+    if (first) {
+      master.arm_tpdo_timeout(now_us());
+      master.start_enabling(now_us());
+      first = false;
+    }
+    // Collect this cycle's TPDO1s: lockstep waits (up to the timeout), real time until half the period.
+    const std::int64_t collect_until =
+        start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9) : static_cast<std::int64_t>(period_s * 0.5e9));
+    while (!master.all_tpdo1_fresh() && !master.faulted()) {
+      const std::int64_t left_us = (collect_until - tools::monotonic_ns()) / 1000;
+      if (left_us <= 0) break;
+      if (!ctl.pump(static_cast<std::int32_t>(std::min<std::int64_t>(left_us, 100'000)))) break;
+    }
+    const std::int64_t compute_start_ns = tools::monotonic_ns();
+    if (ctl.io_error()) {
+      stop_reason = std::string("bus: receive failed: ") + can.error_message();
+      break;
+    }
+    if (!master.all_tpdo1_fresh()) {
+      if (lockstep) master.raise(bus::BusFault::kTpdoTimeout, master.first_stale_node(), 0);
+      ++stale_cycles;  // real time: last values are used; poll() faults after the timeout
+    }
+    master.poll(now_us(), true, ctl.out());
+    if (master.faulted()) break;
+    if (!master.joint_state(q, dq)) {
+      master.raise(bus::BusFault::kBadScaling, 0, 0);
+      break;
+    }
+
+    int override_cw = -1;
+    if (phase == Phase::kEnabling) {
+      // Hold the arm where it is while the drives enable: gravity plus a stiff joint PD.
+      if (enable_cycles == 0) q_hold = q;
+      tau = sc.arm.mass_matrix(q) * (sc.law.joint.kp_per_s2 * (q_hold - q) - sc.law.joint.kv_per_s * dq) +
+            sc.arm.gravity_torque(q);
+      if (++enable_cycles > max_enable_cycles) {
+        master.raise(bus::BusFault::kEnableFailed, 0, 0);
+        break;
+      }
+    } else if (phase == Phase::kRunning) {
+      const double t_s = run_index * period_s;
+      step_in.q_rad = q;
+      step_in.dq_radps = dq;
+      step_in.target = path.at(t_s);
+      const StepStatus st = law.step(step_in, step_out);
+      if (is_fault(st)) {
+        stop_reason = std::string("law: ") + to_string(method) + " returned " + to_string(st);
+        break;
+      }
+      tau = step_out.torque_Nm;
+      LoggedCycle lc;
+      lc.row.t_s = t_s;
+      lc.row.q_rad = q;
+      lc.row.dq_radps = dq;
+      lc.row.tau_Nm = tau;
+      lc.row.minors = minors(sc.arm.jacobian(q));
+      lc.row.measure = minor_measure<double, tools::RunRow<kN>::kMinors>(lc.row.minors);
+      lc.row.task_err_m = (step_in.target.position_m - sc.arm.forward_kinematics(q)).norm();
+      lc.row.status = st;
+      lc.period_us = this_period_us;
+      if (log.size() < log.capacity()) log.push_back(lc);
+      if (++run_index >= run_cycles) {
+        phase = Phase::kRamp;
+        hold_tau = tau;
+      }
+    } else if (phase == Phase::kRamp) {
+      const double s = ramp_cycles > 0 ? 1.0 - static_cast<double>(++ramp_index) / ramp_cycles : 0.0;
+      tau = std::max(0.0, s) * hold_tau;
+      if (ramp_index >= ramp_cycles) phase = Phase::kDisable;
+    } else {
+      tau.setZero();
+      override_cw = canopen::controlword::kShutdown;  // power stage off, brakes on
+    }
+    saturated_mask |= master.send_torques(tau, now_us(), ctl.out(), override_cw);
+    ctl.flush();
+    if (!log.empty() && phase != Phase::kEnabling) log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
+    if (master.faulted()) break;
+    if (phase == Phase::kEnabling && master.all_enabled()) phase = Phase::kRunning;  // next SYNC is t = 0
+    if (phase == Phase::kDisable && ++disable_index > 2) break;
+    ++cycle;
+  }
+
+  const bool faulted = master.faulted() || !stop_reason.empty();
+  if (faulted) {
+    ctl.safe_stop();
+    master.broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, ctl.out());
+    ctl.flush();
+    if (stop_reason.empty()) stop_reason = describe(master.fault());
+    std::fprintf(stderr, "minorctl-ctrl: SAFE STOP: %s; zero torque, quick stop and disable voltage sent\n",
+                 stop_reason.c_str());
+  } else {
+    master.broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, ctl.out());
+    ctl.flush();
+  }
+
+  if (!csv_path.empty()) {
+    std::FILE* f = std::fopen(csv_path.c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "minorctl-ctrl: error: --csv: cannot write '%s'\n", csv_path.c_str());
+    } else {
+      std::fprintf(f, "%s,period_us,compute_us\n", tools::csv_header<kN>().c_str());
+      for (const auto& lc : log) std::fprintf(f, "%s,%.3f,%.3f\n", tools::csv_row(lc.row).c_str(), lc.period_us, lc.compute_us);
+      std::fclose(f);
+    }
+  }
+  tools::RunSummary<kN> sum;
+  for (const auto& lc : log) sum.add(lc.row);
+  const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
+  if (summary) {
+    std::printf("%s", tools::summary_table<kN>({{to_string(method), sum}}).c_str());
+    std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "
+                "deadline misses %zu, stale cycles %llu%s%s\n",
+                lockstep ? "lockstep" : "real time", rate_hz, ts.cycles, ts.mean_period_us, ts.p50_jitter_us, ts.p99_jitter_us,
+                ts.max_jitter_us, ts.deadline_misses, static_cast<unsigned long long>(stale_cycles),
+                rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
+    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, send failures %u\n",
+                master.malformed_frames(), master.foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures());
+    if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
+  }
+  return faulted ? 3 : 0;
+}

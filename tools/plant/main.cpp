@@ -1,0 +1,289 @@
+// minorctl-plant: plays one CiA 402 drive per node and the arm on a SocketCAN interface, so that
+// minorctl-ctrl runs against it in closed loop (hardware in the loop on vcan). The drives follow
+// docs/protocol.md; the arm is integrated with the same model and RK4 as minorctl-sim.
+//   --lockstep : simulated time advances one period per SYNC: TPDO1 with the state at t_k, then
+//                wait for every operational node's RPDO1 (wall-clock timeout), then integrate.
+//   real time  : the arm is integrated on the wall clock every period; an RPDO1 takes effect at
+//                the next SYNC, as drives do.
+// Exit status: 0 stopped by SIGINT/SIGTERM or --run-for, 1 CAN error, 2 bad flags.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "braked_dynamics.hpp"
+#include "minorctl/bus/simulated_drive.hpp"
+#include "minorctl/minorctl.hpp"
+#include "minorctl/platform/socketcan.hpp"
+#include "minorctl/tools/cycle_timing.hpp"
+#include "minorctl/tools/node_flags.hpp"
+
+namespace {
+
+using namespace minorctl;
+constexpr int kN = 3;
+using Arm = PlanarArm<kN, double>;
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+std::uint32_t now_us() { return static_cast<std::uint32_t>(tools::monotonic_ns() / 1000); }
+
+struct Plant {
+  Arm arm;
+  JointState<Arm> state;
+  std::vector<bus::SimulatedDrive> drives;
+  bus::Outbox<> out;
+  platform::SocketCan* can = nullptr;
+  std::FILE* log = nullptr;
+  double t_s = 0;
+  double period_s = 0.002;
+  std::uint64_t steps = 0;
+  std::uint32_t send_failures = 0;
+  std::uint32_t foreign = 0;
+
+  void flush() {
+    send_failures += static_cast<std::uint32_t>(out.flush(*can));
+  }
+  unsigned braked_mask() const {
+    unsigned m = 0;
+    for (std::size_t i = 0; i < drives.size(); ++i) m |= drives[i].brake_engaged() ? (1u << i) : 0u;
+    return m;
+  }
+  Vec<double, kN> torque_Nm() const {
+    Vec<double, kN> tau;
+    for (std::size_t i = 0; i < drives.size(); ++i) {
+      double t = 0;
+      (void)canopen::permille_to_torque_Nm<double>(drives[i].applied_torque_permille(),
+                                                   canopen::DriveScaling{drives[i].config().rated_torque_mNm,
+                                                                         drives[i].config().encoder_increments,
+                                                                         drives[i].config().motor_revolutions},
+                                                   t);
+      tau[static_cast<int>(i)] = t;
+    }
+    return tau;
+  }
+  void integrate() {
+    const Vec<double, kN> tau = torque_Nm();
+    const unsigned braked = braked_mask();
+    state = tools::braked_rk4_step(arm, state, tau, braked, period_s);
+    t_s += period_s;
+    ++steps;
+    if (!state.q_rad.allFinite() || !state.dq_radps.allFinite()) {
+      // A diverged arm cannot be reported: fault every drive, keep the last finite state.
+      for (auto& d : drives) d.fault(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, out);
+      state.q_rad = last_q;
+      state.dq_radps.setZero();
+    }
+    last_q = state.q_rad;
+    if (log) {
+      std::fprintf(log, "%.6f", t_s);
+      for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", state.q_rad[j]);
+      for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", state.dq_radps[j]);
+      for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", tau[j]);
+      for (const auto& d : drives) std::fprintf(log, ",%d", static_cast<int>(d.state()));
+      std::fprintf(log, ",%u\n", braked);
+    }
+  }
+  void send_tpdo1s() {
+    for (std::size_t i = 0; i < drives.size(); ++i) {
+      const canopen::DriveScaling sc{drives[i].config().rated_torque_mNm, drives[i].config().encoder_increments,
+                                     drives[i].config().motor_revolutions};
+      canopen::Saturating<std::int32_t> pos{}, vel{};
+      (void)canopen::rad_to_increments<double>(state.q_rad[static_cast<int>(i)], sc, pos);
+      (void)canopen::rad_per_s_to_increments_per_s<double>(state.dq_radps[static_cast<int>(i)], sc, vel);
+      drives[i].send_tpdo1(pos.value, vel.value, out);
+    }
+  }
+  Vec<double, kN> last_q = Vec<double, kN>::Zero();
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"minorctl-plant: simulated CiA 402 drives and the arm on a CAN interface", "minorctl-plant"};
+  std::string iface = "vcan0";
+  std::vector<int> node_ids{1, 2, 3};
+  bool lockstep = false;
+  double period_s = 0.002;
+  double gravity = 9.81;
+  std::vector<double> q0_deg{140, -50, -10};
+  double rated_torque_Nm = 200;
+  int rpdo_timeout_periods = 10;
+  double lockstep_timeout_s = 0.5;
+  double heartbeat_s = 0.1;
+  double run_for_s = 0;
+  std::string log_path;
+  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
+  app.add_option("--nodes", node_ids, "node-id of each joint, comma separated")->delimiter(',')->capture_default_str();
+  app.add_flag("--lockstep", lockstep, "advance simulated time one period per SYNC");
+  app.add_option("--period", period_s, "integration period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
+  app.add_option("--gravity", gravity, "gravity along -y in m/s^2")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  app.add_option("--q0", q0_deg, "initial joint angles in degrees (3 values)")->delimiter(',')->expected(3)->capture_default_str();
+  app.add_option("--rated-torque", rated_torque_Nm, "motor rated torque 0x6076 of every drive in N m")
+      ->capture_default_str()->check(CLI::Range(0.001, 4e6));
+  app.add_option("--rpdo-timeout", rpdo_timeout_periods, "periods without RPDO1 before a drive faults (real time)")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--lockstep-timeout", lockstep_timeout_s, "wall-clock wait for the RPDO1s after a SYNC in lockstep, s")
+      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
+  app.add_option("--heartbeat", heartbeat_s, "default heartbeat producer time 0x1017 in s")->capture_default_str()
+      ->check(CLI::Range(0.001, 60.0));
+  app.add_option("--run-for", run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  app.add_option("--log", log_path, "CSV of the plant state, one row per integration step");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", app.help().c_str());
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "minorctl-plant: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  canopen::NodeList<8> nodes;
+  std::string error;
+  if (!tools::build_node_list(node_ids, kN, nodes, error)) {
+    std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
+    return 2;
+  }
+  for (double v : q0_deg) {
+    if (!std::isfinite(v)) {
+      std::fprintf(stderr, "minorctl-plant: error: --q0: angles must be finite\n");
+      return 2;
+    }
+  }
+
+  platform::SocketCanOptions opts;
+  platform::SocketCan can = platform::SocketCan::open(iface, opts);
+  if (!can.is_open()) {
+    std::fprintf(stderr, "minorctl-plant: error: %s\n", can.error_message());
+    return 1;
+  }
+  Plant p;
+  p.can = &can;
+  p.period_s = period_s;
+  p.arm = Arm::uniform_rods(1.0, 10.0, gravity);
+  const double deg = M_PI / 180.0;
+  p.state.q_rad = Vec<double, kN>(q0_deg[0] * deg, q0_deg[1] * deg, q0_deg[2] * deg);
+  p.last_q = p.state.q_rad;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    bus::SimulatedDriveConfig dc;
+    dc.node = nodes[i];
+    dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_torque_Nm * 1000.0 + 0.5);
+    dc.heartbeat_ms = static_cast<std::uint16_t>(heartbeat_s * 1000.0 + 0.5);
+    // In lockstep the RPDO timeout is on the wall clock, measured from the SYNC that asked.
+    dc.rpdo_timeout_us = lockstep ? static_cast<std::uint32_t>(lockstep_timeout_s * 1e6)
+                                  : static_cast<std::uint32_t>(rpdo_timeout_periods * period_s * 1e6);
+    p.drives.emplace_back(dc);
+  }
+  if (!log_path.empty()) {
+    p.log = std::fopen(log_path.c_str(), "w");
+    if (!p.log) {
+      std::fprintf(stderr, "minorctl-plant: error: --log: cannot write '%s'\n", log_path.c_str());
+      return 2;
+    }
+    std::fprintf(p.log, "t,q1,q2,q3,dq1,dq2,dq3,tau1,tau2,tau3,state1,state2,state3,braked_mask\n");
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const std::uint32_t start_us = now_us();
+  for (auto& d : p.drives) d.boot(start_us, p.out);
+  p.flush();
+  std::fprintf(stderr, "minorctl-plant: %zu drives on %s (%s, period %.4f s)\n", p.drives.size(), iface.c_str(),
+               lockstep ? "lockstep" : "real time", period_s);
+
+  tools::PeriodicClock clock(static_cast<std::int64_t>(period_s * 1e9));
+  std::int64_t next_step_ns = tools::monotonic_ns() + clock.period_ns();
+  bool awaiting_rpdo = false;  // lockstep: a SYNC was answered, the RPDO1s are due
+  std::uint32_t sync_us = 0;
+  std::uint64_t syncs = 0;
+  int exit_status = 0;
+  while (!g_stop) {
+    const std::uint32_t t_us = now_us();
+    if (run_for_s > 0 && static_cast<double>(t_us - start_us) > run_for_s * 1e6) break;
+    std::int32_t wait_us = 1000;
+    if (!lockstep) {
+      const std::int64_t left_ns = next_step_ns - tools::monotonic_ns();
+      wait_us = static_cast<std::int32_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
+    }
+    can::Received rx;
+    const can::IoStatus st = can.receive(rx, wait_us);
+    if (st == can::IoStatus::kOk && rx.event == can::BusEvent::kNone) {
+      const std::uint32_t rx_us = now_us();
+      bool is_sync = rx.frame.id == 0x080;
+      for (auto& d : p.drives) {
+        const bus::RxVerdict v = d.on_frame(rx.frame, rx_us, p.out);
+        if (v == bus::RxVerdict::kMalformed) is_sync = false;
+      }
+      if (is_sync) {
+        ++syncs;
+        if (lockstep) {
+          if (awaiting_rpdo) p.integrate();  // a SYNC before all RPDO1s: integrate with what came
+          p.send_tpdo1s();
+          awaiting_rpdo = true;
+          sync_us = rx_us;
+        } else {
+          for (auto& d : p.drives) d.latch(p.out);  // synchronous RPDOs take effect at SYNC
+          p.send_tpdo1s();
+        }
+      }
+      if (lockstep && awaiting_rpdo) {
+        bool all = true;
+        for (const auto& d : p.drives) {
+          if (d.nmt_state() == canopen::NmtState::kOperational && !d.has_pending_rpdo()) all = false;
+        }
+        if (all) {
+          for (auto& d : p.drives) d.latch(p.out);
+          p.integrate();
+          awaiting_rpdo = false;
+        }
+      }
+    } else if (st == can::IoStatus::kOk) {
+      // A bus event (error frame): drives on a real bus would see it too; nothing to do here.
+    } else if (st != can::IoStatus::kTimeout) {
+      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", iface.c_str(), can.error_message());
+      exit_status = 1;
+      break;
+    }
+    const std::uint32_t tick_us = now_us();
+    if (lockstep && awaiting_rpdo && static_cast<std::uint32_t>(tick_us - sync_us) >= p.drives[0].config().rpdo_timeout_us) {
+      // The RPDO timeout runs from the SYNC; tick() below faults the drives whose RPDO1 did not come.
+      for (auto& d : p.drives) {
+        if (d.state() == canopen::DriveState::kOperationEnabled && !d.has_pending_rpdo()) {
+          d.fault(canopen::emcy_code::kRpdoTimeout, canopen::error_register::kCommunication, p.out);
+        }
+      }
+      for (auto& d : p.drives) d.latch(p.out);
+      p.integrate();
+      awaiting_rpdo = false;
+    }
+    for (auto& d : p.drives) {
+      // In lockstep the drive's own RPDO timeout would fire during the wait above; it is handled there.
+      if (!lockstep) d.tick(tick_us, p.out);
+      else if (!awaiting_rpdo) d.tick(tick_us, p.out);
+    }
+    if (!lockstep && tools::monotonic_ns() >= next_step_ns) {
+      p.integrate();
+      next_step_ns += clock.period_ns();
+    }
+    p.flush();
+  }
+  std::uint32_t malformed = 0, unexpected = 0, faults = 0;
+  for (const auto& d : p.drives) {
+    malformed += d.malformed_frames();
+    unexpected += d.unexpected_frames();
+    faults += d.faults();
+  }
+  std::fprintf(stderr,
+               "minorctl-plant: stopped after %.3f s simulated, %llu SYNC; malformed frames %u, unexpected frames %u, "
+               "drive faults %u, send failures %u\n",
+               p.t_s, static_cast<unsigned long long>(syncs), malformed, unexpected, faults, p.send_failures);
+  for (const auto& d : p.drives) {
+    std::fprintf(stderr, "minorctl-plant: node %u: state %d, torque %d permille, faults %u\n", d.node(),
+                 static_cast<int>(d.state()), d.applied_torque_permille(), d.faults());
+  }
+  if (p.log) std::fclose(p.log);
+  return exit_status;
+}
