@@ -1,0 +1,277 @@
+// The controller's DriveMaster against SimulatedDrives over an in-memory bus: the start-up
+// sequence of docs/protocol.md, the PDO conversions, the synchronous RPDO semantics and the
+// faults each side must detect. The expected numbers are computed here from the protocol's
+// definitions, not read back from the code under test.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "minorctl/bus/drive_master.hpp"
+#include "minorctl/bus/simulated_drive.hpp"
+
+namespace {
+
+using namespace minorctl;
+using Master = bus::DriveMaster<double, 8>;
+
+struct Bench {
+  canopen::NodeList<8> nodes;
+  std::vector<bus::SimulatedDrive> drives;
+  Master master;
+  bus::Outbox<> from_master, from_drives;
+  std::uint32_t now = 1000;
+  std::vector<can::Frame> wire;  // every frame that crossed the bus
+
+  static canopen::NodeList<8> make_nodes(std::initializer_list<int> ids) {
+    canopen::NodeList<8> l;
+    for (int id : ids) EXPECT_EQ(l.add(static_cast<std::uint8_t>(id)), canopen::Status::kOk);
+    return l;
+  }
+  Bench(std::initializer_list<int> ids, std::vector<bus::SimulatedDriveConfig> cfgs, bus::DriveMasterConfig mc = {})
+      : nodes(make_nodes(ids)), master(nodes, mc) {
+    for (const auto& c : cfgs) drives.emplace_back(c);
+  }
+  void deliver() {
+    for (int guard = 0; guard < 64 && (from_master.size() + from_drives.size()) > 0; ++guard) {
+      std::vector<can::Frame> batch;
+      for (std::size_t i = 0; i < from_master.size(); ++i) batch.push_back(from_master[i]);
+      for (std::size_t i = 0; i < from_drives.size(); ++i) batch.push_back(from_drives[i]);
+      from_master.clear();
+      from_drives.clear();
+      for (const auto& f : batch) {
+        wire.push_back(f);
+        for (auto& d : drives) d.on_frame(f, now, from_drives);
+        master.on_frame(f, now, from_master);
+      }
+    }
+  }
+  void boot_and_configure() {
+    for (auto& d : drives) d.boot(now, from_drives);
+    deliver();
+    ASSERT_TRUE(master.all_booted());
+    master.start_configuration(now, from_master);
+    deliver();
+    ASSERT_TRUE(master.all_configured()) << bus::to_string(master.fault().fault);
+    master.start_nodes(from_master);
+    deliver();
+  }
+  // One cycle: SYNC (drives latch and answer TPDO1), then the master's RPDO1s.
+  void cycle(const Eigen::Vector3d& tau, std::int32_t pos_inc = 0, std::int32_t vel_inc = 0) {
+    now += 2000;
+    master.begin_cycle();
+    for (auto& d : drives) {
+      d.latch(from_drives);
+      d.send_tpdo1(pos_inc, vel_inc, from_drives);
+    }
+    deliver();
+    master.send_torques(tau, now, from_master);
+    deliver();
+    for (auto& d : drives) d.tick(now, from_drives);
+    deliver();
+    master.poll(now, true, from_master);
+  }
+  int count_id(std::uint32_t id) const {
+    int n = 0;
+    for (const auto& f : wire) n += f.id == id ? 1 : 0;
+    return n;
+  }
+};
+
+bus::SimulatedDriveConfig drive(std::uint8_t node, std::uint32_t rated_mNm = 200'000, std::uint32_t inc = 1u << 20,
+                                std::uint32_t revs = 1) {
+  bus::SimulatedDriveConfig c;
+  c.node = node;
+  c.rated_torque_mNm = rated_mNm;
+  c.encoder_increments = inc;
+  c.motor_revolutions = revs;
+  return c;
+}
+
+TEST(DriveBus, StartUpReadsEachDrivesOwnScaling) {
+  Bench b({4, 7, 9}, {drive(4, 150'000, 4096, 3), drive(7), drive(9, 80'000, 1u << 17, 1)});
+  b.boot_and_configure();
+  EXPECT_EQ(b.master.node(0).scaling.rated_torque_mNm, 150'000u);
+  EXPECT_EQ(b.master.node(0).scaling.encoder_increments, 4096u);
+  EXPECT_EQ(b.master.node(0).scaling.motor_revolutions, 3u);
+  EXPECT_EQ(b.master.node(2).scaling.rated_torque_mNm, 80'000u);
+  // Boot-up messages 0x700 + node with state 0, and the SDO traffic of six transfers per node.
+  EXPECT_EQ(b.count_id(0x704), 1);
+  EXPECT_EQ(b.count_id(0x604), 6);
+  EXPECT_EQ(b.count_id(0x584), 6);
+  for (const auto& d : b.drives) EXPECT_EQ(d.nmt_state(), canopen::NmtState::kOperational);
+  // TPDO2 once after NMT start.
+  EXPECT_EQ(b.count_id(0x284), 1);
+}
+
+TEST(DriveBus, EnablesWithShutdownSwitchOnEnableAndAppliesTorqueAtTheNextSync) {
+  Bench b({1, 2, 3}, {drive(1, 150'000), drive(2), drive(3)});
+  b.boot_and_configure();
+  b.master.start_enabling(b.now);
+  const Eigen::Vector3d tau(12.34, -5.0, 0.0);
+  int cycles = 0;
+  while (!b.master.all_enabled() && cycles < 10) {
+    b.cycle(tau);
+    ++cycles;
+  }
+  ASSERT_TRUE(b.master.all_enabled());
+  EXPECT_LE(cycles, 4);  // 0x06, 0x07, 0x0F, then operation enabled seen
+  for (const auto& d : b.drives) EXPECT_EQ(d.state(), canopen::DriveState::kOperationEnabled);
+  // The RPDO1 of the last cycle is pending until the next SYNC latches it.
+  b.cycle(tau);
+  // 12.34 N m of 150 N m rated = 82.27 per mille -> 82; -5 of 200 = -25.
+  EXPECT_EQ(b.drives[0].applied_torque_permille(), 82);
+  EXPECT_EQ(b.drives[1].applied_torque_permille(), -25);
+  EXPECT_FALSE(b.drives[0].brake_engaged());
+  EXPECT_FALSE(b.master.faulted());
+}
+
+TEST(DriveBus, BrakeHoldsAndTorqueIsZeroUntilOperationEnabled) {
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  b.boot_and_configure();
+  for (const auto& d : b.drives) {
+    EXPECT_TRUE(d.brake_engaged());
+    EXPECT_EQ(d.applied_torque_permille(), 0);
+  }
+}
+
+TEST(DriveBus, JointStateFromTpdo1UsesTheDrivesScaling) {
+  Bench b({1, 2, 3}, {drive(1, 200'000, 4096, 3), drive(2), drive(3)});
+  b.boot_and_configure();
+  b.master.start_enabling(b.now);
+  b.cycle(Eigen::Vector3d::Zero(), 1000, -500);
+  Eigen::Vector3d q, dq;
+  ASSERT_TRUE(b.master.joint_state(q, dq));
+  const double two_pi = 2.0 * M_PI;
+  EXPECT_NEAR(q[0], 1000.0 * 3.0 * two_pi / 4096.0, 1e-12);
+  EXPECT_NEAR(dq[0], -500.0 * 3.0 * two_pi / 4096.0, 1e-12);
+  EXPECT_NEAR(q[1], 1000.0 * two_pi / 1048576.0, 1e-12);
+}
+
+TEST(DriveBus, DriveFaultsOnRpdoTimeoutWithEmcy8250AndTheMasterStops) {
+  bus::SimulatedDriveConfig c = drive(2);
+  c.rpdo_timeout_us = 10'000;
+  Bench b({1, 2, 3}, {drive(1), c, drive(3)});
+  b.boot_and_configure();
+  b.master.start_enabling(b.now);
+  for (int i = 0; i < 5; ++i) b.cycle(Eigen::Vector3d(1, 1, 1));
+  ASSERT_EQ(b.drives[1].state(), canopen::DriveState::kOperationEnabled);
+  b.now += 10'001;  // the controller goes silent
+  b.drives[1].tick(b.now, b.from_drives);
+  b.deliver();
+  EXPECT_EQ(b.drives[1].state(), canopen::DriveState::kFault);
+  EXPECT_EQ(b.drives[1].applied_torque_permille(), 0);
+  EXPECT_TRUE(b.drives[1].brake_engaged());
+  ASSERT_GE(b.count_id(0x082), 1);
+  // EMCY bytes: 0x8250 little endian, error register with the communication bit.
+  for (const auto& f : b.wire) {
+    if (f.id == 0x082) {
+      EXPECT_EQ(f.data[0], 0x50);
+      EXPECT_EQ(f.data[1], 0x82);
+      EXPECT_EQ(f.data[2] & 0x10, 0x10);
+    }
+  }
+  EXPECT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().node, 2);
+  EXPECT_TRUE(b.master.fault().fault == bus::BusFault::kEmergency || b.master.fault().fault == bus::BusFault::kDriveFault);
+}
+
+TEST(DriveBus, HeartbeatLossIsDetected) {
+  bus::DriveMasterConfig mc;
+  mc.heartbeat_timeout_us = 125'000;
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
+  b.boot_and_configure();
+  b.now += 50'000;
+  b.master.poll(b.now, false, b.from_master);
+  EXPECT_FALSE(b.master.faulted());
+  b.now += 100'000;  // 150 ms without a heartbeat
+  b.master.poll(b.now, false, b.from_master);
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kHeartbeatLost);
+  EXPECT_EQ(b.master.fault().node, 1);
+}
+
+TEST(DriveBus, TpdoTimeoutIsDetected) {
+  bus::DriveMasterConfig mc;
+  mc.tpdo_timeout_us = 20'000;
+  mc.heartbeat_timeout_us = 10'000'000;
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
+  b.boot_and_configure();
+  b.master.arm_tpdo_timeout(b.now);
+  b.now += 19'000;
+  b.master.poll(b.now, true, b.from_master);
+  EXPECT_FALSE(b.master.faulted());
+  b.now += 2'000;
+  b.master.poll(b.now, true, b.from_master);
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kTpdoTimeout);
+}
+
+TEST(DriveBus, MalformedFramesAreCountedAndChangeNothing) {
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  b.boot_and_configure();
+  const auto before = b.drives[0].state();
+  can::Frame bad_tpdo1{0x181, 1, {1}};
+  can::Frame bad_rpdo1{0x201, 2, {0x0F, 0}};
+  can::Frame bad_nmt{0x000, 2, {0x77, 0x01}};
+  b.master.on_frame(bad_tpdo1, b.now, b.from_master);
+  for (const auto& f : {bad_rpdo1, bad_nmt}) b.drives[0].on_frame(f, b.now, b.from_drives);
+  EXPECT_EQ(b.master.malformed_frames(), 1u);
+  EXPECT_EQ(b.drives[0].malformed_frames(), 2u);
+  EXPECT_EQ(b.drives[0].state(), before);
+  EXPECT_FALSE(b.drives[0].has_pending_rpdo());
+  EXPECT_FALSE(b.master.faulted());
+}
+
+TEST(DriveBus, BusOffAndErrorPassiveAreFaultsWarningsAreNot) {
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  b.master.on_bus_event(can::BusEvent::kErrorWarning);
+  b.master.on_bus_event(can::BusEvent::kLostArbitration);
+  EXPECT_FALSE(b.master.faulted());
+  EXPECT_EQ(b.master.bus_warnings(), 2u);
+  b.master.on_bus_event(can::BusEvent::kBusOff);
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kBusOff);
+  Bench c({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  c.master.on_bus_event(can::BusEvent::kErrorPassive);
+  EXPECT_EQ(c.master.fault().fault, bus::BusFault::kErrorPassive);
+}
+
+TEST(DriveBus, DriveRefusesOtherModesThanCst) {
+  bus::SimulatedDrive d(drive(1));
+  bus::Outbox<> out;
+  d.boot(0, out);
+  out.clear();
+  // Expedited download, 1 byte, 0x6060:00 = 8 (cyclic synchronous position).
+  can::Frame req{0x601, 8, {0x2F, 0x60, 0x60, 0x00, 0x08, 0, 0, 0}};
+  d.on_frame(req, 0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].id, 0x581u);
+  EXPECT_EQ(out[0].data[0], 0x80);  // abort
+}
+
+TEST(DriveBus, SdoAbortDuringConfigurationNamesTheNodeAndCode) {
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  for (auto& d : b.drives) d.boot(b.now, b.from_drives);
+  b.deliver();
+  b.master.start_configuration(b.now, b.from_master);
+  // Node 3 answers its first request with an abort (object does not exist) before the drive does.
+  can::Frame abort{0x583, 8, {0x80, 0x17, 0x10, 0x00, 0x00, 0x00, 0x02, 0x06}};
+  b.master.on_frame(abort, b.now, b.from_master);
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kSdoAborted);
+  EXPECT_EQ(b.master.fault().node, 3);
+  EXPECT_EQ(b.master.fault().detail, 0x06020000u);
+}
+
+TEST(DriveBus, TorqueBeyondTheFrameRangeIsReportedAsSaturated) {
+  Bench b({1, 2, 3}, {drive(1, 100), drive(2), drive(3)});  // 0.1 N m rated: 3.2767 N m at most
+  b.boot_and_configure();
+  b.master.start_enabling(b.now);
+  const std::uint32_t mask = b.master.send_torques(Eigen::Vector3d(10.0, 1.0, 0.0), b.now, b.from_master);
+  EXPECT_EQ(mask, 1u);
+  EXPECT_EQ(b.master.node(0).torque_saturations, 1u);
+}
+
+}  // namespace
