@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "braked_dynamics.hpp"
 #include "minorctl/bus/simulated_drive.hpp"
+#include "minorctl/core/braked_dynamics.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -67,7 +67,7 @@ struct Plant {
   void integrate() {
     const Vec<double, kN> tau = torque_Nm();
     const unsigned braked = braked_mask();
-    state = tools::braked_rk4_step(arm, state, tau, braked, period_s);
+    state = braked_rk4_step(arm, state, tau, braked, period_s);
     t_s += period_s;
     ++steps;
     if (!state.q_rad.allFinite() || !state.dq_radps.allFinite()) {

@@ -3,11 +3,12 @@
 // acceleration, the free joints move under the constrained dynamics M_ff ddq_f = tau_f - N_f.
 // Written as one N x N system: the braked rows and columns of M become identity, their
 // right-hand side zero, so the free subsystem is solved exactly and no allocation is needed.
+// Used by minorctl-plant and by the firmware experiment image (the plant it simulates on the target).
 #include <Eigen/Cholesky>
 
 #include "minorctl/core/rk4.hpp"
 
-namespace minorctl::tools {
+namespace minorctl {
 
 template <ArmModel Arm>
 typename Arm::JointVector braked_forward_dynamics(const Arm& arm, const typename Arm::JointVector& q,
@@ -46,4 +47,4 @@ JointState<Arm> braked_rk4_step(const Arm& arm, JointState<Arm> s, const typenam
   return next;
 }
 
-}  // namespace minorctl::tools
+}  // namespace minorctl
