@@ -64,8 +64,8 @@ struct BusFaultInfo {
 };
 
 struct DriveMasterConfig {
-  std::uint16_t heartbeat_ms = 50;             // written to each drive's 0x1017
-  std::uint32_t heartbeat_timeout_us = 200'000;  // no heartbeat this long after configuration: lost
+  std::uint16_t heartbeat_ms = 100;             // written to each drive's 0x1017
+  std::uint32_t heartbeat_timeout_us = 250'000;  // 2.5 heartbeat periods without one: lost
   std::uint32_t tpdo_timeout_us = 20'000;      // no TPDO1 this long while cyclic: lost
   std::uint32_t sdo_timeout_us = 200'000;
   canopen::EnablerConfig enabler{};
