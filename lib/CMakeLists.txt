@@ -1,5 +1,6 @@
 # minorctl::core: header-only, standard C++ and Eigen only (no OS, no heap, no exceptions).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
 
 add_library(minorctl_core INTERFACE)
 add_library(minorctl::core ALIAS minorctl_core)
@@ -11,7 +12,6 @@ target_link_libraries(minorctl_core INTERFACE Eigen3::Eigen)
 target_compile_features(minorctl_core INTERFACE cxx_std_20)
 
 if(MINORCTL_IS_TOP_LEVEL AND NOT MINORCTL_BARE_METAL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS minorctl_core EXPORT minorctlTargets)

@@ -1,0 +1,12 @@
+# A project that uses minorctl the two documented ways: add_subdirectory (MINORCTL_SOURCE_DIR set)
+# or find_package after cmake --install (CMAKE_PREFIX_PATH set).
+cmake_minimum_required(VERSION 3.20)
+project(minorctl_consumer CXX)
+if(MINORCTL_SOURCE_DIR)
+  add_subdirectory(${MINORCTL_SOURCE_DIR} minorctl)
+else()
+  find_package(minorctl 0.1 REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE minorctl::core)
+target_compile_options(consumer PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Werror)
