@@ -49,6 +49,25 @@ function(minorctl_add_firmware name)
 endfunction()
 
 minorctl_add_firmware(minorctl-smoke SOURCES firmware/smoke_main.cpp)
+
+# The control step in a translation unit of its own (firmware/control_step.hpp), shared by the
+# experiment image and the instruction-counting image. -fstack-usage writes control_step.cpp.su and
+# -fcallgraph-info=su control_step.cpp.ci next to the object: tools/scripts/embedded-costs reads them.
+add_library(minorctl_control_step OBJECT firmware/control_step.cpp)
+target_link_libraries(minorctl_control_step PUBLIC minorctl::core PRIVATE minorctl_policy)
+target_include_directories(minorctl_control_step PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(minorctl_control_step PUBLIC
+  MINORCTL_TARGET_SCALAR=${MINORCTL_TARGET_SCALAR} EIGEN_DONT_VECTORIZE
+  $<$<BOOL:${MINORCTL_TARGET_NDEBUG}>:NDEBUG>)
+target_compile_options(minorctl_control_step PRIVATE -fstack-usage -fcallgraph-info=su)
+# The paper's experiment in closed loop over CiA 402 frames on the loopback bus (firmware/closed_loop.hpp).
+minorctl_add_firmware(minorctl-experiment SOURCES firmware/experiment_main.cpp $<TARGET_OBJECTS:minorctl_control_step>)
+# Instruction counting (tools/scripts/embedded-costs): N control steps of each law between markers.
+set(MINORCTL_STEPCOUNT_STEPS 10 CACHE STRING "Control steps per law counted by the instruction-counting image")
+minorctl_add_firmware(minorctl-stepcount SOURCES firmware/stepcount_main.cpp $<TARGET_OBJECTS:minorctl_control_step>)
+target_compile_definitions(minorctl-stepcount PRIVATE MINORCTL_STEPCOUNT_STEPS=${MINORCTL_STEPCOUNT_STEPS})
+# Is newlib's libm bit-identical to the host's for the functions the core calls? (docs/embedded.md)
+minorctl_add_firmware(minorctl-probe-libm SOURCES probes/libm_probe.cpp)
 if(NOT MINORCTL_TARGET_NDEBUG)
   minorctl_add_firmware(minorctl-probe-assert SOURCES probes/assert_probe.cpp)
 endif()
@@ -59,7 +78,7 @@ foreach(probe new malloc printf)
 endforeach()
 
 # What the target checks (tests/target/checks) need to know about this build.
-set(_images "minorctl-smoke;minorctl-probe-fault")
+set(_images "minorctl-smoke;minorctl-probe-fault;minorctl-experiment;minorctl-stepcount;minorctl-probe-libm")
 if(NOT MINORCTL_TARGET_NDEBUG)
   list(APPEND _images minorctl-probe-assert)
 endif()
@@ -71,6 +90,7 @@ string(APPEND _info "set(MINORCTL_TARGET_NDEBUG ${MINORCTL_TARGET_NDEBUG})\n")
 string(APPEND _info "set(MINORCTL_TARGET_NM \"${CMAKE_NM}\")\n")
 string(APPEND _info "set(MINORCTL_TARGET_SIZE \"${CMAKE_SIZE}\")\n")
 string(APPEND _info "set(MINORCTL_TARGET_BUILD_DIR \"${CMAKE_BINARY_DIR}\")\n")
+string(APPEND _info "set(MINORCTL_STEPCOUNT_STEPS ${MINORCTL_STEPCOUNT_STEPS})\n")
 foreach(image IN LISTS _images)
   string(REPLACE "-" "_" var ${image})
   string(APPEND _info "set(MINORCTL_IMAGE_${var} \"$<TARGET_FILE:${image}>\")\n")

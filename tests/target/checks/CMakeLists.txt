@@ -5,8 +5,9 @@
 #   cmake -S tests/target/checks -B build-target-host -DMINORCTL_M7_BUILD_DIR=$PWD/build-m7 \
 #         -DMINORCTL_M4F_BUILD_DIR=$PWD/build-m4f -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64
 #   cmake --build build-target-host && ctest --test-dir build-target-host -L target
-# Adding a check for a new image (e.g. the experiment): give it a host reference with
-# minorctl_add_host_reference() and register run + compare tests in minorctl_add_core_checks().
+# Adding a check for a new image: give it a host reference with minorctl_add_host_reference() and
+# register run + compare tests in minorctl_add_core_checks(). compare-outputs.sh requires bit
+# identity; compare-results.sh (the experiment) takes per-value rules: exact, relative or absolute.
 cmake_minimum_required(VERSION 3.20)
 project(minorctl_target_checks LANGUAGES CXX)
 enable_testing()
@@ -43,6 +44,27 @@ function(minorctl_add_host_reference name)
 endfunction()
 
 minorctl_add_host_reference(smoke SOURCES ${MINORCTL_ROOT}/platform/cortex_m/firmware/smoke_main.cpp)
+set(FIRMWARE ${MINORCTL_ROOT}/platform/cortex_m/firmware)
+minorctl_add_host_reference(experiment SOURCES ${FIRMWARE}/experiment_main.cpp ${FIRMWARE}/control_step.cpp)
+minorctl_add_host_reference(libm SOURCES ${MINORCTL_ROOT}/platform/cortex_m/probes/libm_probe.cpp)
+
+# How the experiment's printed results are compared (compare-results.sh; docs/embedded.md, "Results
+# on the target", derives the bounds). Never compared: the stack figures (the host does not paint its
+# stack) and the torque digests (they change with any last-bit difference: newlib's sin/cos are not
+# bit-identical to glibc's, see the libm probe). Bus and status values are always exact.
+set(EXPERIMENT_SKIP "skip:stack|digest")
+set(EXPERIMENT_EXACT "exact:completed|status|fault|cycles|samples|can_frames|saturations|overruns|changed|scalar_bytes")
+# Same scalar, different libm (last-bit differences of sin/cos): relative bounds far above the ~1e-14
+# measured and far below anything the bus can resolve (0.2 N m, 6e-6 rad).
+set(EXPERIMENT_SAME_SCALAR_RULES ${EXPERIMENT_SKIP} ${EXPERIMENT_EXACT} "rel:^proposed[.]:1e-9" "rel:.:1e-6")
+# float against double (or against float with another libm), proposed law: the values may differ by
+# what one encoder increment per joint (6.0e-6 rad) and one per-mille torque step per joint (0.2 N m)
+# change them. Baselines: they pass close to singular configurations where any difference grows, so
+# float and double runs of them are different trajectories; only their bus and status values are compared.
+set(EXPERIMENT_FLOAT_RULES "skip:^scalar_bytes$" ${EXPERIMENT_SKIP} ${EXPERIMENT_EXACT}
+  "abs:^proposed[.]peak_tau_norm_Nm:0.35" "abs:^proposed[.]sum_tau_norm_Nm:150"
+  "abs:^proposed[.]min_abs_d:3.2e-4" "abs:^proposed[.].*task_err_m:5.4e-5"
+  "skip:^(khatib|hollerbach-suh|rdc)[.]")
 
 set(ALLOCATION_SYMBOLS "^(malloc|_malloc_r|calloc|_calloc_r|realloc|_realloc_r|free|_free_r|memalign|_memalign_r|aligned_alloc|_sbrk|_sbrk_r|sbrk|_Znw.*|_Zna.*)$")
 set(EXCEPTION_SYMBOLS "^(__cxa_throw|__cxa_allocate_exception|__cxa_begin_catch|__cxa_rethrow|__gxx_personality_v0|__aeabi_unwind_cpp_pr[0-9]|_Unwind_.*|__gnu_unwind_.*)$")
@@ -69,6 +91,28 @@ function(minorctl_add_core_checks build_dir)
             ${build_dir}/platform/cortex_m/minorctl-smoke-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
   set_tests_properties(${core}.SmokeMatchesHostBitForBit PROPERTIES
     DEPENDS "${core}.SmokeImageRunsAndPasses;Host.SmokeReference${MINORCTL_TARGET_SCALAR}")
+  # The experiment image: the paper's experiment in closed loop over CiA 402 frames.
+  set(experiment ${MINORCTL_IMAGE_minorctl_experiment})
+  set(experiment_out ${build_dir}/platform/cortex_m/minorctl-experiment-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
+  add_test(NAME ${core}.ExperimentImageRunsTheClosedLoop
+    COMMAND ${run} ${experiment} 0 "^proposed[.]completed = 1$" "^proposed[.]can_frames = [1-9]" "^EXPERIMENT PASSED$")
+  set(compare ${CHECKS}/compare-results.sh)
+  if(MINORCTL_TARGET_SCALAR STREQUAL "double")
+    add_test(NAME ${core}.ExperimentMatchesHostDouble
+      COMMAND ${compare} ${CMAKE_BINARY_DIR}/experiment-double.out ${experiment_out} ${EXPERIMENT_SAME_SCALAR_RULES})
+    set_tests_properties(${core}.ExperimentMatchesHostDouble PROPERTIES
+      DEPENDS "${core}.ExperimentImageRunsTheClosedLoop;Host.ExperimentReferencedouble")
+  else()
+    add_test(NAME ${core}.ExperimentWithinFloatBoundOfHostFloat
+      COMMAND ${compare} ${CMAKE_BINARY_DIR}/experiment-float.out ${experiment_out} ${EXPERIMENT_FLOAT_RULES})
+    add_test(NAME ${core}.ExperimentWithinFloatBoundOfDouble
+      COMMAND ${compare} ${CMAKE_BINARY_DIR}/experiment-double.out ${experiment_out} ${EXPERIMENT_FLOAT_RULES})
+    set_tests_properties(${core}.ExperimentWithinFloatBoundOfHostFloat PROPERTIES
+      DEPENDS "${core}.ExperimentImageRunsTheClosedLoop;Host.ExperimentReferencefloat")
+    set_tests_properties(${core}.ExperimentWithinFloatBoundOfDouble PROPERTIES
+      DEPENDS "${core}.ExperimentImageRunsTheClosedLoop;Host.ExperimentReferencedouble")
+  endif()
+
   if(NOT MINORCTL_TARGET_NDEBUG)
     add_test(NAME ${core}.AssertCommandsZeroTorqueThenExits
       COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_assert} 2 "^zero torque commanded$" "^ASSERT FAILED: ")
@@ -84,7 +128,7 @@ function(minorctl_add_core_checks build_dir)
     set_tests_properties(${core}.HeapGuardRejects_${probe} PROPERTIES RESOURCE_LOCK ${build_dir})
   endforeach()
 
-  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault})
+  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault} ${experiment} ${MINORCTL_IMAGE_minorctl_stepcount})
   add_test(NAME ${core}.ImagesLinkNoAllocator
     COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "allocation symbols" "${ALLOCATION_SYMBOLS}" ${images})
   add_test(NAME ${core}.ImagesLinkNoExceptionHandling
@@ -98,6 +142,8 @@ endfunction()
 foreach(scalar double float)
   add_test(NAME Host.SmokeReference${scalar}
     COMMAND sh -c "\"$1\" > \"$2\"" sh $<TARGET_FILE:smoke-${scalar}> ${CMAKE_BINARY_DIR}/smoke-${scalar}.out)
+  add_test(NAME Host.ExperimentReference${scalar}
+    COMMAND sh -c "\"$1\" > \"$2\"" sh $<TARGET_FILE:experiment-${scalar}> ${CMAKE_BINARY_DIR}/experiment-${scalar}.out)
 endforeach()
 minorctl_add_core_checks("${MINORCTL_M7_BUILD_DIR}")
 minorctl_add_core_checks("${MINORCTL_M4F_BUILD_DIR}")

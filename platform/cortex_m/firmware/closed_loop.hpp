@@ -1,0 +1,374 @@
+#pragma once
+// The paper's experiment (Sec. 4) in closed loop over CiA 402 frames, on one in-memory CAN bus: the
+// controller (bus::DriveMaster + the law) on endpoint 0, three simulated drives (bus::SimulatedDrive)
+// and the arm (RK4 of the same PlanarArm, with the brakes of minorctl-plant) on endpoint 1. It is the
+// lockstep mode of minorctl-ctrl and minorctl-plant over SocketCAN, without the OS:
+//   boot-up -> SDO configuration -> NMT start -> CiA 402 enabling (the controller holds the arm)
+//   -> one cycle per sample: SYNC -> TPDO1 (joint state at t_k) -> law -> RPDO1 -> drives latch
+//   -> the plant integrates one period with the torque the drives apply -> ... -> shutdown.
+// Time is the cycle index: the bus layer's u32 microsecond clock is cycle x period (no clock needed).
+// Portable: the host reference build (tests/target/checks) compiles the same code.
+#include <array>
+#include <bit>
+#include <cstdint>
+
+#include "control_step.hpp"
+#include "minorctl/bus/drive_master.hpp"
+#include "minorctl/bus/simulated_drive.hpp"
+#include "minorctl/can/loopback.hpp"
+#include "minorctl/core/braked_dynamics.hpp"
+#include "minorctl/core/experiment.hpp"
+#include "minorctl/core/minors.hpp"
+
+namespace minorctl::firmware {
+
+inline constexpr int kMinorCount = binomial(kJoints, 2);
+
+// 32-bit FNV-1a over the IEEE bits of every torque coefficient (a double as its low word, then its
+// high word): equal digests mean bit-identical torque trajectories.
+class TorqueDigest {
+ public:
+  void add(float v) { add_word(std::bit_cast<std::uint32_t>(v)); }
+  void add(double v) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(v);
+    add_word(static_cast<std::uint32_t>(bits));
+    add_word(static_cast<std::uint32_t>(bits >> 32));
+  }
+  std::uint32_t value() const { return hash_; }
+
+ private:
+  void add_word(std::uint32_t w) {
+    for (int i = 0; i < 4; ++i) {
+      hash_ ^= (w >> (8 * i)) & 0xFFu;
+      hash_ *= 16777619u;
+    }
+  }
+  std::uint32_t hash_ = 2166136261u;
+};
+
+struct ExperimentResult {
+  Method method = Method::kProposed;
+  bool completed = false;                     // every sample ran, no bus or law fault
+  StepStatus worst_status = StepStatus::kOk;  // over the samples the law ran
+  bus::BusFaultInfo bus_fault{};
+  int enable_cycles = 0;  // cycles of the CiA 402 enabling sequence before t = 0
+  int samples = 0;        // samples the law ran
+  Scalar peak_tau_norm_Nm = 0;
+  Scalar sum_tau_norm_Nm = 0;
+  Vec<Scalar, kMinorCount> smallest_abs_minor = Vec<Scalar, kMinorCount>::Constant(Scalar(1e30f));
+  bool minor_sign_changed = false;
+  Scalar final_task_err_m = 0;
+  Scalar max_task_err_m = 0;
+  std::uint32_t torque_digest = 0;
+  std::uint32_t frames = 0;               // every frame on the bus, both directions
+  // The same frames by kind (COB-ID function code): SYNC, TPDO1, TPDO2, RPDO1, SDO, heartbeat, NMT, EMCY.
+  std::uint32_t sync_frames = 0, tpdo1_frames = 0, tpdo2_frames = 0, rpdo1_frames = 0, sdo_frames = 0,
+                heartbeat_frames = 0, nmt_frames = 0, emcy_frames = 0;
+  std::uint32_t torque_saturations = 0;   // RPDO1 torques clamped to +-32767 per mille
+  std::uint32_t rx_overruns = 0;          // must stay 0: the loopback FIFOs are large enough
+  std::uint32_t step_stack_peak_bytes = 0;  // deepest stack of one control step (painted; 0 on the host)
+};
+
+// Stack used below `sp_before` since the last stack_repaint() (0 where the board does not paint).
+inline std::uint32_t stack_used_below(std::uintptr_t sp_before) {
+  const std::size_t peak = board::stack_peak_bytes();
+  const std::uintptr_t above = board::stack_end() - sp_before;
+  return board::stack_end() == 0 || peak < above ? 0u : static_cast<std::uint32_t>(peak - above);
+}
+
+inline std::uintptr_t current_sp() {
+#if defined(__arm__)
+  std::uintptr_t sp = 0;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+#else
+  return 0;
+#endif
+}
+
+class ClosedLoop {
+ public:
+  static constexpr std::uint8_t kFirstNode = 1;
+  static constexpr int kMaxEnableCycles = 50;
+  static constexpr int kConfigRounds = 64;
+  static constexpr std::uint32_t kRatedTorque_mNm = 200'000;  // as minorctl-plant's default
+
+  ClosedLoop(const Scenario<Scalar, kJoints>& sc, Method method)
+      : sc_(sc),
+        period_us_(static_cast<std::uint32_t>(sc.law.period_s * Scalar(1e6f) + Scalar(0.5f))),
+        master_(make_nodes(), master_config()),
+        drives_{bus::SimulatedDrive(drive_config(0)), bus::SimulatedDrive(drive_config(1)),
+                bus::SimulatedDrive(drive_config(2))},
+        law_(method, sc.arm, sc.law),
+        path_(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s) {
+    result_.method = method;
+    state_.q_rad = sc.q0_rad;
+    state_.dq_radps = sc.dq0_radps;
+  }
+
+  // Runs the whole experiment once; measure_stack paints the stack around every control step.
+  ExperimentResult run(bool measure_stack) {
+    measure_stack_ = measure_stack;
+    if (bring_up()) {
+      enable();
+      if (!master_.faulted() && master_.all_enabled()) run_samples();
+    }
+    shut_down();
+    result_.bus_fault = master_.fault();
+    result_.completed = !master_.faulted() && !is_fault(result_.worst_status) && result_.samples == sc_.sample_count();
+    result_.torque_digest = digest_.value();
+    result_.frames = bus_.counters(0).frames_sent + bus_.counters(1).frames_sent;
+    result_.rx_overruns = bus_.counters(0).rx_overruns + bus_.counters(1).rx_overruns;
+    for (std::size_t i = 0; i < master_.size(); ++i) result_.torque_saturations += master_.node(i).torque_saturations;
+    return result_;
+  }
+
+ private:
+  using Master = bus::DriveMaster<Scalar, 8>;
+  using V = Vec<Scalar, kJoints>;
+
+  static canopen::NodeList<8> make_nodes() {
+    canopen::NodeList<8> nodes;
+    for (int i = 0; i < kJoints; ++i) (void)nodes.add(static_cast<std::uint8_t>(kFirstNode + i));
+    return nodes;
+  }
+  static bus::DriveMasterConfig master_config() {
+    bus::DriveMasterConfig mc;  // minorctl-ctrl's lockstep settings
+    mc.tpdo_timeout_us = 500'000;
+    mc.heartbeat_timeout_us = mc.heartbeat_ms * 2500u;
+    return mc;
+  }
+  static bus::SimulatedDriveConfig drive_config(int joint) {
+    bus::SimulatedDriveConfig dc;
+    dc.node = static_cast<std::uint8_t>(kFirstNode + joint);
+    dc.rated_torque_mNm = kRatedTorque_mNm;
+    return dc;
+  }
+
+  // --- the two sides of the bus --------------------------------------------------------------
+  void flush_controller() { (void)ctrl_out_.flush(ctrl_); }
+  void flush_plant() { (void)plant_out_.flush(plant_); }
+
+  // Everything queued for the controller.
+  void pump_controller() {
+    can::Received rx;
+    while (ctrl_.receive(rx, 0) == can::IoStatus::kOk) {
+      if (rx.event != can::BusEvent::kNone) {
+        master_.on_bus_event(rx.event);
+        continue;
+      }
+      count_frame(rx.frame);
+      master_.on_frame(rx.frame, now_us_, ctrl_out_);
+      flush_controller();
+    }
+  }
+  // Everything queued for the drives; a SYNC makes the plant send TPDO1 with the state at t_k.
+  void pump_plant() {
+    can::Received rx;
+    while (plant_.receive(rx, 0) == can::IoStatus::kOk) {
+      if (rx.event != can::BusEvent::kNone) continue;
+      count_frame(rx.frame);
+      bool is_sync = rx.frame.id == 0x080;
+      for (auto& d : drives_) {
+        if (d.on_frame(rx.frame, now_us_, plant_out_) == bus::RxVerdict::kMalformed) is_sync = false;
+      }
+      if (is_sync) send_tpdo1s();
+      flush_plant();
+    }
+  }
+
+  void count_frame(const can::Frame& f) {
+    switch (f.id & 0x780u) {
+      case 0x000: ++result_.nmt_frames; break;
+      case 0x080: ++(f.id == 0x080 ? result_.sync_frames : result_.emcy_frames); break;
+      case 0x180: ++result_.tpdo1_frames; break;
+      case 0x280: ++result_.tpdo2_frames; break;
+      case 0x200: ++result_.rpdo1_frames; break;
+      case 0x580:
+      case 0x600: ++result_.sdo_frames; break;
+      case 0x700: ++result_.heartbeat_frames; break;
+      default: break;
+    }
+  }
+
+  static canopen::DriveScaling scaling_of(const bus::SimulatedDrive& d) {
+    return canopen::DriveScaling{d.config().rated_torque_mNm, d.config().encoder_increments, d.config().motor_revolutions};
+  }
+  void send_tpdo1s() {
+    for (int j = 0; j < kJoints; ++j) {
+      auto& d = drives_[static_cast<std::size_t>(j)];
+      canopen::Saturating<std::int32_t> pos{}, vel{};
+      (void)canopen::rad_to_increments<Scalar>(state_.q_rad[j], scaling_of(d), pos);
+      (void)canopen::rad_per_s_to_increments_per_s<Scalar>(state_.dq_radps[j], scaling_of(d), vel);
+      d.send_tpdo1(pos.value, vel.value, plant_out_);
+    }
+  }
+  // One period of the arm with the torque the drives apply; a drive with its power stage off brakes its joint.
+  void integrate() {
+    V tau = V::Zero();
+    unsigned braked = 0;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& d = drives_[static_cast<std::size_t>(j)];
+      Scalar t = 0;
+      (void)canopen::permille_to_torque_Nm<Scalar>(d.applied_torque_permille(), scaling_of(d), t);
+      tau[j] = t;
+      braked |= d.brake_engaged() ? (1u << j) : 0u;
+    }
+    const JointState<Arm> next = braked_rk4_step(sc_.arm, state_, tau, braked, sc_.law.period_s);
+    if (next.q_rad.allFinite() && next.dq_radps.allFinite()) {
+      state_ = next;
+    } else {  // as minorctl-plant: a diverged arm faults every drive and stays where it was
+      for (auto& d : drives_) d.fault(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, plant_out_);
+      state_.dq_radps.setZero();
+    }
+  }
+
+  // --- phases --------------------------------------------------------------------------------
+  bool bring_up() {
+    for (auto& d : drives_) d.boot(now_us_, plant_out_);
+    flush_plant();
+    pump_controller();
+    if (!master_.all_booted()) {
+      master_.raise(bus::BusFault::kHeartbeatLost, master_.first_silent_node(), 0);
+      return false;
+    }
+    master_.start_configuration(now_us_, ctrl_out_);
+    flush_controller();
+    for (int round = 0; round < kConfigRounds && !master_.all_configured() && !master_.faulted(); ++round) {
+      pump_plant();
+      pump_controller();
+    }
+    if (!master_.all_configured() || master_.faulted()) return false;
+    master_.start_nodes(ctrl_out_);
+    flush_controller();
+    pump_plant();
+    pump_controller();
+    return true;
+  }
+
+  // One lockstep cycle. compute(q, dq, tau) returns false to stop before any RPDO1 is sent.
+  template <typename Compute>
+  bool cycle(Compute&& compute, int override_controlword = -1) {
+    master_.begin_cycle();
+    ctrl_out_.push(canopen::sync_frame());
+    flush_controller();
+    if (first_cycle_) {
+      master_.arm_tpdo_timeout(now_us_);
+      master_.start_enabling(now_us_);
+      first_cycle_ = false;
+    }
+    pump_plant();       // SYNC -> TPDO1s
+    pump_controller();  // TPDO1s (and TPDO2s, heartbeats) -> master
+    if (!master_.all_tpdo1_fresh()) master_.raise(bus::BusFault::kTpdoTimeout, master_.first_stale_node(), 0);
+    master_.poll(now_us_, true, ctrl_out_);
+    V q = V::Zero(), dq = V::Zero(), tau = V::Zero();
+    if (!master_.faulted() && !master_.joint_state(q, dq)) master_.raise(bus::BusFault::kBadScaling, 0, 0);
+    if (master_.faulted() || !compute(q, dq, tau)) return false;
+    (void)master_.send_torques(tau, now_us_, ctrl_out_, override_controlword);
+    flush_controller();
+    pump_plant();  // RPDO1s: latched on arrival in lockstep
+    for (auto& d : drives_) d.latch(plant_out_);
+    integrate();
+    for (auto& d : drives_) d.tick(now_us_, plant_out_);
+    flush_plant();
+    now_us_ += period_us_;
+    return !master_.faulted();
+  }
+
+  // The drives enable while the controller holds the arm: gravity plus a stiff joint PD (minorctl-ctrl).
+  void enable() {
+    V q_hold = V::Zero();
+    auto hold = [&](const V& q, const V& dq, V& tau) {
+      if (result_.enable_cycles++ == 0) q_hold = q;
+      tau = sc_.arm.mass_matrix(q) * V(sc_.law.joint.kp_per_s2 * (q_hold - q) - sc_.law.joint.kv_per_s * dq) +
+            sc_.arm.gravity_torque(q);
+      return true;
+    };
+    while (!master_.all_enabled() && result_.enable_cycles < kMaxEnableCycles) {
+      if (!cycle(hold)) return;
+    }
+    if (!master_.all_enabled()) master_.raise(bus::BusFault::kEnableFailed, 0, 0);
+  }
+
+  void run_samples() {
+    const int count = sc_.sample_count();
+    auto law_step = [&](const V& q, const V& dq, V& tau) {
+      const int i = result_.samples;
+      in_.q_rad = q;
+      in_.dq_radps = dq;
+      in_.target = path_.at(Scalar(i) * sc_.law.period_s);
+      StepStatus st;
+      if (measure_stack_) {
+        board::stack_repaint();
+        const std::uintptr_t sp = current_sp();
+        st = control_step(law_, in_, out_);
+        const std::uint32_t used = stack_used_below(sp);
+        if (used > result_.step_stack_peak_bytes) result_.step_stack_peak_bytes = used;
+      } else {
+        st = control_step(law_, in_, out_);
+      }
+      result_.worst_status = worst(result_.worst_status, st);
+      if (is_fault(st)) return false;  // shut_down() stops the drives
+      record(q, out_.torque_Nm);
+      tau = out_.torque_Nm;
+      ++result_.samples;
+      return true;
+    };
+    for (int i = 0; i < count; ++i) {
+      if (!cycle(law_step)) return;
+    }
+  }
+
+  void record(const V& q, const V& tau) {
+    const Scalar n = tau.norm();
+    result_.peak_tau_norm_Nm = n > result_.peak_tau_norm_Nm ? n : result_.peak_tau_norm_Nm;
+    result_.sum_tau_norm_Nm += n;
+    for (int j = 0; j < kJoints; ++j) digest_.add(tau[j]);
+    const Vec<Scalar, kMinorCount> d = minors(sc_.arm.jacobian(q));
+    if (result_.samples == 0) first_minor_ = d;
+    for (int c = 0; c < kMinorCount; ++c) {
+      const Scalar a = d[c] < Scalar(0) ? -d[c] : d[c];
+      if (a < result_.smallest_abs_minor[c]) result_.smallest_abs_minor[c] = a;
+      if (d[c] * first_minor_[c] <= Scalar(0)) result_.minor_sign_changed = true;
+    }
+    const Scalar err = (in_.target.position_m - sc_.arm.forward_kinematics(q)).norm();
+    result_.final_task_err_m = err;
+    result_.max_task_err_m = err > result_.max_task_err_m ? err : result_.max_task_err_m;
+  }
+
+  // Zero torque with the power stage off (shutdown), twice, then every node to pre-operational.
+  void shut_down() {
+    for (int i = 0; i < 2; ++i) {
+      (void)master_.send_torques(V::Zero(), now_us_, ctrl_out_, canopen::controlword::kShutdown);
+      flush_controller();
+    }
+    master_.broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, ctrl_out_);
+    flush_controller();
+    pump_plant();
+    for (auto& d : drives_) d.latch(plant_out_);
+    flush_plant();
+    pump_controller();
+  }
+
+  const Scenario<Scalar, kJoints>& sc_;
+  std::uint32_t period_us_;
+  std::uint32_t now_us_ = 0;
+  can::LoopbackBus<32, 2> bus_;
+  can::LoopbackBus<32, 2>::Endpoint ctrl_ = bus_.endpoint<0>();
+  can::LoopbackBus<32, 2>::Endpoint plant_ = bus_.endpoint<1>();
+  bus::Outbox<> ctrl_out_, plant_out_;
+  Master master_;
+  std::array<bus::SimulatedDrive, kJoints> drives_;
+  JointState<Arm> state_{};
+  Law law_;
+  StraightLineTrajectory<Scalar, 2> path_;
+  StepIn in_{};
+  StepOut out_{};
+  bool first_cycle_ = true;
+  bool measure_stack_ = false;
+  TorqueDigest digest_;
+  Vec<Scalar, kMinorCount> first_minor_ = Vec<Scalar, kMinorCount>::Zero();
+  ExperimentResult result_{};
+};
+
+}  // namespace minorctl::firmware
