@@ -1,0 +1,37 @@
+# Hardware-in-the-loop tests (label hil): minorctl-ctrl against minorctl-plant in closed loop over
+# a vcan interface. Run them through tools/scripts/hil-tests (inside tools/scripts/with-vcan); with
+# no vcan or no AF_CAN they report SKIPPED with the reason (exit 77). docs/hil.md explains them.
+if(NOT (TARGET minorctl-plant AND TARGET minorctl-ctrl AND TARGET minorctl-sim))
+  return()
+endif()
+
+# The effect of the frames' quantisation on the closed loop, measured on the simulator.
+find_package(CLI11 REQUIRED)
+add_executable(hil-quantisation-bound quantisation_bound.cpp)
+target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11)
+
+set(hil_driver /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py
+  --plant $<TARGET_FILE:minorctl-plant> --ctrl $<TARGET_FILE:minorctl-ctrl> --sim $<TARGET_FILE:minorctl-sim>
+  --bound $<TARGET_FILE:hil-quantisation-bound> --work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# hil_case(<test name> <case> [args...]): one case of hil_test.py as a CTest test.
+function(hil_case name case)
+  add_test(NAME ${name} COMMAND ${hil_driver} ${case} ${ARGN})
+  # Every case uses the same bus (vcan3 when hil-tests made it, else MINORCTL_TEST_IFACE): serial.
+  set_tests_properties(${name} PROPERTIES LABELS hil SKIP_RETURN_CODE 77 RESOURCE_LOCK minorctl_hil_bus TIMEOUT 300)
+endfunction()
+
+foreach(method proposed khatib hollerbach-suh rdc)
+  hil_case(HilLockstepMatchesSimulator_${method} lockstep ${method})
+endforeach()
+hil_case(HilRealTime500HzCompletesTrajectory realtime 500)
+hil_case(HilRealTime1kHzCompletesTrajectory realtime 1000)
+hil_case(HilPlantKilledControllerSafeStops plant-killed)
+hil_case(HilControllerKilledDrivesFault ctrl-killed)
+hil_case(HilMalformedFramesAreCountedAndIgnored malformed)
+hil_case(HilErrorPassiveFrameSafeStops error-frame passive)
+hil_case(HilBusOffFrameSafeStops error-frame bus-off)
+hil_case(HilWrongInterfaceNameIsReported bad-iface)
+hil_case(HilNodeThatNeverBootsIsReported never-boots)
+hil_case(HilCandumpDecodesInTsharkCanopen tshark)
+set_tests_properties(HilRealTime500HzCompletesTrajectory HilRealTime1kHzCompletesTrajectory PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,578 @@
+#!/usr/bin/python3
+"""Hardware-in-the-loop cases: minorctl-ctrl against minorctl-plant over a vcan interface.
+
+  hil_test.py --plant P --ctrl C --sim S --bound B --work DIR <case> [args]
+
+Cases (docs/hil.md explains each and what it checks):
+  lockstep METHOD    lockstep closed loop against minorctl-sim and the quantisation bound
+  realtime RATE      real-time closed loop at RATE Hz completes; timing printed
+  plant-killed       SIGKILL of the plant mid-run: the controller safe-stops, exit 3
+  ctrl-killed        SIGKILL of the controller mid-run: every drive faults (EMCY 0x8250), torque 0
+  malformed          malformed and unknown frames injected with cansend: counted, both keep running
+  error-frame KIND   an error frame (passive|bus-off) injected: the controller safe-stops, exit 3
+  bad-iface          a wrong interface name: both programs exit 1 naming it
+  never-boots        --nodes 1,2,9 against drives 1,2,3: "node 9 never booted", exit 1
+  tshark             a candump -l recording decodes in tshark's CANopen dissector, nothing malformed
+
+Exit status: 0 passed, 1 failed, 77 skipped (no vcan, no AF_CAN, a missing tool; the reason is
+printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), else
+$MINORCTL_TEST_IFACE (default vcan0).
+"""
+import argparse
+import csv
+import glob
+import math
+import os
+import re
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import threading
+import time
+
+SKIP = 77
+METHODS = ["proposed", "khatib", "hollerbach-suh", "rdc"]
+JOINT_COLS = ["q1", "q2", "q3", "dq1", "dq2", "dq3", "tau1", "tau2", "tau3"]
+failures = []
+
+
+def check(ok, what):
+    print(("ok: " if ok else "FAIL: ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+    return ok
+
+
+def skip(reason):
+    print("SKIPPED: " + reason, flush=True)
+    sys.exit(SKIP)
+
+
+def need_vcan():
+    reason = os.environ.get("MINORCTL_VCAN_UNAVAILABLE")
+    if reason:
+        skip("no vcan interface: " + reason)
+    try:
+        s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        s.close()
+    except OSError as e:
+        skip("socket(AF_CAN) failed (%s): this kernel has no SocketCAN; run through tools/scripts/hil-tests" % e.strerror)
+    for name in ["vcan3", os.environ.get("MINORCTL_TEST_IFACE", "vcan0")]:
+        if os.path.exists("/sys/class/net/" + name):
+            return name
+    print("FAIL: AF_CAN works but there is neither vcan3 nor $MINORCTL_TEST_IFACE; run through tools/scripts/hil-tests")
+    sys.exit(1)
+
+
+def need_tool(name, package):
+    if shutil.which(name) is None:
+        skip("no %s (Debian package %s)" % (name, package))
+
+
+def load_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+# ---------------------------------------------------------------------------------------------
+class Bus:
+    """A raw CAN socket that records every frame (and error frames) with a monotonic timestamp."""
+
+    CAN_ERR_FLAG = 0x20000000
+    FMT = "=IB3x8s"
+
+    def __init__(self, iface):
+        self.sock = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        self.sock.setsockopt(socket.SOL_CAN_RAW, getattr(socket, "CAN_RAW_ERR_FILTER", 2), 0x1FFFFFFF)
+        self.sock.bind((iface,))
+        self.sock.settimeout(0.05)
+        self.frames = []  # (t_monotonic, can_id, data)
+        self.lock = threading.Lock()
+        self.running = True
+        self.thread = threading.Thread(target=self._rx, daemon=True)
+        self.thread.start()
+
+    def _rx(self):
+        while self.running:
+            try:
+                raw = self.sock.recv(16)
+            except socket.timeout:
+                continue
+            except OSError:
+                return
+            can_id, dlc, data = struct.unpack(self.FMT, raw)
+            with self.lock:
+                self.frames.append((time.monotonic(), can_id, data[:dlc]))
+
+    def send(self, can_id, data):
+        self.sock.send(struct.pack(self.FMT, can_id, len(data), bytes(data).ljust(8, b"\0")))
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.frames)
+
+    def wait_for(self, pred, timeout_s):
+        """Waits until a recorded frame satisfies pred(can_id, data); returns its time or None."""
+        deadline = time.monotonic() + timeout_s
+        seen = 0
+        while time.monotonic() < deadline:
+            frames = self.snapshot()
+            for t, i, d in frames[seen:]:
+                if pred(i, d):
+                    return t
+            seen = len(frames)
+            time.sleep(0.01)
+        return None
+
+    def close(self):
+        self.running = False
+        self.thread.join()
+        self.sock.close()
+
+
+def is_running_rpdo(can_id, data):
+    """An RPDO1 of node 1 with controlword enable operation: the controller runs its law."""
+    return can_id == 0x201 and len(data) == 4 and struct.unpack("<Hh", data)[0] == 0x000F
+
+
+# ---------------------------------------------------------------------------------------------
+class Hil:
+    def __init__(self, args, iface):
+        self.a = args
+        self.iface = iface
+        self.work = os.path.join(args.work, args.case + ("-" + args.arg if args.arg else ""))
+        shutil.rmtree(self.work, ignore_errors=True)
+        os.makedirs(self.work)
+        self.plant_proc = None
+
+    def path(self, name):
+        return os.path.join(self.work, name)
+
+    def start_plant(self, *flags, log=None):
+        cmd = [self.a.plant, "--iface", self.iface] + list(flags)
+        if log:
+            cmd += ["--log", self.path(log)]
+        self.plant_err = self.path("plant.stderr")
+        print("$ " + " ".join(cmd), flush=True)
+        self.plant_proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=open(self.plant_err, "w"))
+        # Up once it has said so (after its boot-up frames).
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline and self.plant_proc.poll() is None:
+            if "drives on" in open(self.plant_err).read():
+                return
+            time.sleep(0.02)
+        check(False, "minorctl-plant came up (stderr: %s)" % open(self.plant_err).read().strip())
+
+    def stop_plant(self):
+        """SIGTERM; returns (exit status, stderr text, per-node report {node: (state, torque)})."""
+        p = self.plant_proc
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+        try:
+            rc = p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            rc = p.wait()
+        err = open(self.plant_err).read()
+        nodes = {int(n): (int(s), int(t)) for n, s, t in
+                 re.findall(r"node (\d+): state (\d+), torque (-?\d+) permille", err)}
+        print("plant stderr:\n" + err.rstrip(), flush=True)
+        return rc, err, nodes
+
+    def ctrl_cmd(self, *flags):
+        return [self.a.ctrl, "--iface", self.iface] + list(flags)
+
+    def run_ctrl(self, *flags, timeout_s=240):
+        cmd = self.ctrl_cmd(*flags)
+        print("$ " + " ".join(cmd), flush=True)
+        t0 = time.monotonic()
+        try:
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        except subprocess.TimeoutExpired as e:
+            check(False, "minorctl-ctrl finished within %d s" % timeout_s)
+            return 124, e.stdout or "", e.stderr or "", time.monotonic() - t0
+        dt = time.monotonic() - t0
+        print("ctrl exit %d after %.2f s\nctrl stdout:\n%s\nctrl stderr:\n%s" % (r.returncode, dt, r.stdout.rstrip(),
+                                                                                r.stderr.rstrip()), flush=True)
+        return r.returncode, r.stdout, r.stderr, dt
+
+
+def plant_counter(err, name):
+    m = re.search(name + r" (\d+)", err)
+    return int(m.group(1)) if m else -1
+
+
+def ctrl_counter(out, name):
+    m = re.search(r"bus: .*" + name + r" (\d+)", out)
+    return int(m.group(1)) if m else -1
+
+
+# ---------------------------------------------------------------------------------------------
+def case_lockstep(h, method):
+    """Lockstep over vcan against minorctl-sim, within the bound measured by hil-quantisation-bound."""
+    a = h.a
+    sim_dir = h.path("sim")
+    subprocess.run([a.sim, "--method", method, "--csv", sim_dir], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([a.bound, "--method", method, "--out", h.path("bound.csv"), "--model", h.path("model.csv")],
+                   check=True)
+    h.start_plant("--lockstep", log="plant.csv")
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", method, "--csv", h.path("ctrl.csv"))
+    prc, perr, nodes = h.stop_plant()
+    check(rc == 0, "minorctl-ctrl --lockstep --method %s exits 0 (got %d)" % (method, rc))
+    check("SAFE STOP" not in err, "no safe stop")
+    check(prc == 0, "minorctl-plant exits 0 on SIGTERM")
+    check(plant_counter(perr, "drive faults") == 0, "no drive fault")
+    check(plant_counter(perr, "malformed frames") == 0 and ctrl_counter(out, "malformed frames") == 0,
+          "no malformed frame on either side")
+    if rc != 0:
+        return
+    sim = load_csv(os.path.join(sim_dir, method + ".csv"))
+    ctrl = load_csv(h.path("ctrl.csv"))
+    plant = load_csv(h.path("plant.csv"))
+    bound = load_csv(h.path("bound.csv"))
+    model = load_csv(h.path("model.csv"))
+    n = len(sim)
+    hold = int(round(0.2 / 0.002))
+    check(len(ctrl) == n + hold, "ctrl CSV has the trajectory's %d samples plus %d of hold (got %d)"
+          % (n, hold, len(ctrl)))
+    check(all(abs(float(ctrl[i]["t"]) - float(sim[i]["t"])) < 1e-9 for i in range(min(n, len(ctrl)))),
+          "ctrl and sim sample at the same times")
+    n = min(n, len(ctrl))
+
+    # t = 0: the plant starts at q0 (its first row is a braked step), the sim's first row is q0.
+    q0 = [float(sim[0]["q%d" % j]) for j in (1, 2, 3)]
+    check(all(abs(float(plant[0]["q%d" % j]) - q0[j - 1]) < 1e-8 for j in (1, 2, 3)) and plant[0]["braked_mask"] == "7",
+          "the plant starts braked at q0 = sim's first row %s" % q0)
+    b0 = {k: 2 * float(bound[0]["e_" + k]) for k in JOINT_COLS}
+    d0 = {k: abs(float(ctrl[0][k]) - float(sim[0][k])) for k in JOINT_COLS}
+    check(all(d0[k] <= b0[k] for k in JOINT_COLS),
+          "ctrl t=0 row equals the sim's first row within the bound at t=0 (measurement rounding + hold): " +
+          ", ".join("%s %.2g<=%.2g" % (k, d0[k], b0[k]) for k in JOINT_COLS))
+
+    # Sample by sample: |ctrl - sim| <= B_i = 2 * (running max of the ensemble envelope).
+    # For the baselines only over the prefix where that bound is below 2 % of the running peak
+    # |tau| (beyond it they are chaotic: the ensemble itself spreads as wide as the signal).
+    run_env = {k: 0.0 for k in JOINT_COLS}
+    peak_tau = 0.0
+    max_d = {k: 0.0 for k in JOINT_COLS}
+    max_b = {k: 0.0 for k in JOINT_COLS}
+    worst = {k: (0.0, 0) for k in JOINT_COLS}
+    max_model = 0.0
+    prefix = n
+    for i in range(n):
+        for k in JOINT_COLS:
+            run_env[k] = max(run_env[k], float(bound[i]["e_" + k]))
+        peak_tau = max(peak_tau, float(sim[i]["tau_norm"]))
+        if method != "proposed" and max(run_env["tau%d" % j] for j in (1, 2, 3)) * 2 > 0.02 * peak_tau:
+            prefix = i
+            break
+        for k in JOINT_COLS:
+            d = abs(float(ctrl[i][k]) - float(sim[i][k]))
+            b = 2 * run_env[k]
+            max_d[k] = max(max_d[k], d)
+            max_b[k] = max(max_b[k], b)
+            if b > 0 and d / b > worst[k][0]:
+                worst[k] = (d / b, i)
+            m = float(model[i][k])
+            max_model = max(max_model, abs(float(ctrl[i][k]) - m) / (1e-9 + abs(m)))
+    print("compared %d of %d samples (t <= %.3f s)" % (prefix, n, (prefix - 1) * 0.002))
+    print("%-5s %12s %12s %10s" % ("", "max|hil-sim|", "max bound", "worst d/B"))
+    for k in JOINT_COLS:
+        print("%-5s %12.3g %12.3g %10.3f (t=%.3f s)" % (k, max_d[k], max_b[k], worst[k][0], worst[k][1] * 0.002))
+    if method == "proposed":
+        check(prefix == n, "proposed: the whole trajectory is compared")
+    else:
+        check(prefix >= 5, "%s: at least 5 samples before the loop turns chaotic (got %d)" % (method, prefix))
+    check(all(worst[k][0] <= 1.0 for k in JOINT_COLS), "%s: |hil - sim| <= bound at every compared sample" % method)
+    check(max_model <= 1e-6, "%s: the run equals the bus-rounding model over the compared samples (max rel diff %.2g)"
+          % (method, max_model))
+    # Information: the full run against the model (bit-identical on x86-64 even where chaotic).
+    full = max(abs(float(ctrl[i][k]) - float(model[i][k])) / (1e-9 + abs(float(model[i][k])))
+               for i in range(min(n, len(model))) for k in JOINT_COLS)
+    print("info: whole run vs the bus-rounding model: max relative difference %.3g" % full)
+    peak_c = max(float(r["tau_norm"]) for r in ctrl[:n])
+    peak_s = max(float(r["tau_norm"]) for r in sim)
+    print("info: peak |tau| hil %.1f, sim %.1f; lockstep wall time %.1f s" % (peak_c, peak_s, wall))
+
+
+def case_realtime(h, rate):
+    period = 1.0 / float(rate)
+    uml = os.environ.get("MINORCTL_VCAN_RUNNER") == "uml"
+    plant_flags, ctrl_flags = [], []
+    if uml:
+        # One emulated CPU for plant and controller: a SCHED_FIFO controller would starve the
+        # plant, and the emulator stalls for tens of ms under load, so the timeouts are widened.
+        plant_flags = ["--rpdo-timeout", str(int(round(0.5 / period)))]
+        ctrl_flags = ["--rt-priority", "0", "--tpdo-timeout", "1"]
+    h.start_plant("--period", "%.6f" % period, *plant_flags)
+    rc, out, err, wall = h.run_ctrl("--rate", rate, "--method", "proposed", "--csv", h.path("ctrl.csv"), *ctrl_flags)
+    prc, perr, nodes = h.stop_plant()
+    timing = [l for l in out.splitlines() if l.startswith("cycle timing")]
+    print("TIMING %s Hz: %s" % (rate, timing[0] if timing else "(no cycle timing line)"))
+    m = re.search(r"(\d+) cycles, .*deadline misses (\d+)", timing[0] if timing else "")
+    if uml and rc == 3 and m and int(m.group(2)) > 0.1 * int(m.group(1)):
+        skip("user-mode Linux could not hold %s Hz on this machine (%s of %s deadlines missed, see the timing "
+             "above): a real-time run means nothing here; run it on a kernel with vcan" % (rate, m.group(2), m.group(1)))
+    check(rc == 0, "real time at %s Hz completes the trajectory: exit 0 (got %d)" % (rate, rc))
+    check("SAFE STOP" not in err, "no safe stop")
+    check(plant_counter(perr, "drive faults") == 0, "no drive fault")
+    if rc != 0:
+        return
+    rows = load_csv(h.path("ctrl.csv"))
+    expected = int(round(3.0 / period)) + 1 + int(round(0.2 / period))
+    check(len(rows) == expected, "ctrl CSV has %d samples (got %d)" % (expected, len(rows)))
+    per = [float(r["period_us"]) for r in rows[1:]]
+    comp = [float(r["compute_us"]) for r in rows]
+    per.sort()
+    comp.sort()
+    print("TIMING %s Hz from the CSV: period mean %.1f us, p50 %.1f, p99 %.1f, max %.1f; compute p50 %.1f us, "
+          "p99 %.1f, max %.1f; runner %s" % (rate, sum(per) / len(per), per[len(per) // 2], per[int(len(per) * 0.99)],
+                                             per[-1], comp[len(comp) // 2], comp[int(len(comp) * 0.99)], comp[-1],
+                                             os.environ.get("MINORCTL_VCAN_RUNNER", "?")))
+    check(bool(timing), "the controller prints its cycle timing")
+
+
+def case_plant_killed(h):
+    bus = Bus(h.iface)
+    h.start_plant("--lockstep")
+    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed")
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t_run = bus.wait_for(is_running_rpdo, 60)
+    check(t_run is not None, "the controller reached cyclic operation")
+    time.sleep(0.5)
+    t_kill = time.monotonic()
+    h.plant_proc.kill()
+    h.plant_proc.wait()
+    try:
+        out, err = ctrl.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        ctrl.kill()
+        out, err = ctrl.communicate()
+    t_exit = time.monotonic()
+    time.sleep(0.1)
+    bus.close()
+    print("ctrl exit %d, %.3f s after the kill\nctrl stdout:\n%s\nctrl stderr:\n%s" % (ctrl.returncode, t_exit - t_kill,
+                                                                                      out.rstrip(), err.rstrip()))
+    check(ctrl.returncode == 3, "the controller exits 3 (got %d)" % ctrl.returncode)
+    m = re.search(r"SAFE STOP: node (\d+): (TPDO1 timeout|heartbeat lost)", err)
+    check(m is not None, "the message names a node and 'TPDO1 timeout' or 'heartbeat lost'")
+    frames = bus.snapshot()
+    last_tpdo = max((t for t, i, d in frames if 0x181 <= i <= 0x183), default=None)
+    stops = [(t, i, d) for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and t > (last_tpdo or 0)
+             and struct.unpack("<Hh", d)[0] in (0x0002, 0x0000)]
+    check(bool(stops), "after the last TPDO1 the controller sent quick stop / disable voltage RPDO1s")
+    check(all(struct.unpack("<Hh", d)[1] == 0 for _, _, d in stops), "with zero torque")
+    if stops and last_tpdo is not None:
+        dt = stops[0][0] - last_tpdo
+        # In lockstep the TPDO1 timeout is 0.5 s from the SYNC; the slack is for the emulated kernel.
+        print("info: safe stop %.1f ms after the last TPDO1 (lockstep TPDO1 timeout 500 ms)" % (dt * 1e3))
+        check(0.5 - 0.02 <= dt <= 0.5 + 0.5, "safe stop after the TPDO1 timeout (0.5 s, +0.5 s scheduling slack)")
+
+
+def case_ctrl_killed(h):
+    need_tool("candump", "can-utils")
+    h.start_plant("--lockstep")
+    dump = subprocess.Popen(["candump", "-L", h.iface], stdout=open(h.path("candump.log"), "w"),
+                            stderr=subprocess.DEVNULL)
+    bus = Bus(h.iface)
+    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed")
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    check(bus.wait_for(is_running_rpdo, 60) is not None, "the controller reached cyclic operation")
+    time.sleep(0.5)
+    ctrl.kill()
+    ctrl.wait()
+    time.sleep(2.0)
+    bus.close()
+    prc, perr, nodes = h.stop_plant()
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+    log = [l.split() for l in open(h.path("candump.log")) if l.strip()]
+    frames = []
+    for ts, _, fr in log:
+        cid, data = fr.split("#")
+        frames.append((float(ts.strip("()")), int(cid, 16), bytes.fromhex(data)))
+    last_rpdo = max(t for t, i, d in frames if 0x201 <= i <= 0x203)
+    for node in (1, 2, 3):
+        emcy = [t for t, i, d in frames if i == 0x80 + node and d[:2] == b"\x50\x82"]
+        check(bool(emcy), "node %d sent EMCY 0x8250 (RPDO timeout) on the bus (candump)" % node)
+        if emcy:
+            dt = emcy[0] - last_rpdo
+            # In lockstep the RPDO timeout is --lockstep-timeout (0.5 s) from the SYNC or the last RPDO1.
+            print("info: node %d EMCY 0x8250 %.1f ms after the last RPDO1 (lockstep RPDO timeout 500 ms)" % (node, dt * 1e3))
+            check(0.5 - 0.02 <= dt <= 0.5 + 0.5, "node %d faulted after its RPDO timeout (0.5 s, +0.5 s slack)" % node)
+        check(nodes.get(node) == (7, 0), "plant reports node %d in fault (state 7) with torque 0 (got %s)"
+              % (node, nodes.get(node)))
+    check(prc == 0, "the plant keeps running and exits 0 on SIGTERM")
+
+
+def case_malformed(h):
+    need_tool("cansend", "can-utils")
+    bus = Bus(h.iface)
+    h.start_plant("--lockstep")
+    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed", "--duration", "2")
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(bus.wait_for(is_running_rpdo, 60) is not None, "the controller reached cyclic operation")
+    bad = [
+        "181#01",            # TPDO1 of node 1 with DLC 1 (8 expected): the controller's malformed
+        "201#0F00",          # RPDO1 of node 1 with DLC 2 (4 expected): the drive's malformed
+        "182#0102030405",    # TPDO1 of node 2, DLC 5
+        "000#7701",          # NMT with the reserved command 0x77
+        "000#01",            # NMT with DLC 1
+        "601#E000600000000000",  # SDO with command specifier 7 (none such)
+        "080#0102",          # SYNC with DLC 2 (0 or 1 allowed)
+        "123#DEADBEEF", "7E5#0400000000000000", "3A2#00", "7FF#", "105#1122334455667788",  # unknown IDs
+    ]
+    # A few random frames on IDs no node uses (TPDO3/4, RPDO2..4 of absent nodes, LSS...).
+    import random
+    rnd = random.Random(4)
+    for _ in range(6):
+        cid = rnd.choice([0x38A, 0x48B, 0x30C, 0x50D, 0x7E4, 0x6FF, 0x1FF])
+        bad.append("%03X#%s" % (cid, bytes(rnd.randrange(256) for _ in range(rnd.randrange(9))).hex().upper()))
+    for f in bad:
+        subprocess.run(["cansend", h.iface, f], check=False)
+    check(ctrl.poll() is None, "the controller was still running when the last frame was injected")
+    try:
+        out, err = ctrl.communicate(timeout=240)
+    except subprocess.TimeoutExpired:
+        ctrl.kill()
+        out, err = ctrl.communicate()
+    bus.close()
+    prc, perr, nodes = h.stop_plant()
+    print("injected: " + " ".join(bad))
+    print("ctrl exit %d\nctrl stdout:\n%s\nctrl stderr:\n%s" % (ctrl.returncode, out.rstrip(), err.rstrip()))
+    frames = bus.snapshot()
+    t_end = max((t for t, i, d in frames if 0x201 <= i <= 0x203 and struct.unpack("<Hh", d[:4].ljust(4, b"\0"))[0] == 0x0006),
+                default=None)
+    check(ctrl.returncode == 0, "the controller completes the run (exit 0, got %d)" % ctrl.returncode)
+    check(ctrl_counter(out, "malformed frames") > 0, "the controller counted malformed frames (%d)"
+          % ctrl_counter(out, "malformed frames"))
+    check(plant_counter(perr, "malformed frames") > 0, "the plant counted malformed frames (%d)"
+          % plant_counter(perr, "malformed frames"))
+    check(plant_counter(perr, "drive faults") == 0, "no drive faulted")
+    check(t_end is not None, "the run ended with the controller's shutdown (controlword 0x0006)")
+
+
+def case_error_frame(h, kind):
+    # CAN_ERR_FLAG | CAN_ERR_CRTL with data[1] = CAN_ERR_CRTL_RX_PASSIVE, or CAN_ERR_FLAG | CAN_ERR_BUSOFF.
+    can_id, data, text = {"passive": (0x20000004, bytes([0, 0x10, 0, 0, 0, 0, 0, 0]), "CAN error passive"),
+                          "bus-off": (0x20000040, bytes(8), "CAN bus-off")}[kind]
+    bus = Bus(h.iface)
+    h.start_plant("--lockstep")
+    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed")
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(bus.wait_for(is_running_rpdo, 60) is not None, "the controller reached cyclic operation")
+    time.sleep(0.2)
+    bus.send(can_id, data)
+    t_sent = time.monotonic()
+    try:
+        out, err = ctrl.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        ctrl.kill()
+        out, err = ctrl.communicate()
+    t_exit = time.monotonic()
+    time.sleep(0.3)
+    bus.close()
+    prc, perr, nodes = h.stop_plant()
+    print("ctrl exit %d, %.3f s after the error frame\nctrl stdout:\n%s\nctrl stderr:\n%s"
+          % (ctrl.returncode, t_exit - t_sent, out.rstrip(), err.rstrip()))
+    check(ctrl.returncode == 3, "the controller exits 3 (got %d)" % ctrl.returncode)
+    check(("SAFE STOP: bus: " + text) in err, "the message says 'bus: %s'" % text)
+    check(ctrl_counter(out, "bus events") >= 1, "the controller counted the bus event")
+    check(t_exit - t_sent < 5, "it stopped in the cycle that received it (%.2f s, lockstep)" % (t_exit - t_sent))
+    check(all(s != 4 and t == 0 for s, t in nodes.values()) and len(nodes) == 3,
+          "every drive left operation enabled with zero torque (%s)" % nodes)
+    check(plant_counter(perr, "drive faults") == 0, "the drives were stopped, not faulted by a timeout")
+
+
+def case_bad_iface(h):
+    name = "nosuchcan7"
+    for prog, cmd in (("minorctl-ctrl", [h.a.ctrl, "--iface", name]), ("minorctl-plant", [h.a.plant, "--iface", name])):
+        print("$ " + " ".join(cmd), flush=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        print("exit %d, stderr: %s" % (r.returncode, r.stderr.strip()))
+        check(r.returncode == 1, "%s exits 1 (got %d)" % (prog, r.returncode))
+        check(name in r.stderr, "%s names the interface '%s'" % (prog, name))
+
+
+def case_never_boots(h):
+    h.start_plant("--nodes", "1,2,3")
+    rc, out, err, wall = h.run_ctrl("--nodes", "1,2,9", "--boot-timeout", "1.5", timeout_s=60)
+    h.stop_plant()
+    check(rc == 1, "the controller exits 1 (got %d)" % rc)
+    check("node 9 never booted" in err, "the message says 'node 9 never booted'")
+    check(wall < 1.5 + 3.0, "within the boot timeout 1.5 s (+3 s to start the process): %.2f s" % wall)
+
+
+def case_tshark(h):
+    need_tool("candump", "can-utils")
+    need_tool("tshark", "tshark")
+    dump = subprocess.Popen(["candump", "-l", h.iface], cwd=h.work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.3)
+    h.start_plant("--lockstep")
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", "--duration", "0.2")
+    h.stop_plant()
+    time.sleep(0.2)
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+    check(rc == 0, "the recorded run exits 0")
+    logs = glob.glob(os.path.join(h.work, "candump-*.log"))
+    if not check(len(logs) == 1, "candump -l wrote one log file"):
+        return
+    nframes = sum(1 for l in open(logs[0]) if l.strip())
+    r = subprocess.run(["tshark", "-r", logs[0], "-d", "can.subdissector,canopen", "-T", "fields", "-E", "separator=|",
+                        "-e", "frame.number", "-e", "can.id", "-e", "_ws.col.Info", "-e", "_ws.malformed",
+                        "-e", "_ws.expert.severity"], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, "tshark reads the recording (exit %d; %s)" % (r.returncode, r.stderr.strip()[-300:]))
+    rows = [l.split("|") for l in r.stdout.splitlines() if l]
+    check(len(rows) == nframes and nframes > 100, "tshark decodes all %d frames (got %d rows)" % (nframes, len(rows)))
+    bad = [row for row in rows if (len(row) > 3 and row[3]) or (len(row) > 4 and row[4] and row[4] not in ("",))]
+    for row in bad[:10]:
+        print("  malformed or expert item: " + "|".join(row))
+    check(not bad, "no malformed frame and no expert item")
+    infos = [row[2] for row in rows if len(row) > 2]
+    for kind in ["SYNC", "PDO1 (tx)", "PDO1 (rx)", "PDO2 (tx)", "NMT: Start remote node", "NMT Error Control: Boot-up",
+                 "NMT Error Control: Operational", "Default-SDO (rx): Initiate download request",
+                 "Default-SDO (tx): Initiate upload response"]:
+        n = sum(1 for i in infos if i.startswith(kind))
+        check(n > 0, "tshark names %d frame(s) '%s'" % (n, kind))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    for f in ("--plant", "--ctrl", "--sim", "--bound", "--work"):
+        ap.add_argument(f, required=True)
+    ap.add_argument("case")
+    ap.add_argument("arg", nargs="?", default="")
+    a = ap.parse_args()
+    iface = need_vcan()
+    h = Hil(a, iface)
+    print("bus: %s (runner %s)" % (iface, os.environ.get("MINORCTL_VCAN_RUNNER", "?")), flush=True)
+    cases = {"lockstep": lambda: case_lockstep(h, a.arg), "realtime": lambda: case_realtime(h, a.arg),
+             "plant-killed": lambda: case_plant_killed(h), "ctrl-killed": lambda: case_ctrl_killed(h),
+             "malformed": lambda: case_malformed(h), "error-frame": lambda: case_error_frame(h, a.arg),
+             "bad-iface": lambda: case_bad_iface(h), "never-boots": lambda: case_never_boots(h),
+             "tshark": lambda: case_tshark(h)}
+    if a.case not in cases:
+        print("unknown case " + a.case)
+        return 2
+    try:
+        cases[a.case]()
+    finally:
+        if h.plant_proc is not None and h.plant_proc.poll() is None:
+            h.plant_proc.kill()
+    if failures:
+        print("FAILED: %d check(s): %s" % (len(failures), "; ".join(failures)))
+        return 1
+    print("PASSED")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

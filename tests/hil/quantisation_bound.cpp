@@ -1,0 +1,293 @@
+// hil-quantisation-bound: how far the lockstep closed loop over CAN may stray from minorctl-sim
+// because of the frames' quantisation, measured on the simulator itself (docs/hil.md, "The
+// quantisation bound").
+//
+// The lockstep loop differs from minorctl-sim in three ways only:
+//   - the controller sees q and dq rounded to encoder increments (2^20 per revolution:
+//     |dq_err| <= pi / 2^20 = 3.0e-6 rad, the same in rad/s for the velocity in increments/s);
+//   - the drive applies the torque rounded to per-mille of the rated torque (200 N m: 0.2 N m
+//     steps, |tau_err| <= 0.1 N m per joint);
+//   - before t = 0 the drives are enabled while the controller holds the arm (gravity plus a joint
+//     PD on the measured position) for a few periods with its brakes released.
+// This program runs the scenario's closed loop with each of an ensemble of error sequences of
+// exactly that size (|e_j| <= the half-steps above at every sample) injected at those three
+// places: the bus's own rounding (the model of the lockstep run), constant biases of every sign
+// pattern, slowly switching and i.i.d. uniform errors; and 1 to 3 hold periods. It writes, per
+// sample, the nominal run and the envelope max over the ensemble of |x_perturbed - x_nominal| for
+// q, dq (as the controller logs them: measured, so including the measurement rounding) and tau.
+//
+//   hil-quantisation-bound --out FILE [--model FILE] [--method M] [--runs-random K] [scenario flags]
+//
+// Columns of --out: t, then for x in q1..q3, dq1..dq3, tau1..tau3: the envelope e_x; then the
+// difference m_x of the model run (the bus's rounding, 2 hold periods, as minorctl-ctrl takes in
+// lockstep) from the nominal one. --model writes the model run itself (t, q1..q3, dq1..dq3,
+// tau1..tau3). Exit 0, or 2 on bad flags.
+#include <CLI/CLI.hpp>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "minorctl/canopen/units.hpp"
+#include "minorctl/minorctl.hpp"
+#include "minorctl/tools/scenario_flags.hpp"
+
+namespace {
+
+using namespace minorctl;
+constexpr int kN = 3;
+using Arm = PlanarArm<kN, double>;
+using V = Vec<double, kN>;
+
+// The values a sample is compared on: q, dq as the law saw them, tau as the law returned it.
+struct Row {
+  V q = V::Zero(), dq = V::Zero(), tau = V::Zero();
+};
+
+// One error sequence: what is added to the measurement and to the applied torque at sample k.
+struct Errors {
+  enum class Kind { kBusRounding, kBias, kSwitching, kUniform } kind = Kind::kBusRounding;
+  std::array<int, kN> tau_sign{1, 1, 1};
+  int meas_sign = 1;
+  std::uint32_t seed = 0;
+  int hold_steps = 2;
+};
+
+struct Limits {
+  double q_rad = M_PI / (1 << 20);      // half an increment
+  double dq_radps = M_PI / (1 << 20);   // half an increment per second
+  double tau_Nm = 0.1;                  // half a per-mille of 200 N m
+};
+
+class Perturber {
+ public:
+  Perturber(const Errors& e, const Limits& lim, const canopen::DriveScaling& sc)
+      : e_(e), lim_(lim), sc_(sc), rng_(e.seed), uni_(-1.0, 1.0) {}
+
+  void measure(V& q, V& dq, int k) {
+    for (int j = 0; j < kN; ++j) {
+      switch (e_.kind) {
+        case Errors::Kind::kBusRounding: {
+          canopen::Saturating<std::int32_t> p{}, v{};
+          (void)canopen::rad_to_increments<double>(q[j], sc_, p);
+          (void)canopen::rad_per_s_to_increments_per_s<double>(dq[j], sc_, v);
+          (void)canopen::increments_to_rad<double>(p.value, sc_, q[j]);
+          (void)canopen::increments_per_s_to_rad_per_s<double>(v.value, sc_, dq[j]);
+          break;
+        }
+        case Errors::Kind::kBias:
+          q[j] += e_.meas_sign * e_.tau_sign[j] * lim_.q_rad;
+          dq[j] += e_.meas_sign * e_.tau_sign[j] * lim_.dq_radps;
+          break;
+        case Errors::Kind::kSwitching:
+          q[j] += switching_sign(k, j, 1) * lim_.q_rad;
+          dq[j] += switching_sign(k, j, 2) * lim_.dq_radps;
+          break;
+        case Errors::Kind::kUniform:
+          q[j] += uni_(rng_) * lim_.q_rad;
+          dq[j] += uni_(rng_) * lim_.dq_radps;
+          break;
+      }
+    }
+  }
+  V apply(const V& tau, int k) {
+    V out = tau;
+    for (int j = 0; j < kN; ++j) {
+      switch (e_.kind) {
+        case Errors::Kind::kBusRounding: {
+          canopen::Saturating<std::int16_t> pm{};
+          if (canopen::torque_Nm_to_permille<double>(tau[j], sc_, pm) != canopen::Status::kOk) pm = {};
+          (void)canopen::permille_to_torque_Nm<double>(pm.value, sc_, out[j]);
+          break;
+        }
+        case Errors::Kind::kBias: out[j] += e_.tau_sign[j] * lim_.tau_Nm; break;
+        case Errors::Kind::kSwitching: out[j] += switching_sign(k, j, 0) * lim_.tau_Nm; break;
+        case Errors::Kind::kUniform: out[j] += uni_(rng_) * lim_.tau_Nm; break;
+      }
+    }
+    return out;
+  }
+
+ private:
+  // A sign that holds for 25 to 100 samples, then may flip: slowly varying rounding errors.
+  int switching_sign(int k, int j, int what) {
+    const std::size_t i = static_cast<std::size_t>(j * 3 + what);
+    if (k >= next_switch_[i]) {
+      sign_[i] = uni_(rng_) < 0 ? -1 : 1;
+      next_switch_[i] = k + 25 + static_cast<int>((uni_(rng_) + 1.0) * 37.5);
+    }
+    return sign_[i];
+  }
+  Errors e_;
+  Limits lim_;
+  canopen::DriveScaling sc_;
+  std::mt19937 rng_;
+  std::uniform_real_distribution<double> uni_;
+  std::array<int, 9> sign_{};
+  std::array<int, 9> next_switch_{};
+};
+
+// The closed loop with errors; nullptr perturber: the nominal minorctl-sim run.
+std::vector<Row> run(const Scenario<double, kN>& sc, Method method, Perturber* p, int hold_steps) {
+  const double dt = sc.law.period_s;
+  JointState<Arm> s;
+  s.q_rad = sc.q0_rad;
+  s.dq_radps = sc.dq0_radps;
+  if (p != nullptr) {
+    // Enabling: minorctl-ctrl holds the arm at the first measured position (gravity + joint PD).
+    V q_hold = V::Zero();
+    for (int k = 0; k < hold_steps; ++k) {
+      V q = s.q_rad, dq = s.dq_radps;
+      p->measure(q, dq, -hold_steps + k);
+      if (k == 0) q_hold = q;
+      const V tau = sc.arm.mass_matrix(q) * (sc.law.joint.kp_per_s2 * (q_hold - q) - sc.law.joint.kv_per_s * dq) +
+                    sc.arm.gravity_torque(q);
+      s = rk4_step(sc.arm, s, p->apply(tau, -hold_steps + k), dt);
+    }
+  }
+  AnyLaw<Arm> law(method, sc.arm, sc.law);
+  const StraightLineTrajectory<double, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
+  StepInput<double, kN, 2> in;
+  StepOutput<double, kN> out;
+  std::vector<Row> rows;
+  const int count = sc.sample_count();
+  rows.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    in.q_rad = s.q_rad;
+    in.dq_radps = s.dq_radps;
+    if (p != nullptr) p->measure(in.q_rad, in.dq_radps, i);
+    in.target = path.at(i * dt);
+    const StepStatus st = law.step(in, out);
+    rows.push_back(Row{in.q_rad, in.dq_radps, out.torque_Nm});
+    if (is_fault(st)) break;
+    s = rk4_step(sc.arm, s, p != nullptr ? p->apply(out.torque_Nm, i) : out.torque_Nm, dt);
+    if (!s.q_rad.allFinite() || !s.dq_radps.allFinite()) break;
+  }
+  return rows;
+}
+
+void accumulate(const std::vector<Row>& nominal, const std::vector<Row>& r, std::vector<std::array<double, 9>>& env) {
+  for (std::size_t i = 0; i < nominal.size(); ++i) {
+    for (int j = 0; j < kN; ++j) {
+      // A run that stopped early (a diverged baseline) counts as an unbounded difference from there.
+      const bool have = i < r.size();
+      const double dq = have ? std::fabs(r[i].q[j] - nominal[i].q[j]) : INFINITY;
+      const double ddq = have ? std::fabs(r[i].dq[j] - nominal[i].dq[j]) : INFINITY;
+      const double dt = have ? std::fabs(r[i].tau[j] - nominal[i].tau[j]) : INFINITY;
+      auto& e = env[i];
+      e[static_cast<std::size_t>(j)] = std::fmax(e[static_cast<std::size_t>(j)], std::isnan(dq) ? INFINITY : dq);
+      e[static_cast<std::size_t>(3 + j)] = std::fmax(e[static_cast<std::size_t>(3 + j)], std::isnan(ddq) ? INFINITY : ddq);
+      e[static_cast<std::size_t>(6 + j)] = std::fmax(e[static_cast<std::size_t>(6 + j)], std::isnan(dt) ? INFINITY : dt);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-quantisation-bound: the effect of the CAN frames' quantisation on the closed loop", "hil-quantisation-bound"};
+  std::string method_name = "proposed";
+  std::string out_path;
+  std::string model_path;
+  int runs_random = 8;
+  double rated_torque_Nm = 200;
+  tools::ScenarioFlags flags;
+  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
+  app.add_option("--out", out_path, "CSV of the envelope")->required();
+  app.add_option("--model", model_path, "CSV of the model run (bus rounding, 2 hold periods)");
+  app.add_option("--runs-random", runs_random, "switching and uniform runs each")->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--rated-torque", rated_torque_Nm, "rated torque of the drives, N m")->capture_default_str();
+  flags.add_to(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", app.help().c_str());
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hil-quantisation-bound: error: %s\n", e.what());
+    return 2;
+  }
+  Method method;
+  Scenario<double, kN> sc;
+  std::string error;
+  if (!parse_method(method_name, method) || !flags.build(sc, error)) {
+    std::fprintf(stderr, "hil-quantisation-bound: error: bad method or scenario %s\n", error.c_str());
+    return 2;
+  }
+  const canopen::DriveScaling scaling{static_cast<std::uint32_t>(rated_torque_Nm * 1000.0 + 0.5),
+                                      canopen::kDefaultEncoderIncrements, canopen::kDefaultMotorRevolutions};
+  Limits lim;
+  lim.tau_Nm = 0.5 * rated_torque_Nm / 1000.0;
+
+  const std::vector<Row> nominal = run(sc, method, nullptr, 0);
+  std::vector<Errors> ensemble;
+  for (int h = 1; h <= 3; ++h) {
+    Errors e;
+    e.hold_steps = h;
+    ensemble.push_back(e);  // the bus's own rounding
+    e.kind = Errors::Kind::kBias;
+    for (int pattern = 0; pattern < 8; ++pattern) {
+      for (int ms : {1, -1}) {
+        e.tau_sign = {pattern & 1 ? -1 : 1, pattern & 2 ? -1 : 1, pattern & 4 ? -1 : 1};
+        e.meas_sign = ms;
+        ensemble.push_back(e);
+      }
+    }
+    for (int r = 0; r < runs_random; ++r) {
+      e.seed = static_cast<std::uint32_t>(1000 * h + r);
+      e.kind = Errors::Kind::kSwitching;
+      ensemble.push_back(e);
+      e.kind = Errors::Kind::kUniform;
+      ensemble.push_back(e);
+    }
+  }
+  std::vector<std::array<double, 9>> env(nominal.size(), std::array<double, 9>{});
+  for (const Errors& e : ensemble) {
+    Perturber p(e, lim, scaling);
+    accumulate(nominal, run(sc, method, &p, e.hold_steps), env);
+  }
+  Errors model;  // bus rounding, the two hold periods minorctl-ctrl takes in lockstep
+  Perturber pm(model, lim, scaling);
+  std::vector<std::array<double, 9>> model_diff(nominal.size(), std::array<double, 9>{});
+  const std::vector<Row> model_rows = run(sc, method, &pm, model.hold_steps);
+  accumulate(nominal, model_rows, model_diff);
+  if (!model_path.empty()) {
+    std::FILE* mf = std::fopen(model_path.c_str(), "w");
+    if (!mf) {
+      std::fprintf(stderr, "hil-quantisation-bound: error: cannot write '%s'\n", model_path.c_str());
+      return 2;
+    }
+    std::fprintf(mf, "t,q1,q2,q3,dq1,dq2,dq3,tau1,tau2,tau3\n");
+    for (std::size_t i = 0; i < model_rows.size(); ++i) {
+      std::fprintf(mf, "%.6f", static_cast<double>(i) * sc.law.period_s);
+      for (int j = 0; j < kN; ++j) std::fprintf(mf, ",%.9g", model_rows[i].q[j]);
+      for (int j = 0; j < kN; ++j) std::fprintf(mf, ",%.9g", model_rows[i].dq[j]);
+      for (int j = 0; j < kN; ++j) std::fprintf(mf, ",%.9g", model_rows[i].tau[j]);
+      std::fprintf(mf, "\n");
+    }
+    std::fclose(mf);
+  }
+
+  std::FILE* f = std::fopen(out_path.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "hil-quantisation-bound: error: cannot write '%s'\n", out_path.c_str());
+    return 2;
+  }
+  const char* names[9] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "tau1", "tau2", "tau3"};
+  std::fprintf(f, "t");
+  for (const char* n : names) std::fprintf(f, ",e_%s", n);
+  for (const char* n : names) std::fprintf(f, ",m_%s", n);
+  std::fprintf(f, "\n");
+  for (std::size_t i = 0; i < nominal.size(); ++i) {
+    std::fprintf(f, "%.6f", static_cast<double>(i) * sc.law.period_s);
+    for (double v : env[i]) std::fprintf(f, ",%.6g", v);
+    for (double v : model_diff[i]) std::fprintf(f, ",%.6g", v);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+  std::fprintf(stderr, "hil-quantisation-bound: %s, %zu error sequences, %zu samples\n", method_name.c_str(),
+               ensemble.size(), nominal.size());
+  return 0;
+}
