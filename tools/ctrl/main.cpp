@@ -350,7 +350,8 @@ int main(int argc, char** argv) {
     }
   }
   tools::RunSummary<kN> sum;
-  for (const auto& lc : log) sum.add(lc.row);
+  // The summary covers the trajectory (t = 0..T), as minorctl-sim's does; the hold after it is in the CSV only.
+  for (std::size_t i = 0; i < log.size() && i < static_cast<std::size_t>(sc.sample_count()); ++i) sum.add(log[i].row);
   const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
   if (summary) {
     std::printf("%s", tools::summary_table<kN>({{to_string(method), sum}}).c_str());
