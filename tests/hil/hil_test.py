@@ -370,7 +370,9 @@ def case_plant_killed(h):
         dt = stops[0][0] - last_tpdo
         # In lockstep the TPDO1 timeout is 0.5 s from the SYNC; the slack is for the emulated kernel.
         print("info: safe stop %.1f ms after the last TPDO1 (lockstep TPDO1 timeout 500 ms)" % (dt * 1e3))
-        check(0.5 - 0.02 <= dt <= 0.5 + 0.5, "safe stop after the TPDO1 timeout (0.5 s, +0.5 s scheduling slack)")
+        # The times are when this script's thread read the frames, which can lag the bus by a
+        # scheduling delay: the lower limit only shows that the stop came from the timeout.
+        check(0.5 - 0.25 <= dt <= 0.5 + 0.5, "safe stop after the TPDO1 timeout (0.5 s; -0.25/+0.5 s scheduling slack)")
 
 
 def case_ctrl_killed(h):
