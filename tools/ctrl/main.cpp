@@ -5,6 +5,7 @@
 // naming the node and the cause. Exit status: 0 done, 1 could not start (interface, a node that
 // never boots, configuration), 2 bad flags, 3 safe stop during the run.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <span>
 #include <string>
@@ -169,7 +170,10 @@ int main(int argc, char** argv) {
 
   bus::DriveMasterConfig mc;
   mc.tpdo_timeout_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
-  mc.heartbeat_timeout_us = static_cast<std::uint32_t>(mc.heartbeat_ms * 2500u);  // 2.5 heartbeat periods
+  // 2.5 heartbeat periods; in lockstep the drives may sit waiting for a slow controller as long as
+  // the TPDO1 timeout, so the heartbeat check is no stricter than twice that.
+  mc.heartbeat_timeout_us = std::max(static_cast<std::uint32_t>(mc.heartbeat_ms * 2500u),
+                                     lockstep ? static_cast<std::uint32_t>(2 * tpdo_timeout_s * 1e6) : 0u);
   Master master(nodes, mc);
   Controller ctl(can, master);
 
