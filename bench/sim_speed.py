@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Faster-than-real-time figure of minorctl-sim: simulated seconds per wall second, per law.
 
     python3 bench/sim_speed.py <path/to/minorctl-sim> [runs]
