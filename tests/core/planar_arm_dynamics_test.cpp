@@ -5,8 +5,8 @@
 //
 // Tolerances, relative to the largest coefficient of the reference: double 1e-7 (Lagrangian central
 // differences with h = 1e-5 of energies ~1e2 J: rounding 1e-16 * 1e2 / 1e-5 ~ 1e-9 relative,
-// truncation h^2 ~ 1e-10); float 1e-4 (M and N are sums of ~N^2 products of float trig values
-// of absolute angles up to ~20 rad, error a few 1e-6 relative; measured below 2e-5).
+// truncation h^2 ~ 1e-10; measured below 4e-10, M itself to 4e-16); float 1e-5 (M and N are sums of
+// ~N^2 products of float trig values of absolute angles up to ~20 rad; measured below 7e-7).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -59,7 +59,7 @@ class PlanarArmDynamics : public ::testing::Test {
  protected:
   static constexpr int kN = Case::N;
   using ScalarT = typename Case::Scalar;
-  static double tolerance() { return std::is_same_v<ScalarT, float> ? 1e-4 : 1e-7; }
+  static double tolerance() { return std::is_same_v<ScalarT, float> ? 1e-5 : 1e-7; }
   std::mt19937 rng_{777u + static_cast<unsigned>(kN)};
 
   struct State {
