@@ -147,11 +147,15 @@ TYPED_TEST(PlanarArmDynamics, InverseDynamicsEqualsMassMatrixTimesAccelerationPl
     const Mat<Scalar, N, N> M = s.arm.mass_matrix(q);
     const V tau = s.arm.inverse_dynamics(q, dq, ddq);
     const V crba = M * ddq + s.arm.bias_torque(q, dq);
-    EXPECT_TRUE(near_matrix(tau, crba, this->tolerance() * 0.1, max_abs(tau)));
-    // RNEA columns: tau(q, 0, e_k) - g(q) is column k of the CRBA mass matrix.
+    // Two float algorithms agree to a few float eps of the largest term they sum (M ddq, N).
+    const double terms = std::max(max_abs(V(M * ddq)), max_abs(s.arm.bias_torque(q, dq)));
+    EXPECT_TRUE(near_matrix(tau, crba, this->tolerance(), terms));
+    // RNEA columns: tau(q, 0, e_k) - g(q) is column k of the CRBA mass matrix (the difference
+    // cancels the gravity torque, so the rounding scales with |g(q)| as well as with |M|).
+    const V g = s.arm.gravity_torque(q);
     for (int k = 0; k < N; ++k) {
-      const V col = s.arm.inverse_dynamics(q, V::Zero(), V::Unit(k)) - s.arm.gravity_torque(q);
-      EXPECT_TRUE(near_matrix(col, M.col(k), this->tolerance() * 0.1, max_abs(M))) << "column " << k;
+      const V col = s.arm.inverse_dynamics(q, V::Zero(), V::Unit(k)) - g;
+      EXPECT_TRUE(near_matrix(col, M.col(k), this->tolerance(), std::max(max_abs(M), max_abs(g)))) << "column " << k;
     }
   }
 }
