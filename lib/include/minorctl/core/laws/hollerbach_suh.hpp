@@ -35,12 +35,11 @@ class HollerbachSuhLaw {
       fail_step(out, StepStatus::kInvalidInput);
       return out.status;
     }
-    const auto J = arm_.jacobian(in.q_rad);
-    const auto mass = arm_.mass_matrix(in.q_rad);
-    const Vec<Scalar, N> bias = arm_.bias_torque(in.q_rad, in.dq_radps);
-    const Vec<Scalar, M> ddx = task_acceleration_command<Scalar, N, M>(
-        in.target, arm_.forward_kinematics(in.q_rad), J, in.dq_radps, arm_.jacobian_dot_qdot(in.q_rad, in.dq_radps),
-        cfg_.task);
+    const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
+    const auto& J = terms.J;
+    const auto& mass = terms.mass;
+    const auto& bias = terms.bias_Nm;
+    const auto& ddx = terms.ddx_cmd;
     const auto pinv = pseudo_inverse(J, cfg_.damping);
     out.sigma_min = pinv.sigma_min;
     out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;

@@ -26,16 +26,16 @@ class KhatibLaw {
       fail_step(out, StepStatus::kInvalidInput);
       return out.status;
     }
-    const auto J = arm_.jacobian(in.q_rad);
-    const auto mass = arm_.mass_matrix(in.q_rad);
-    const Vec<Scalar, M> ddx = task_acceleration_command<Scalar, N, M>(
-        in.target, arm_.forward_kinematics(in.q_rad), J, in.dq_radps, arm_.jacobian_dot_qdot(in.q_rad, in.dq_radps),
-        cfg_.task);
+    const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
+    const auto& J = terms.J;
+    const auto& mass = terms.mass;
+    const auto& bias = terms.bias_Nm;
+    const auto& ddx = terms.ddx_cmd;
     const auto pinv = inertia_weighted_pseudo_inverse(J, mass, cfg_.damping);  // Eq. (2)
     out.sigma_min = pinv.sigma_min;
     out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
     out.ddq_command_radps2 = pinv.matrix * ddx;  // Eq. (3)
-    finish_step(cfg_, Vec<Scalar, N>(mass * out.ddq_command_radps2 + arm_.bias_torque(in.q_rad, in.dq_radps)), out);
+    finish_step(cfg_, Vec<Scalar, N>(mass * out.ddq_command_radps2 + bias), out);
     return out.status;
   }
 

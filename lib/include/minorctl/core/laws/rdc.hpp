@@ -34,12 +34,11 @@ class RdcLaw {
       fail_step(out, StepStatus::kInvalidInput);
       return out.status;
     }
-    const auto J = arm_.jacobian(in.q_rad);
-    const auto mass = arm_.mass_matrix(in.q_rad);
-    const Vec<Scalar, N> bias = arm_.bias_torque(in.q_rad, in.dq_radps);
-    const Vec<Scalar, M> ddx = task_acceleration_command<Scalar, N, M>(
-        in.target, arm_.forward_kinematics(in.q_rad), J, in.dq_radps, arm_.jacobian_dot_qdot(in.q_rad, in.dq_radps),
-        cfg_.task);
+    const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
+    const auto& J = terms.J;
+    const auto& mass = terms.mass;
+    const auto& bias = terms.bias_Nm;
+    const auto& ddx = terms.ddx_cmd;
     const Scalar s0 = cfg_.damping.singular_value_threshold;
     // A subset whose minor is below sigma_0^M is treated as singular and skipped.
     Scalar det_tolerance = Scalar(1);
