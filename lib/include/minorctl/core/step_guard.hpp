@@ -19,6 +19,16 @@ void fail_step(StepOutput<Scalar, N>& out, StepStatus status) {
   out.status = status;
 }
 
+// The entry check of every law: clears the per-step diagnostics and rejects non-finite inputs
+// (zero torque, kInvalidInput). Returns false when the step must end here.
+template <typename Scalar, int N, int M>
+bool begin_step(const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+  out.rdc_subset = -1;
+  if (inputs_finite(in)) return true;
+  fail_step(out, StepStatus::kInvalidInput);
+  return false;
+}
+
 // Checks the law's torque and applies the per-joint limits. Each joint is clamped on its own,
 // as a drive's current limit would do, rather than the vector being scaled.
 template <typename Scalar, int N>

@@ -21,11 +21,7 @@ class KhatibLaw {
   void reset() {}
 
   StepStatus step(const Input& in, Output& out) {
-    out.rdc_subset = -1;
-    if (!inputs_finite(in)) {
-      fail_step(out, StepStatus::kInvalidInput);
-      return out.status;
-    }
+    if (!begin_step(in, out)) return out.status;
     const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
     const auto& J = terms.J;
     const auto& mass = terms.mass;

@@ -31,11 +31,7 @@ class ProposedLaw {
   void reset() { started_ = false; }
 
   StepStatus step(const Input& in, Output& out) {
-    out.rdc_subset = -1;
-    if (!inputs_finite(in)) {
-      fail_step(out, StepStatus::kInvalidInput);
-      return out.status;
-    }
+    if (!begin_step(in, out)) return out.status;
     const bool first = !started_;
     if (first) {
       q_d_ = in.q_rad;

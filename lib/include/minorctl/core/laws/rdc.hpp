@@ -29,11 +29,7 @@ class RdcLaw {
 
   StepStatus step(const Input& in, Output& out) {
     using Sets = Subsets<N, M>;
-    out.rdc_subset = -1;
-    if (!inputs_finite(in)) {
-      fail_step(out, StepStatus::kInvalidInput);
-      return out.status;
-    }
+    if (!begin_step(in, out)) return out.status;
     const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
     const auto& J = terms.J;
     const auto& mass = terms.mass;
