@@ -18,7 +18,7 @@ void register_simulate(Method method) {
     StepStatus worst_status = StepStatus::kOk;
     for (auto _ : st) {
       Scalar sum = 0;
-      worst_status = worst(worst_status, simulate(sc, method, [&](const Sample<Scalar, 3>& s) {
+      worst_status = worst(worst_status, simulate(sc, method, [&](const auto& s) {
                              sum += s.output.torque_Nm[0];
                              return true;
                            }));

@@ -40,7 +40,7 @@ KDL::Chain kdl_chain(const PlanarArm<N, double>& arm) {
   for (const auto& link : arm.links) {
     const double l = link.length_m;
     // Centre of mass in the tip frame: the joint frame shifted by (l, 0, 0).
-    const KDL::Vector com_tip(link.com_m.x() - l, link.com_m.y(), 0.0);
+    const KDL::Vector com_tip(link.com_m[0] - l, link.com_m[1], 0.0);
     const KDL::RotationalInertia inertia_com(0.0, link.inertia_kgm2, link.inertia_kgm2);
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame(KDL::Vector(l, 0.0, 0.0)),
                                   KDL::RigidBodyInertia(link.mass_kg, com_tip, inertia_com)));
@@ -82,7 +82,7 @@ class KdlProposedPeer {
       : cfg_(cfg),
         chain_(kdl_chain<N>(arm)),
         jac_solver_(chain_),
-        dyn_(chain_, KDL::Vector(arm.gravity_mps2.x(), arm.gravity_mps2.y(), 0.0)),
+        dyn_(chain_, KDL::Vector(arm.gravity_mps2[0], arm.gravity_mps2[1], 0.0)),
         q_(N),
         dq_(N),
         q_fd_(N),
@@ -205,7 +205,7 @@ inline PeerCheck check_kdl_peer() {
   // A step sequence along the paper's experiment, away from singularities (the core damps there).
   const auto sc = paper_scenario<double>();
   std::vector<StepInput<double, N, 2>> path;
-  simulate(sc, Method::kProposed, [&](const Sample<double, N>& s) {
+  simulate(sc, Method::kProposed, [&](const auto& s) {
     path.push_back(s.input);
     return true;
   });

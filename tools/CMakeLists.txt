@@ -1,6 +1,6 @@
 add_subdirectory(common)
-foreach(tool sim plant ctrl)
-  if(NOT TARGET minorctl::socketcan AND NOT tool STREQUAL "sim")
+foreach(tool sim plant ctrl model)
+  if(NOT TARGET minorctl::socketcan AND NOT tool MATCHES "^(sim|model)$")
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)

@@ -60,12 +60,24 @@ target_compile_definitions(minorctl_control_step PUBLIC
   MINORCTL_TARGET_SCALAR=${MINORCTL_TARGET_SCALAR} EIGEN_DONT_VECTORIZE
   $<$<BOOL:${MINORCTL_TARGET_NDEBUG}>:NDEBUG>)
 target_compile_options(minorctl_control_step PRIVATE -fstack-usage -fcallgraph-info=su)
+# The same for the Panda's pose task (firmware/panda_step.hpp): AnyLaw<SerialArm<7, 6>>.
+add_library(minorctl_panda_step OBJECT firmware/panda_step.cpp)
+target_link_libraries(minorctl_panda_step PUBLIC minorctl::core PRIVATE minorctl_policy)
+target_include_directories(minorctl_panda_step PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(minorctl_panda_step PUBLIC
+  MINORCTL_TARGET_SCALAR=${MINORCTL_TARGET_SCALAR} EIGEN_DONT_VECTORIZE
+  $<$<BOOL:${MINORCTL_TARGET_NDEBUG}>:NDEBUG>)
+target_compile_options(minorctl_panda_step PRIVATE -fstack-usage -fcallgraph-info=su)
 # The paper's experiment in closed loop over CiA 402 frames on the loopback bus (firmware/closed_loop.hpp).
 minorctl_add_firmware(minorctl-experiment SOURCES firmware/experiment_main.cpp $<TARGET_OBJECTS:minorctl_control_step>)
 # Instruction counting (tools/scripts/embedded-costs): N control steps of each law between markers.
 set(MINORCTL_STEPCOUNT_STEPS 10 CACHE STRING "Control steps per law counted by the instruction-counting image")
 minorctl_add_firmware(minorctl-stepcount SOURCES firmware/stepcount_main.cpp $<TARGET_OBJECTS:minorctl_control_step>)
 target_compile_definitions(minorctl-stepcount PRIVATE MINORCTL_STEPCOUNT_STEPS=${MINORCTL_STEPCOUNT_STEPS})
+# The same counting for the Panda's pose task (models::panda_scenario<6>()), with the stack of each step.
+minorctl_add_firmware(minorctl-stepcount-panda SOURCES firmware/stepcount_panda_main.cpp
+  $<TARGET_OBJECTS:minorctl_panda_step>)
+target_compile_definitions(minorctl-stepcount-panda PRIVATE MINORCTL_STEPCOUNT_STEPS=${MINORCTL_STEPCOUNT_STEPS})
 # Is newlib's libm bit-identical to the host's for the functions the core calls? (docs/embedded.md)
 minorctl_add_firmware(minorctl-probe-libm SOURCES probes/libm_probe.cpp)
 if(NOT MINORCTL_TARGET_NDEBUG)
@@ -78,7 +90,7 @@ foreach(probe new malloc printf)
 endforeach()
 
 # What the target checks (tests/target/checks) need to know about this build.
-set(_images "minorctl-smoke;minorctl-probe-fault;minorctl-experiment;minorctl-stepcount;minorctl-probe-libm")
+set(_images "minorctl-smoke;minorctl-probe-fault;minorctl-experiment;minorctl-stepcount;minorctl-stepcount-panda;minorctl-probe-libm")
 if(NOT MINORCTL_TARGET_NDEBUG)
   list(APPEND _images minorctl-probe-assert)
 endif()

@@ -27,3 +27,40 @@ minorctl_core_test(core_no_allocation_test LABEL unit SOURCES no_allocation_test
 
 # The paper's experiment (Sec. 4) in closed loop.
 minorctl_core_test(core_paper_experiment_test LABEL sim SOURCES paper_experiment_test.cpp)
+
+# ---- The spatial core (SerialArm, models, adjugate, structural zeros, rotations): issue 9, sec. 5 ----
+# Kinematics and dynamics of SerialArm against independent references, the adjugate, the
+# structural zeros of the shipped arms, rotation vectors and the constexpr trigonometry.
+minorctl_core_test(core_spatial_test LABEL unit SOURCES
+  serial_arm_test.cpp
+  adjugate_test.cpp
+  structural_zeros_test.cpp
+  rotation_test.cpp)
+
+# The four laws in closed loop on the Panda's pose task (a smoke test of the spatial core in use).
+minorctl_core_test(core_serial_arm_closed_loop_test LABEL sim SOURCES serial_arm_closed_loop_test.cpp)
+
+# No heap in the spatial step (10^6 proposed steps on the Panda): its own binary, because it
+# replaces the global operator new (allocation_probe.hpp).
+minorctl_core_test(core_serial_arm_no_allocation_test LABEL unit SOURCES serial_arm_no_allocation_test.cpp)
+
+# SerialArm against KDL (liborocos-kdl-dev, installed by tools/scripts/deps.sh), with the KDL chain
+# of tools/common (minorctl/tools/kdl_chain.hpp, which the benchmark's KDL peer shares). Without KDL
+# the check does not vanish: a test that fails with the reason takes its place.
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  find_library(MINORCTL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl)
+  find_path(MINORCTL_KDL_INCLUDE_DIR kdl/chaindynparam.hpp HINTS ${orocos_kdl_INCLUDE_DIRS})
+endif()
+if(MINORCTL_KDL_LIBRARY AND MINORCTL_KDL_INCLUDE_DIR)
+  minorctl_core_test(core_serial_arm_kdl_test LABEL unit SOURCES serial_arm_kdl_test.cpp
+    LIBS ${MINORCTL_KDL_LIBRARY})
+  target_include_directories(core_serial_arm_kdl_test SYSTEM PRIVATE ${MINORCTL_KDL_INCLUDE_DIR})
+  target_include_directories(core_serial_arm_kdl_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/include)
+else()
+  message(WARNING "KDL (liborocos-kdl-dev) not found: core_serial_arm_kdl_test is replaced by a failing test; "
+                  "install it with tools/scripts/deps.sh")
+  add_test(NAME SerialArmKdl.KdlIsInstalled
+    COMMAND sh -c "echo 'KDL (liborocos-kdl-dev) was not found when this tree was configured: install it (tools/scripts/deps.sh) and re-run cmake' >&2; exit 1")
+  set_tests_properties(SerialArmKdl.KdlIsInstalled PROPERTIES LABELS unit)
+endif()

@@ -59,11 +59,11 @@ PlanarArm<N, double> random_arm(std::mt19937& rng, double gravity_scale = 9.81) 
   for (auto& l : arm.links) {
     l.length_m = 0.3 + 1.2 * u(rng);
     l.mass_kg = 0.5 + 4.5 * u(rng);
-    l.com_m = Vec<double, 2>((0.1 + 0.8 * u(rng)) * l.length_m, (u(rng) - 0.5) * 0.4 * l.length_m);
+    l.com_m = {(0.1 + 0.8 * u(rng)) * l.length_m, (u(rng) - 0.5) * 0.4 * l.length_m};
     l.inertia_kgm2 = 0.01 + 0.5 * u(rng);
   }
   const double ang = -1.57 + 0.4 * (u(rng) - 0.5);
-  arm.gravity_mps2 = gravity_scale * Vec<double, 2>(std::cos(ang), std::sin(ang));
+  arm.gravity_mps2 = {gravity_scale * std::cos(ang), gravity_scale * std::sin(ang)};
   return arm;
 }
 
@@ -73,10 +73,10 @@ PlanarArm<N, To> cast_arm(const PlanarArm<N, From>& a) {
   for (int i = 0; i < N; ++i) {
     b.links[i].length_m = static_cast<To>(a.links[i].length_m);
     b.links[i].mass_kg = static_cast<To>(a.links[i].mass_kg);
-    b.links[i].com_m = a.links[i].com_m.template cast<To>();
+    b.links[i].com_m = {static_cast<To>(a.links[i].com_m[0]), static_cast<To>(a.links[i].com_m[1])};
     b.links[i].inertia_kgm2 = static_cast<To>(a.links[i].inertia_kgm2);
   }
-  b.gravity_mps2 = a.gravity_mps2.template cast<To>();
+  b.gravity_mps2 = {static_cast<To>(a.gravity_mps2[0]), static_cast<To>(a.gravity_mps2[1])};
   return b;
 }
 
@@ -129,7 +129,7 @@ std::array<Eigen::Vector2d, N> com_positions(const PlanarArm<N, double>& arm, co
   std::array<Eigen::Vector2d, N> c{};
   for (int i = 0; i < N; ++i) {
     const Eigen::Rotation2Dd R(phi[i]);
-    c[i] = p[i] + R * Eigen::Vector2d(arm.links[i].com_m.x(), arm.links[i].com_m.y());
+    c[i] = p[i] + R * Eigen::Vector2d(arm.links[i].com_m[0], arm.links[i].com_m[1]);
   }
   return c;
 }
@@ -169,7 +169,7 @@ double kinetic_energy(const PlanarArm<N, double>& arm, const Vec<double, N>& q, 
 template <int N>
 double potential_energy(const PlanarArm<N, double>& arm, const Vec<double, N>& q) {
   const auto c = com_positions<N>(arm, q);
-  const Eigen::Vector2d g(arm.gravity_mps2.x(), arm.gravity_mps2.y());
+  const Eigen::Vector2d g(arm.gravity_mps2[0], arm.gravity_mps2[1]);
   double V = 0;
   for (int i = 0; i < N; ++i) V -= arm.links[i].mass_kg * g.dot(c[i]);
   return V;

@@ -139,7 +139,7 @@ TEST(NoAllocation, ProbesDetectOperatorNewAndEigenHeap) {
 template <typename Scalar, int N>
 void expect_no_allocation_in_closed_loop(Method method) {
   using Arm = PlanarArm<N, Scalar>;
-  Scenario<Scalar, N> sc;
+  PlanarScenario<Scalar, N> sc;
   if constexpr (N == 3) {
     sc = paper_scenario<Scalar>(Scalar(9.81));
   } else {
@@ -217,7 +217,7 @@ TEST(NoAllocation, SimulateTheWholePaperExperiment) {
   for (Method m : kAllMethods) {
     AllocationProbe probe;
     int samples = 0;
-    simulate(sc, m, [&](const Sample<double, 3>&) { return ++samples > 0; });
+    simulate(sc, m, [&](const auto&) { return ++samples > 0; });
     probe.stop();
     EXPECT_EQ(samples, 1501);
     EXPECT_EQ(probe.new_calls(), 0) << to_string(m);

@@ -47,7 +47,7 @@ RunSummary run(Scalar gravity, Method method, Scalar clik = Scalar(0)) {
   RunSummary r;
   std::array<double, 3> initial{};
   double sum_sq = 0;
-  r.worst = simulate(sc, method, [&](const Sample<Scalar, 3>& s) {
+  r.worst = simulate(sc, method, [&](const auto& s) {
     const double t1 = static_cast<double>(s.state.q_rad[0]), t2 = static_cast<double>(s.state.q_rad[1]),
                  t3 = static_cast<double>(s.state.q_rad[2]);
     const auto d = unit_link_minors(t2, t3);

@@ -130,8 +130,8 @@ TYPED_TEST(PlanarArmDynamics, BiasTorqueWithoutGravityMatchesLagrangeEquations) 
   constexpr int N = TypeParam::N;
   for (int trial = 0; trial < 10; ++trial) {
     auto s = this->random_state();
-    s.arm_d.gravity_mps2.setZero();
-    s.arm.gravity_mps2.setZero();
+    s.arm_d.gravity_mps2 = {0.0, 0.0};
+    s.arm.gravity_mps2 = {typename TypeParam::Scalar(0), typename TypeParam::Scalar(0)};
     const Eigen::VectorXd ref = ref_bias<N>(s.arm_d, s.q, s.dq);
     EXPECT_TRUE(near_matrix(s.arm.bias_torque(this->as_scalar(s.q), this->as_scalar(s.dq)), ref, this->tolerance(), max_abs(ref)));
   }

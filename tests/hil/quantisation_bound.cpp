@@ -130,7 +130,7 @@ class Perturber {
 };
 
 // The closed loop with errors; nullptr perturber: the nominal minorctl-sim run.
-std::vector<Row> run(const Scenario<double, kN>& sc, Method method, Perturber* p, int hold_steps) {
+std::vector<Row> run(const PlanarScenario<double, kN>& sc, Method method, Perturber* p, int hold_steps) {
   const double dt = sc.law.period_s;
   JointState<Arm> s;
   s.q_rad = sc.q0_rad;
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   Method method;
-  Scenario<double, kN> sc;
+  PlanarScenario<double, kN> sc = paper_scenario<double>();
   std::string error;
   if (!parse_method(method_name, method) || !flags.build(sc, error)) {
     std::fprintf(stderr, "hil-quantisation-bound: error: bad method or scenario %s\n", error.c_str());

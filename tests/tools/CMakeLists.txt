@@ -8,3 +8,7 @@ if(TARGET minorctl-sim)
 endif()
 add_test(NAME CoreUsableFromAnotherProject COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(CoreUsableFromAnotherProject PROPERTIES LABELS unit)
+# minorctl-model: the URDF route (generated headers equal the shipped models, --eval, bad input).
+if(TARGET minorctl-model)
+  add_subdirectory(model)
+endif()

@@ -29,7 +29,7 @@ using Master = bus::DriveMaster<double, 8>;
 std::uint32_t now_us() { return static_cast<std::uint32_t>(tools::monotonic_ns() / 1000); }
 
 struct LoggedCycle {
-  tools::RunRow<kN> row;
+  tools::RunRow<kN, 2> row;
   double period_us = 0;
   double compute_us = 0;
 };
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   canopen::NodeList<8> nodes;
   std::string error;
   flags.dt_s = 1.0 / rate_hz;
-  Scenario<double, kN> sc;
+  PlanarScenario<double, kN> sc = paper_scenario<double>();
   if (!tools::build_node_list(node_ids, kN, nodes, error) || !flags.build(sc, error)) {
     std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
     return 2;
@@ -304,7 +304,7 @@ int main(int argc, char** argv) {
       lc.row.dq_radps = dq;
       lc.row.tau_Nm = tau;
       lc.row.minors = minors(sc.arm.jacobian(q));
-      lc.row.measure = minor_measure<double, tools::RunRow<kN>::kMinors>(lc.row.minors);
+      lc.row.measure = minor_measure<double, tools::RunRow<kN, 2>::kMinors>(lc.row.minors);
       lc.row.task_err_m = (step_in.target.position_m - sc.arm.forward_kinematics(q)).norm();
       lc.row.status = st;
       lc.period_us = this_period_us;
@@ -348,17 +348,17 @@ int main(int argc, char** argv) {
     if (!f) {
       std::fprintf(stderr, "minorctl-ctrl: error: --csv: cannot write '%s'\n", csv_path.c_str());
     } else {
-      std::fprintf(f, "%s,period_us,compute_us\n", tools::csv_header<kN>().c_str());
+      std::fprintf(f, "%s,period_us,compute_us\n", tools::csv_header<kN, 2>().c_str());
       for (const auto& lc : log) std::fprintf(f, "%s,%.3f,%.3f\n", tools::csv_row(lc.row).c_str(), lc.period_us, lc.compute_us);
       std::fclose(f);
     }
   }
-  tools::RunSummary<kN> sum;
+  tools::RunSummary<kN, 2> sum;
   // The summary covers the trajectory (t = 0..T), as minorctl-sim's does; the hold after it is in the CSV only.
   for (std::size_t i = 0; i < log.size() && i < static_cast<std::size_t>(sc.sample_count()); ++i) sum.add(log[i].row);
   const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
   if (summary) {
-    std::printf("%s", tools::summary_table<kN>({{to_string(method), sum}}).c_str());
+    std::printf("%s", tools::summary_table<kN, 2>({{to_string(method), sum}}).c_str());
     std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "
                 "deadline misses %zu, stale cycles %llu%s%s\n",
                 lockstep ? "lockstep" : "real time", rate_hz, ts.cycles, ts.mean_period_us, ts.p50_jitter_us, ts.p99_jitter_us,

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "minorctl/bus/simulated_drive.hpp"
-#include "minorctl/core/braked_dynamics.hpp"
+#include "minorctl/core/rk4.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -33,6 +33,7 @@ std::uint32_t now_us() { return static_cast<std::uint32_t>(tools::monotonic_ns()
 struct Plant {
   Arm arm;
   JointState<Arm> state;
+  Arm::Data data;  // the plant's workspace
   std::vector<bus::SimulatedDrive> drives;
   bus::Outbox<> out;
   platform::SocketCan* can = nullptr;
@@ -67,7 +68,7 @@ struct Plant {
   void integrate() {
     const Vec<double, kN> tau = torque_Nm();
     const unsigned braked = braked_mask();
-    state = braked_rk4_step(arm, state, tau, braked, period_s);
+    state = rk4_step(arm, data, state, tau, period_s, braked);
     t_s += period_s;
     ++steps;
     if (!state.q_rad.allFinite() || !state.dq_radps.allFinite()) {

@@ -19,7 +19,11 @@ DOC = os.path.join(ROOT, "docs", "results.md")
 
 
 def sim(binary, *args):
-    return subprocess.run([binary, *args], check=True, capture_output=True, text=True).stdout
+    # A run that stops on a fault exits 1 and still prints its summary: that is a result, not an error.
+    r = subprocess.run([binary, *args], capture_output=True, text=True)
+    if r.returncode not in (0, 1):
+        raise SystemExit("make-results: %s %s failed: %s" % (binary, " ".join(args), r.stderr))
+    return r.stdout
 
 
 def blocks(binary):
@@ -38,7 +42,30 @@ def blocks(binary):
     out["clik"] = ("| CLIK gain [1/s] | peak \\|tau\\| [N m] | final error [m] | max error [m] |\n|---|---|---|---|\n"
                    "| 0 (paper) | %s | %s | %s |\n" % tuple(sim(binary, "--method", "proposed", "--summary").splitlines()[-1].split()[i] for i in (1, 7, 9))
                    + "| 10 | %s | %s | %s |\n" % (line[1], line[7], line[9]))
+    for arm, task in SPATIAL:
+        key = "%s-%s" % (arm, task)
+        out["summary-" + key] = "```\n" + sim(binary, "--arm", arm, "--task", task, "--method", "all", "--summary") + "```\n"
+        rows = ["| kappa | peak \\|tau\\| [N m] | smallest kept minor | which | sign change | final error [m] | max error [m] |",
+                "|---|---|---|---|---|---|---|"]
+        for k in ("0", "0.001", "0.01", "0.1", "1"):
+            lines = sim(binary, "--arm", arm, "--task", task, "--method", "proposed", "--summary", "--kappa", k).splitlines()
+            line = next(l for l in lines if l.startswith("proposed ")).split()
+            # spatial, > 7 kept minors: proposed peak rms min|kept| minor flip final m max m ...
+            # spatial, <= 7 kept minors: proposed peak rms d... flip final m max m ...
+            flip = line.index("yes") if "yes" in line[3:] else line.index("no")
+            if flip == 5:
+                smallest, which = line[3], line[4]
+            else:
+                vals = [float(v) for v in line[3:flip]]
+                smallest, which = "%.3g" % min(vals), "(%d)" % (vals.index(min(vals)) + 1)
+            rows.append("| %s | %s | %s | %s | %s | %s | %s |" % (k, line[1], smallest, which, line[flip], line[flip + 1],
+                                                                 line[flip + 3]))
+        out["kappa-" + key] = "\n".join(rows) + "\n"
     return out
+
+
+# The spatial arms of docs/results.md: (arm, task).
+SPATIAL = (("panda", "pose"), ("iiwa14", "position"))
 
 
 def main():
@@ -66,6 +93,12 @@ def main():
             sim(args.sim, "--method", "all", "--gravity", g, "--csv", tmp)
             subprocess.run([sys.executable, os.path.join(ROOT, "tools", "scripts", "plot.py"), tmp,
                             os.path.join(ROOT, "docs", "figures", d), "--title", "gravity %s m/s^2" % g], check=True)
+    for arm, task in SPATIAL:
+        with tempfile.TemporaryDirectory() as tmp:
+            subprocess.run([args.sim, "--arm", arm, "--task", task, "--method", "all", "--csv", tmp], capture_output=True)
+            subprocess.run([sys.executable, os.path.join(ROOT, "tools", "scripts", "plot_spatial.py"), tmp,
+                            os.path.join(ROOT, "docs", "figures", "%s-%s" % (arm, task)), "--title", "%s, %s" % (arm, task)],
+                           check=True)
     return 0
 
 

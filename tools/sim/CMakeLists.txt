@@ -1,4 +1,7 @@
 find_package(CLI11 REQUIRED)
-add_executable(minorctl-sim main.cpp)
+# One translation unit per arm: they compile in parallel.
+add_executable(minorctl-sim main.cpp run_planar3.cpp run_panda.cpp run_iiwa14.cpp)
 target_link_libraries(minorctl-sim PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11)
+# Line tables only: full debug info of the Eigen-heavy laws on 7 joints multiplies the compile time.
+target_compile_options(minorctl-sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1>)
 install(TARGETS minorctl-sim)

@@ -16,9 +16,10 @@
 #include "minorctl/bus/drive_master.hpp"
 #include "minorctl/bus/simulated_drive.hpp"
 #include "minorctl/can/loopback.hpp"
-#include "minorctl/core/braked_dynamics.hpp"
+#include "minorctl/core/rk4.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/minors.hpp"
+#include "stack_probe.hpp"
 
 namespace minorctl::firmware {
 
@@ -69,23 +70,6 @@ struct ExperimentResult {
   std::uint32_t step_stack_peak_bytes = 0;  // deepest stack of one control step (painted; 0 on the host)
 };
 
-// Stack used below `sp_before` since the last stack_repaint() (0 where the board does not paint).
-inline std::uint32_t stack_used_below(std::uintptr_t sp_before) {
-  const std::size_t peak = board::stack_peak_bytes();
-  const std::uintptr_t above = board::stack_end() - sp_before;
-  return board::stack_end() == 0 || peak < above ? 0u : static_cast<std::uint32_t>(peak - above);
-}
-
-inline std::uintptr_t current_sp() {
-#if defined(__arm__)
-  std::uintptr_t sp = 0;
-  asm volatile("mov %0, sp" : "=r"(sp));
-  return sp;
-#else
-  return 0;
-#endif
-}
-
 class ClosedLoop {
  public:
   static constexpr std::uint8_t kFirstNode = 1;
@@ -93,7 +77,7 @@ class ClosedLoop {
   static constexpr int kConfigRounds = 64;
   static constexpr std::uint32_t kRatedTorque_mNm = 200'000;  // as minorctl-plant's default
 
-  ClosedLoop(const Scenario<Scalar, kJoints>& sc, Method method)
+  ClosedLoop(const PlanarScenario<Scalar, kJoints>& sc, Method method)
       : sc_(sc),
         period_us_(static_cast<std::uint32_t>(sc.law.period_s * Scalar(1e6f) + Scalar(0.5f))),
         master_(make_nodes(), master_config()),
@@ -214,7 +198,7 @@ class ClosedLoop {
       tau[j] = t;
       braked |= d.brake_engaged() ? (1u << j) : 0u;
     }
-    const JointState<Arm> next = braked_rk4_step(sc_.arm, state_, tau, braked, sc_.law.period_s);
+    const JointState<Arm> next = rk4_step(sc_.arm, plant_data_, state_, tau, sc_.law.period_s, braked);
     if (next.q_rad.allFinite() && next.dq_radps.allFinite()) {
       state_ = next;
     } else {  // as minorctl-plant: a diverged arm faults every drive and stays where it was
@@ -350,7 +334,7 @@ class ClosedLoop {
     pump_controller();
   }
 
-  const Scenario<Scalar, kJoints>& sc_;
+  const PlanarScenario<Scalar, kJoints>& sc_;
   std::uint32_t period_us_;
   std::uint32_t now_us_ = 0;
   can::LoopbackBus<32, 2> bus_;
@@ -360,6 +344,7 @@ class ClosedLoop {
   Master master_;
   std::array<bus::SimulatedDrive, kJoints> drives_;
   JointState<Arm> state_{};
+  typename Arm::Data plant_data_{};  // the simulated arm's workspace
   Law law_;
   StraightLineTrajectory<Scalar, 2> path_;
   StepIn in_{};

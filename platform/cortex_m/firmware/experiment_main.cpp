@@ -69,7 +69,7 @@ void print_result(const firmware::ExperimentResult& r) {
 
 int main() {
   print_line("scalar_bytes", static_cast<std::int64_t>(sizeof(Scalar)));
-  const Scenario<Scalar, firmware::kJoints> sc = paper_scenario<Scalar>(Scalar(9.81));
+  const PlanarScenario<Scalar, firmware::kJoints> sc = paper_scenario<Scalar>(Scalar(9.81));
   print_line("samples_per_law", static_cast<std::int64_t>(sc.sample_count()));
   bool ok = true;
   for (Method m : kAllMethods) {

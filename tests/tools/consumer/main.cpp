@@ -5,6 +5,6 @@ int main() {
   using namespace minorctl;
   auto sc = paper_scenario<double>();
   int steps = 0;
-  const StepStatus st = simulate(sc, Method::kProposed, [&](const Sample<double, 3>&) { return ++steps < 10; });
+  const StepStatus st = simulate(sc, Method::kProposed, [&](const auto&) { return ++steps < 10; });
   return (st == StepStatus::kOk && steps == 10) ? 0 : 1;
 }

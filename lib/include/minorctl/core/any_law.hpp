@@ -1,6 +1,7 @@
 #pragma once
-// The four laws behind one value type, chosen at run time by Method. All four live in the object
-// (no heap, no virtual calls); step() dispatches on the method.
+// The four laws behind one value type, chosen at run time by Method: one configuration, one
+// workspace and the four step kernels (only the proposed law has state) in the object, no heap,
+// no virtual calls; step() dispatches on the method.
 #include <cstdint>
 #include <string_view>
 
@@ -47,10 +48,15 @@ class AnyLaw {
   using Output = StepOutput<Scalar, N>;
   using Config = LawConfig<Scalar, N>;
 
-  AnyLaw(Method method, const Arm& arm, const Config& cfg)
-      : method_(method), proposed_(arm, cfg), khatib_(arm, cfg), hollerbach_suh_(arm, cfg), rdc_(arm, cfg) {}
+  // Keeps a reference to the model, which must outlive the law, and one copy of the configuration.
+  AnyLaw(Method method, const Arm& model, const Config& cfg) : method_(method), model_(&model), cfg_(cfg) {}
+  AnyLaw(Method method, const Arm&& model, const Config& cfg) = delete;
 
   Method method() const { return method_; }
+  const Arm& model() const { return *model_; }
+  const Config& config() const { return cfg_; }
+  // The workspace of the last step: frames, J, M, N at the last measured state.
+  const typename Arm::Data& data() const { return data_; }
 
   void reset() {
     proposed_.reset();
@@ -61,10 +67,10 @@ class AnyLaw {
 
   StepStatus step(const Input& in, Output& out) {
     switch (method_) {
-      case Method::kProposed: return proposed_.step(in, out);
-      case Method::kKhatib: return khatib_.step(in, out);
-      case Method::kHollerbachSuh: return hollerbach_suh_.step(in, out);
-      case Method::kRdc: return rdc_.step(in, out);
+      case Method::kProposed: return proposed_.step(*model_, cfg_, data_, in, out);
+      case Method::kKhatib: return khatib_.step(*model_, cfg_, data_, in, out);
+      case Method::kHollerbachSuh: return hollerbach_suh_.step(*model_, cfg_, data_, in, out);
+      case Method::kRdc: return rdc_.step(*model_, cfg_, data_, in, out);
     }
     fail_step(out, StepStatus::kInvalidInput);
     return out.status;
@@ -72,10 +78,13 @@ class AnyLaw {
 
  private:
   Method method_;
-  ProposedLaw<Arm> proposed_;
-  KhatibLaw<Arm> khatib_;
-  HollerbachSuhLaw<Arm> hollerbach_suh_;
-  RdcLaw<Arm> rdc_;
+  const Arm* model_;
+  Config cfg_;
+  typename Arm::Data data_{};
+  ProposedStep<Arm> proposed_;
+  [[no_unique_address]] KhatibStep<Arm> khatib_;
+  [[no_unique_address]] HollerbachSuhStep<Arm> hollerbach_suh_;
+  [[no_unique_address]] RdcStep<Arm> rdc_;
 };
 
 }  // namespace minorctl

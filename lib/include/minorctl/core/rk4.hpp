@@ -1,6 +1,12 @@
 #pragma once
 // The simulated plant: ddtheta = M^-1 (tau - N) of Eq. (1), integrated by fourth-order Runge-Kutta
 // with tau held constant over the sample (a zero-order hold, as a drive applies its command).
+//
+// Joints can be held by their brakes (braked_mask, bit j for joint j): a braked joint has zero
+// velocity and zero acceleration, the free joints move under the constrained dynamics
+// M_ff ddq_f = tau_f - N_f. Written as one N x N system: the braked rows and columns of M become
+// identity, their right-hand side zero, so the free subsystem is solved exactly and no allocation
+// is needed. minorctl-plant and the firmware's simulated arm use the brakes.
 #include <Eigen/Cholesky>
 
 #include "minorctl/core/arm_model.hpp"
@@ -13,31 +19,66 @@ struct JointState {
   typename Arm::JointVector dq_radps = Arm::JointVector::Zero();
 };
 
+// ddtheta at (theta, dtheta) under tau, with the braked joints held. data is the workspace.
 template <ArmModel Arm>
-typename Arm::JointVector forward_dynamics(const Arm& arm, const typename Arm::JointVector& q,
-                                           const typename Arm::JointVector& dq,
-                                           const typename Arm::JointVector& tau_Nm) {
-  const Eigen::LDLT<typename Arm::JointMatrix> ldlt(arm.mass_matrix(q));
-  return ldlt.solve(typename Arm::JointVector(tau_Nm - arm.bias_torque(q, dq)));
+typename Arm::JointVector forward_dynamics(const Arm& model, typename Arm::Data& data,
+                                           const typename Arm::JointVector& q, const typename Arm::JointVector& dq,
+                                           const typename Arm::JointVector& tau_Nm, unsigned braked_mask = 0) {
+  model.compute_frames(data, q);
+  model.compute_dynamics(data, dq);
+  typename Arm::JointVector rhs = tau_Nm - data.bias_Nm;
+  if (braked_mask == 0) return Eigen::LDLT<typename Arm::JointMatrix>(data.mass).solve(rhs);
+  typename Arm::JointMatrix Mb = data.mass;
+  for (int j = 0; j < Arm::kJoints; ++j) {
+    if ((braked_mask >> j) & 1u) {
+      Mb.row(j).setZero();
+      Mb.col(j).setZero();
+      Mb(j, j) = 1;
+      rhs[j] = 0;
+    }
+  }
+  return Eigen::LDLT<typename Arm::JointMatrix>(Mb).solve(rhs);
 }
 
+// The same with a workspace of its own, for one-off calls.
 template <ArmModel Arm>
-JointState<Arm> rk4_step(const Arm& arm, const JointState<Arm>& s, const typename Arm::JointVector& tau_Nm,
-                         typename Arm::Scalar dt_s) {
+typename Arm::JointVector forward_dynamics(const Arm& model, const typename Arm::JointVector& q,
+                                           const typename Arm::JointVector& dq,
+                                           const typename Arm::JointVector& tau_Nm, unsigned braked_mask = 0) {
+  typename Arm::Data data;
+  return forward_dynamics(model, data, q, dq, tau_Nm, braked_mask);
+}
+
+// One RK4 step of dt_s; the braked joints start (and stay) at zero velocity.
+template <ArmModel Arm>
+JointState<Arm> rk4_step(const Arm& model, typename Arm::Data& data, JointState<Arm> s,
+                         const typename Arm::JointVector& tau_Nm, typename Arm::Scalar dt_s, unsigned braked_mask = 0) {
   using V = typename Arm::JointVector;
   using S = typename Arm::Scalar;
+  for (int j = 0; j < Arm::kJoints; ++j) {
+    if ((braked_mask >> j) & 1u) s.dq_radps[j] = 0;
+  }
+  auto f = [&](const V& q, const V& dq) { return forward_dynamics(model, data, q, dq, tau_Nm, braked_mask); };
   const V k1q = s.dq_radps;
-  const V k1v = forward_dynamics(arm, s.q_rad, s.dq_radps, tau_Nm);
+  const V k1v = f(s.q_rad, s.dq_radps);
   const V k2q = s.dq_radps + S(0.5) * dt_s * k1v;
-  const V k2v = forward_dynamics(arm, V(s.q_rad + S(0.5) * dt_s * k1q), k2q, tau_Nm);
+  const V k2v = f(V(s.q_rad + S(0.5) * dt_s * k1q), k2q);
   const V k3q = s.dq_radps + S(0.5) * dt_s * k2v;
-  const V k3v = forward_dynamics(arm, V(s.q_rad + S(0.5) * dt_s * k2q), k3q, tau_Nm);
+  const V k3v = f(V(s.q_rad + S(0.5) * dt_s * k2q), k3q);
   const V k4q = s.dq_radps + dt_s * k3v;
-  const V k4v = forward_dynamics(arm, V(s.q_rad + dt_s * k3q), k4q, tau_Nm);
+  const V k4v = f(V(s.q_rad + dt_s * k3q), k4q);
   JointState<Arm> next;
   next.q_rad = s.q_rad + (dt_s / S(6)) * (k1q + S(2) * k2q + S(2) * k3q + k4q);
   next.dq_radps = s.dq_radps + (dt_s / S(6)) * (k1v + S(2) * k2v + S(2) * k3v + k4v);
   return next;
+}
+
+// The same with a workspace of its own, for one-off calls.
+template <ArmModel Arm>
+JointState<Arm> rk4_step(const Arm& model, const JointState<Arm>& s, const typename Arm::JointVector& tau_Nm,
+                         typename Arm::Scalar dt_s, unsigned braked_mask = 0) {
+  typename Arm::Data data;
+  return rk4_step(model, data, s, tau_Nm, dt_s, braked_mask);
 }
 
 }  // namespace minorctl

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "minorctl/core/arm_model.hpp"
+#include "minorctl/core/laws/law.hpp"
 #include "minorctl/core/pseudoinverse.hpp"
 #include "minorctl/core/step_guard.hpp"
 #include "minorctl/core/task_command.hpp"
@@ -16,31 +17,25 @@
 namespace minorctl {
 
 template <ArmModel Arm>
-class HollerbachSuhLaw {
- public:
+struct HollerbachSuhStep {
   using Scalar = typename Arm::Scalar;
   static constexpr int N = Arm::kJoints;
   static constexpr int M = Arm::kTaskDim;
   static constexpr int R = N - M;
-  using Input = StepInput<Scalar, N, M>;
-  using Output = StepOutput<Scalar, N>;
-  using Config = LawConfig<Scalar, N>;
 
-  HollerbachSuhLaw(const Arm& arm, const Config& cfg) : arm_(arm), cfg_(cfg) {}
   void reset() {}
 
-  StepStatus step(const Input& in, Output& out) {
+  StepStatus step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
+                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
     if (!begin_step(in, out)) return out.status;
-    const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
-    const auto& J = terms.J;
-    const auto& mass = terms.mass;
-    const auto& bias = terms.bias_Nm;
-    const auto& ddx = terms.ddx_cmd;
-    const auto pinv = pseudo_inverse(J, cfg_.damping);
+    const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
+    const auto& J = data.J;
+    const auto& mass = data.mass;
+    const auto pinv = pseudo_inverse(J, cfg.damping);
     out.sigma_min = pinv.sigma_min;
     out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
     const Vec<Scalar, N> ddq_hat = pinv.matrix * ddx;
-    const Vec<Scalar, N> tau_hat = mass * ddq_hat + bias;  // Eq. (5)
+    const Vec<Scalar, N> tau_hat = mass * ddq_hat + data.bias_Nm;  // Eq. (5)
 
     const Mat<Scalar, N, R> Z = null_space_basis(J);
     const Mat<Scalar, N, R> B = mass * Z;
@@ -49,13 +44,12 @@ class HollerbachSuhLaw {
     const Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
     // The acceleration this torque produces: ddq_hat minus the removed self-motion Z coeff.
     out.ddq_command_radps2 = ddq_hat - Z * coeff;
-    finish_step(cfg_, tau, out);
+    finish_step(cfg, tau, out);
     return out.status;
   }
-
- private:
-  Arm arm_;
-  Config cfg_;
 };
+
+template <ArmModel Arm>
+using HollerbachSuhLaw = Law<Arm, HollerbachSuhStep>;
 
 }  // namespace minorctl

@@ -2,11 +2,13 @@
 // Hirose and Ma's redundancy decomposition control (Sec. 2): for each of the C(N, M) joint
 // subsets, the other N - M joints keep their velocity over the sample (zero acceleration) and
 // the subset's accelerations solve J_s ddtheta_s = ddx* with its M x M sub-Jacobian; the torque
-// tau = M ddtheta + N (Eq. (1)) of smallest norm wins.
+// tau = M ddtheta + N (Eq. (1)) of smallest norm wins. Subsets whose minor is masked out (zero by
+// structure) are never candidates.
 #include <Eigen/LU>
 
 #include "minorctl/core/arm_model.hpp"
 #include "minorctl/core/combinatorics.hpp"
+#include "minorctl/core/laws/law.hpp"
 #include "minorctl/core/minors.hpp"
 #include "minorctl/core/pseudoinverse.hpp"
 #include "minorctl/core/step_guard.hpp"
@@ -15,27 +17,23 @@
 namespace minorctl {
 
 template <ArmModel Arm>
-class RdcLaw {
- public:
+struct RdcStep {
   using Scalar = typename Arm::Scalar;
   static constexpr int N = Arm::kJoints;
   static constexpr int M = Arm::kTaskDim;
-  using Input = StepInput<Scalar, N, M>;
-  using Output = StepOutput<Scalar, N>;
-  using Config = LawConfig<Scalar, N>;
 
-  RdcLaw(const Arm& arm, const Config& cfg) : arm_(arm), cfg_(cfg) {}
   void reset() {}
 
-  StepStatus step(const Input& in, Output& out) {
+  StepStatus step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
+                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
     using Sets = Subsets<N, M>;
     if (!begin_step(in, out)) return out.status;
-    const BaselineTerms<Arm> terms = baseline_terms(arm_, in, cfg_.task);
-    const auto& J = terms.J;
-    const auto& mass = terms.mass;
-    const auto& bias = terms.bias_Nm;
-    const auto& ddx = terms.ddx_cmd;
-    const Scalar s0 = cfg_.damping.singular_value_threshold;
+    const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
+    const auto& J = data.J;
+    const auto& mass = data.mass;
+    const auto& bias = data.bias_Nm;
+    const auto& mask = model.minor_mask();
+    const Scalar s0 = cfg.damping.singular_value_threshold;
     // A subset whose minor is below sigma_0^M is treated as singular and skipped.
     Scalar det_tolerance = Scalar(1);
     for (int i = 0; i < M; ++i) det_tolerance *= s0;
@@ -45,10 +43,12 @@ class RdcLaw {
     Scalar best_norm = Scalar(0);
     Vec<Scalar, N> best_tau = Vec<Scalar, N>::Zero();
     for (int c = 0; c < Sets::kCount; ++c) {
+      if (!mask.kept[c]) continue;
       const Mat<Scalar, M, M> A = sub_jacobian(J, Sets::kAll[c]);
-      const Scalar det = A.determinant();
+      const Eigen::PartialPivLU<Mat<Scalar, M, M>> lu(A);
+      const Scalar det = lu.determinant();
       if (!(det > det_tolerance || det < -det_tolerance)) continue;
-      const Vec<Scalar, M> dds = A.partialPivLu().solve(ddx);
+      const Vec<Scalar, M> dds = lu.solve(ddx);
       Vec<Scalar, N> ddq = Vec<Scalar, N>::Zero();
       for (int i = 0; i < M; ++i) ddq[Sets::kAll[c][i]] = dds[i];
       const Vec<Scalar, N> tau = mass * ddq + bias;
@@ -62,14 +62,14 @@ class RdcLaw {
     }
     if (out.rdc_subset < 0) {
       // Every subset singular: fall back to the damped pseudoinverse of the whole J.
-      const auto pinv = pseudo_inverse(J, cfg_.damping);
+      const auto pinv = pseudo_inverse(J, cfg.damping);
       out.ddq_command_radps2 = pinv.matrix * ddx;
       best_tau = mass * out.ddq_command_radps2 + bias;
       out.status = StepStatus::kNearSingular;
     } else if (out.sigma_min < s0) {
       out.status = StepStatus::kNearSingular;
     }
-    finish_step(cfg_, best_tau, out);
+    finish_step(cfg, best_tau, out);
     return out.status;
   }
 
@@ -79,8 +79,9 @@ class RdcLaw {
     const Scalar ev = smallest_eigenvalue<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()));
     return ev > Scalar(0) ? sqrt(ev) : Scalar(0);
   }
-  Arm arm_;
-  Config cfg_;
 };
+
+template <ArmModel Arm>
+using RdcLaw = Law<Arm, RdcStep>;
 
 }  // namespace minorctl

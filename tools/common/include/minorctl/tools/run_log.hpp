@@ -1,47 +1,72 @@
 #pragma once
 // What the host programs record of a closed-loop run: one CSV row per sample and the summary
 // statistics (peak and RMS torque norm, minors, task error). Shared by minorctl-sim and
-// minorctl-ctrl so both write the same columns.
+// minorctl-ctrl so both write the same columns. N joints, M task coordinates (2: the planar
+// arm; 3: a spatial arm's tool position; 6: its pose).
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "minorctl/core/combinatorics.hpp"
+#include "minorctl/core/minor_mask.hpp"
 #include "minorctl/core/minors.hpp"
 #include "minorctl/core/step_types.hpp"
 
 namespace minorctl::tools {
 
 // One sample of a run, in SI units.
-template <int N>
+template <int N, int M = 2>
 struct RunRow {
-  static constexpr int kMinors = binomial(N, 2);
+  static constexpr int kMinors = binomial(N, M);
+  static constexpr bool kSpatial = M != 2;
   double t_s = 0;
   Vec<double, N> q_rad = Vec<double, N>::Zero();
   Vec<double, N> dq_radps = Vec<double, N>::Zero();
   Vec<double, N> tau_Nm = Vec<double, N>::Zero();
-  Vec<double, kMinors> minors = Vec<double, kMinors>::Zero();
-  double measure = 0;     // H of Eq. (7)
-  double task_err_m = 0;  // |x_d - x|
+  Vec<double, kMinors> minors = Vec<double, kMinors>::Zero();  // masked ones 0
+  double measure = 0;        // H of Eq. (7) over the kept minors
+  double task_err_m = 0;     // |p_d - p|
+  double orient_err_rad = 0; // |log(R_d R^T)| (pose task only)
+  // Spatial arms: the joint origins and the tool point, base frame (for the plots).
+  std::array<Vec<double, 3>, N> joint_m{};
+  Vec<double, 3> tool_m = Vec<double, 3>::Zero();
   StepStatus status = StepStatus::kOk;
 };
 
-// Column names: t, q1..qN, dq1..dqN, tau1..tauN, tau_norm, minor_ij..., H, task_err, status.
-template <int N>
+// "12", "123456": the 1-based joints of minor c.
+template <int N, int M>
+std::string minor_name(int c) {
+  std::string s;
+  for (int j : Subsets<N, M>::kAll[c]) s += std::to_string(j + 1);
+  return s;
+}
+
+// Column names: t, q1..qN, dq1..dqN, tau1..tauN, tau_norm, minor_<joints>..., H, task_err,
+// [orient_err], [tool_x..z, j<i>_x..z], status.
+template <int N, int M = 2>
 std::string csv_header() {
   std::string h = "t";
   for (int j = 1; j <= N; ++j) h += ",q" + std::to_string(j);
   for (int j = 1; j <= N; ++j) h += ",dq" + std::to_string(j);
   for (int j = 1; j <= N; ++j) h += ",tau" + std::to_string(j);
   h += ",tau_norm";
-  for (const auto& s : Subsets<N, 2>::kAll) h += ",minor_" + std::to_string(s[0] + 1) + std::to_string(s[1] + 1);
-  h += ",H,task_err,status";
+  for (int c = 0; c < binomial(N, M); ++c) h += ",minor_" + minor_name<N, M>(c);
+  h += ",H,task_err";
+  if constexpr (M == 6) h += ",orient_err";
+  if constexpr (RunRow<N, M>::kSpatial) {
+    h += ",tool_x,tool_y,tool_z";
+    for (int j = 1; j <= N; ++j) {
+      for (const char* a : {"_x", "_y", "_z"}) h += ",j" + std::to_string(j) + a;
+    }
+  }
+  h += ",status";
   return h;
 }
 
-template <int N>
-std::string csv_row(const RunRow<N>& r) {
+template <int N, int M>
+std::string csv_row(const RunRow<N, M>& r) {
   std::string line;
   char buf[48];
   auto add = [&](double v) {
@@ -53,17 +78,25 @@ std::string csv_row(const RunRow<N>& r) {
   for (int j = 0; j < N; ++j) add(r.dq_radps[j]);
   for (int j = 0; j < N; ++j) add(r.tau_Nm[j]);
   add(r.tau_Nm.norm());
-  for (int c = 0; c < RunRow<N>::kMinors; ++c) add(r.minors[c]);
+  for (int c = 0; c < RunRow<N, M>::kMinors; ++c) add(r.minors[c]);
   add(r.measure);
   add(r.task_err_m);
+  if constexpr (M == 6) add(r.orient_err_rad);
+  if constexpr (RunRow<N, M>::kSpatial) {
+    for (int a = 0; a < 3; ++a) add(r.tool_m[a]);
+    for (int j = 0; j < N; ++j) {
+      for (int a = 0; a < 3; ++a) add(r.joint_m[j][a]);
+    }
+  }
   line += ",";
   line += to_string(r.status);
   return line;
 }
 
-template <int N>
+template <int N, int M = 2>
 struct RunSummary {
-  static constexpr int kMinors = binomial(N, 2);
+  static constexpr int kMinors = binomial(N, M);
+  MinorMask<N, M> mask = MinorMask<N, M>::all();  // the minors watched (a masked one is 0 throughout)
   int samples = 0;
   double peak_tau_norm_Nm = 0;
   double sum_tau_norm2 = 0;
@@ -72,49 +105,97 @@ struct RunSummary {
   bool minor_sign_changed = false;
   double final_task_err_m = 0;
   double max_task_err_m = 0;
+  double max_orient_err_rad = 0;
+  Vec<double, N> peak_abs_tau_Nm = Vec<double, N>::Zero();
   StepStatus worst_status = StepStatus::kOk;
 
-  void add(const RunRow<N>& r) {
+  void add(const RunRow<N, M>& r) {
     const double n = r.tau_Nm.norm();
     peak_tau_norm_Nm = std::fmax(peak_tau_norm_Nm, n);
     sum_tau_norm2 += n * n;
+    peak_abs_tau_Nm = peak_abs_tau_Nm.cwiseMax(r.tau_Nm.cwiseAbs());
     if (samples == 0) first_minor = r.minors;
     for (int c = 0; c < kMinors; ++c) {
+      if (!mask.kept[c]) continue;
       smallest_abs_minor[c] = std::fmin(smallest_abs_minor[c], std::fabs(r.minors[c]));
       // A sign change: strictly opposite signs, or a minor that reached exactly zero.
       if (r.minors[c] * first_minor[c] <= 0) minor_sign_changed = true;
     }
     final_task_err_m = r.task_err_m;
     max_task_err_m = std::fmax(max_task_err_m, r.task_err_m);
+    max_orient_err_rad = std::fmax(max_orient_err_rad, r.orient_err_rad);
     worst_status = worst(worst_status, r.status);
     ++samples;
   }
   double rms_tau_norm_Nm() const { return samples > 0 ? std::sqrt(sum_tau_norm2 / samples) : 0.0; }
+  // The smallest |minor| reached over the kept minors, and which (-1 if none is kept).
+  int smallest_kept_minor(double& value) const {
+    int best = -1;
+    value = INFINITY;
+    for (int c = 0; c < kMinors; ++c) {
+      if (mask.kept[c] && smallest_abs_minor[c] < value) {
+        value = smallest_abs_minor[c];
+        best = c;
+      }
+    }
+    return best;
+  }
 };
 
-// The summary table: one line per method.
-template <int N>
-std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N>>>& runs) {
+// The summary table: one line per method. Up to 7 kept minors get a column each; with more, one
+// column gives the smallest kept minor reached and which it was.
+template <int N, int M = 2>
+std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N, M>>>& runs) {
   std::string out;
   char buf[256];
+  const MinorMask<N, M> mask = runs.empty() ? MinorMask<N, M>::all() : runs.front().second.mask;
+  const bool per_minor = mask.kept_count() <= 7;
   std::snprintf(buf, sizeof buf, "%-15s %10s %10s", "method", "peak|tau|", "rms|tau|");
   out += buf;
-  for (const auto& s : Subsets<N, 2>::kAll) {
-    std::snprintf(buf, sizeof buf, " %9s", ("min|d" + std::to_string(s[0] + 1) + std::to_string(s[1] + 1) + "|").c_str());
+  if (per_minor) {
+    for (int c = 0; c < binomial(N, M); ++c) {
+      if (!mask.kept[c]) continue;
+      std::snprintf(buf, sizeof buf, " %9s", ("min|d" + minor_name<N, M>(c) + "|").c_str());
+      out += buf;
+    }
+  } else {
+    std::snprintf(buf, sizeof buf, " %10s %7s", "min|kept|", "minor");
     out += buf;
   }
-  std::snprintf(buf, sizeof buf, " %6s %11s %11s %s\n", "flip", "final_err", "max_err", "status");
+  std::snprintf(buf, sizeof buf, " %6s %11s %11s", "flip", "final_err", "max_err");
   out += buf;
+  if constexpr (M == 6) {
+    std::snprintf(buf, sizeof buf, " %12s", "max_orient");
+    out += buf;
+  }
+  out += " status\n";
   for (const auto& [name, s] : runs) {
     std::snprintf(buf, sizeof buf, "%-15s %10.1f %10.1f", name.c_str(), s.peak_tau_norm_Nm, s.rms_tau_norm_Nm());
     out += buf;
-    for (int c = 0; c < RunSummary<N>::kMinors; ++c) {
-      std::snprintf(buf, sizeof buf, " %9.4f", s.smallest_abs_minor[c]);
+    if (per_minor) {
+      for (int c = 0; c < RunSummary<N, M>::kMinors; ++c) {
+        if (!mask.kept[c]) continue;
+        // Spatial minors can be small numbers (m^3, m^3 rad^3): scientific notation there.
+        std::snprintf(buf, sizeof buf, (M != 2 && s.smallest_abs_minor[c] < 1e-3) ? " %9.2e" : " %9.4f",
+                      s.smallest_abs_minor[c]);
+        out += buf;
+      }
+    } else {
+      double v = 0;
+      const int c = s.smallest_kept_minor(v);
+      std::snprintf(buf, sizeof buf, " %10.3e %7s", v, c < 0 ? "-" : minor_name<N, M>(c).c_str());
       out += buf;
     }
-    std::snprintf(buf, sizeof buf, " %6s %9.4f m %9.4f m %s\n", s.minor_sign_changed ? "yes" : "no",
-                  s.final_task_err_m, s.max_task_err_m, to_string(s.worst_status));
+    std::snprintf(buf, sizeof buf, " %6s %9.4f m %9.4f m", s.minor_sign_changed ? "yes" : "no", s.final_task_err_m,
+                  s.max_task_err_m);
     out += buf;
+    if constexpr (M == 6) {
+      std::snprintf(buf, sizeof buf, " %8.4f rad", s.max_orient_err_rad);
+      out += buf;
+    }
+    out += " ";
+    out += to_string(s.worst_status);
+    out += "\n";
   }
   return out;
 }

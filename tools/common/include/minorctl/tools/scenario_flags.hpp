@@ -1,6 +1,7 @@
 #pragma once
 // The scenario and gain flags shared by minorctl-sim and minorctl-ctrl (GNU style, CLI11).
-// Defaults reproduce the paper's experiment (Sec. 4).
+// Defaults reproduce the paper's experiment (Sec. 4); on a spatial arm (minorctl-sim --arm) the
+// start pose and the line default to the arm's scenario (models/scenarios.hpp) unless given.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <string>
@@ -22,28 +23,36 @@ struct ScenarioFlags {
   std::vector<double> accel_mps2{1.4, -1.1};
   double clik_per_s = 0;
   double torque_limit_Nm = 0;  // 0: no limit
+  CLI::Option* q0_option = nullptr;
+  CLI::Option* accel_option = nullptr;
 
   // with_dt = false leaves out --dt (minorctl-ctrl takes the period from --rate).
   void add_to(CLI::App& app, bool with_dt = true) {
-    app.add_option("--gravity", gravity_mps2, "gravity along -y in m/s^2 (0: horizontal arm)")
+    app.add_option("--gravity", gravity_mps2, "gravity in m/s^2, along -y (planar) or -z (spatial arms); 0: none")
         ->capture_default_str()->check(CLI::Range(0.0, 100.0));
     app.add_option("--kappa", kappa, "null-space gain of Eq. (6)")->capture_default_str()->check(CLI::Range(0.0, 1e3));
     app.add_option("--kp", kp_per_s2, "position gain K_p = K'_p in s^-2")->capture_default_str()->check(CLI::Range(0.0, 1e6));
     app.add_option("--kv", kv_per_s, "velocity gain K_v = K'_v in s^-1")->capture_default_str()->check(CLI::Range(0.0, 1e4));
     if (with_dt) app.add_option("--dt", dt_s, "sampling period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
     app.add_option("--duration", duration_s, "trajectory duration T in s")->capture_default_str()->check(CLI::Range(1e-3, 3600.0));
-    app.add_option("--q0", q0_deg, "initial joint angles in degrees, comma separated (3 values)")
-        ->delimiter(',')->expected(3)->capture_default_str();
-    app.add_option("--accel", accel_mps2, "tangential acceleration over the first half in m/s^2 (x,y)")
-        ->delimiter(',')->expected(2)->capture_default_str();
+    q0_option = app.add_option("--q0", q0_deg, "initial joint angles in degrees, comma separated (one per joint)")
+        ->delimiter(',')->expected(1, 16)->capture_default_str();
+    accel_option = app.add_option("--accel", accel_mps2,
+                                  "tool acceleration over the first half in m/s^2 (x,y planar; x,y,z spatial)")
+        ->delimiter(',')->expected(1, 16)->capture_default_str();
     app.add_option("--clik", clik_per_s, "closed-loop task correction gain of the proposed law in s^-1 (0: off, as the paper)")
         ->capture_default_str()->check(CLI::Range(0.0, 1e4));
     app.add_option("--torque-limit", torque_limit_Nm, "per-joint torque limit in N m (0: none, as the paper)")
         ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   }
 
-  // The scenario; false (with a message) on values the flags' own checks cannot catch.
-  bool build(Scenario<double, 3>& sc, std::string& error) const {
+  // The scenario; false (with a message) on values the flags' own checks cannot catch. sc holds
+  // the arm's default scenario on entry (paper_scenario for the planar arm).
+  template <ArmModel Arm>
+  bool build(Scenario<Arm>& sc, std::string& error) const {
+    constexpr int N = Arm::kJoints;
+    constexpr bool kPlanar = Arm::kTaskDim == 2;
+    constexpr int kLine = kPlanar ? 2 : 3;  // the line's coordinates
     const std::pair<const char*, double> scalars[] = {
         {"--gravity", gravity_mps2}, {"--kappa", kappa}, {"--kp", kp_per_s2}, {"--kv", kv_per_s},
         {"--dt", dt_s}, {"--duration", duration_s}, {"--clik", clik_per_s}, {"--torque-limit", torque_limit_Nm}};
@@ -56,10 +65,29 @@ struct ScenarioFlags {
     for (double v : accel_mps2) {
       if (!std::isfinite(v)) { error = "--accel: values must be finite"; return false; }
     }
-    sc = paper_scenario<double>(gravity_mps2);
+    const bool q0_given = kPlanar || (q0_option != nullptr && q0_option->count() > 0);
+    const bool accel_given = kPlanar || (accel_option != nullptr && accel_option->count() > 0);
+    if (q0_given && static_cast<int>(q0_deg.size()) != N) {
+      error = "--q0: the arm has " + std::to_string(N) + " joints, got " + std::to_string(q0_deg.size()) + " angles";
+      return false;
+    }
+    if (accel_given && static_cast<int>(accel_mps2.size()) != kLine) {
+      error = "--accel: expected " + std::to_string(kLine) + " values, got " + std::to_string(accel_mps2.size());
+      return false;
+    }
+    if constexpr (kPlanar) {
+      sc.arm.gravity_mps2 = {0.0, -gravity_mps2};
+    } else {
+      sc.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity_mps2};
+    }
     const double deg = M_PI / 180.0;
-    sc.q0_rad = Vec<double, 3>(q0_deg[0] * deg, q0_deg[1] * deg, q0_deg[2] * deg);
-    sc.accel_mps2 = Vec<double, 2>(accel_mps2[0], accel_mps2[1]);
+    if (q0_given) {
+      for (int j = 0; j < N; ++j) sc.q0_rad[j] = q0_deg[static_cast<std::size_t>(j)] * deg;
+    }
+    if (accel_given) {
+      sc.accel_mps2.setZero();
+      for (int a = 0; a < kLine; ++a) sc.accel_mps2[a] = accel_mps2[static_cast<std::size_t>(a)];
+    }
     sc.duration_s = duration_s;
     sc.law.period_s = dt_s;
     sc.law.kappa = kappa;

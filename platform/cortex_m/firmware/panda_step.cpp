@@ -1,0 +1,14 @@
+// The Panda's control step (see panda_step.hpp). platform/cortex_m/CMakeLists.txt compiles this file
+// with -fstack-usage and -fcallgraph-info=su, the inputs of the static stack figure of docs/embedded.md.
+#include "panda_step.hpp"
+
+namespace minorctl::firmware::panda {
+
+StepStatus control_step(Law& law, const StepIn& in, StepOut& out) { return law.step(in, out); }
+
+StepStatus null_step(Law& law, const StepIn& in, StepOut& out) {
+  asm volatile("" : : "r"(&law), "r"(&in), "r"(&out) : "memory");  // keeps the call and its arguments
+  return StepStatus::kOk;
+}
+
+}  // namespace minorctl::firmware::panda

@@ -1,0 +1,16 @@
+# minorctl-model: a host code generator and model inspector (URDF -> model header, --eval, --minors).
+# Not built by cross builds: it runs on the build machine, and urdfdom is a host library.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 QUIET)
+find_package(urdfdom QUIET)  # Debian 12: liburdfdom-dev 3.0, CMake config with urdfdom:: targets
+if(NOT nlohmann_json_FOUND OR NOT urdfdom_FOUND)
+  message(STATUS "minorctl-model left out: needs liburdfdom-dev and nlohmann-json3-dev (tools/scripts/deps.sh)")
+  return()
+endif()
+add_executable(minorctl-model main.cpp urdf_chain.cpp)
+target_link_libraries(minorctl-model PRIVATE minorctl::core minorctl_policy CLI11::CLI11 nlohmann_json::nlohmann_json
+  urdfdom::urdfdom_model)
+install(TARGETS minorctl-model)

@@ -1,0 +1,149 @@
+#pragma once
+// One arm's runs of minorctl-sim: every method over the arm's scenario, the CSVs and the summary.
+// A template, instantiated once per arm in its own translation unit (run_<arm>.cpp), so that the
+// arms compile in parallel and in bounded memory.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "minorctl/minorctl.hpp"
+#include "minorctl/tools/run_log.hpp"
+#include "minorctl/tools/scenario_flags.hpp"
+
+namespace minorctl::sim {
+
+template <ArmModel Arm>
+struct RunResult {
+  tools::RunSummary<Arm::kJoints, Arm::kTaskDim> summary;
+  bool faulted = false;
+  double fault_t_s = 0;
+  StepStatus fault_status = StepStatus::kOk;
+};
+
+template <ArmModel Arm>
+RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
+  constexpr int N = Arm::kJoints;
+  constexpr int M = Arm::kTaskDim;
+  RunResult<Arm> res;
+  res.summary.mask = sc.arm.minor_mask();
+  if (csv) std::fprintf(csv, "%s\n", tools::csv_header<N, M>().c_str());
+  typename Arm::Data d;
+  simulate(sc, method, [&](const Sample<Arm>& s) {
+    tools::RunRow<N, M> row;
+    row.t_s = s.t_s;
+    row.q_rad = s.state.q_rad;
+    row.dq_radps = s.state.dq_radps;
+    row.tau_Nm = s.output.torque_Nm;
+    sc.arm.compute_frames(d, s.state.q_rad);
+    sc.arm.compute_kinematics(d, s.state.dq_radps);
+    row.minors = minors(d.J, sc.arm.minor_mask());
+    row.measure = minor_measure<double, tools::RunRow<N, M>::kMinors, N, M>(row.minors, sc.arm.minor_mask());
+    const auto e = sc.arm.task_error(d, s.input.target.position_m);
+    row.task_err_m = e.template head<(M == 2 ? 2 : 3)>().norm();
+    if constexpr (M == 6) row.orient_err_rad = e.template tail<3>().norm();
+    if constexpr (M != 2) {
+      for (int j = 0; j < N; ++j) row.joint_m[j] = d.p[j];
+      row.tool_m = d.p_tool;
+    }
+    row.status = s.output.status;
+    res.summary.add(row);
+    if (csv) std::fprintf(csv, "%s\n", tools::csv_row(row).c_str());
+    if (is_fault(s.output.status)) {
+      res.faulted = true;
+      res.fault_t_s = s.t_s;
+      res.fault_status = s.output.status;
+    }
+    return true;
+  });
+  return res;
+}
+
+// Runs every method on one arm's scenario; prints the summary; the exit status.
+template <ArmModel Arm>
+int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+            const std::string& csv_dir, bool summary, const char* arm_name) {
+  constexpr int N = Arm::kJoints;
+  constexpr int M = Arm::kTaskDim;
+  std::string error;
+  if (!flags.build(sc, error)) {
+    std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
+    return 2;
+  }
+  if constexpr (M != 2) {
+    // The arm's limits beside the runs, for the plots and tables (the model is their one source).
+    if (!csv_dir.empty()) {
+      const std::string path = (std::filesystem::path(csv_dir) / "limits.csv").string();
+      std::FILE* f = std::fopen(path.c_str(), "w");
+      if (!f) {
+        std::fprintf(stderr, "minorctl-sim: error: cannot write '%s'\n", path.c_str());
+        return 2;
+      }
+      std::fprintf(f, "joint,q_min,q_max,dq_max,tau_max\n");
+      for (int j = 0; j < N; ++j) {
+        const auto& l = sc.arm.chain.joints[j].limits;
+        std::fprintf(f, "%d,%.9g,%.9g,%.9g,%.9g\n", j + 1, l.q_min_rad, l.q_max_rad, l.dq_max_radps, l.torque_max_Nm);
+      }
+      std::fclose(f);
+    }
+  }
+  int exit_status = 0;
+  std::vector<std::pair<std::string, tools::RunSummary<N, M>>> table;
+  for (Method m : methods) {
+    std::FILE* csv = nullptr;
+    if (!csv_dir.empty()) {
+      const std::string path = (std::filesystem::path(csv_dir) / (std::string(to_string(m)) + ".csv")).string();
+      csv = std::fopen(path.c_str(), "w");
+      if (!csv) {
+        std::fprintf(stderr, "minorctl-sim: error: cannot write '%s'\n", path.c_str());
+        return 2;
+      }
+    }
+    const RunResult<Arm> r = run_one(sc, m, csv);
+    if (csv) std::fclose(csv);
+    if (r.faulted) {
+      std::fprintf(stderr, "minorctl-sim: %s: stopped at t = %.3f s: %s (the torque diverged); %d samples written\n",
+                   to_string(m), r.fault_t_s, to_string(r.fault_status), r.summary.samples);
+      exit_status = 1;
+    }
+    table.emplace_back(to_string(m), r.summary);
+  }
+  if (summary) {
+    const auto& mask = sc.arm.minor_mask();
+    if (mask.kept_count() < mask.kCount) {
+      std::string left_out;
+      for (int c = 0; c < mask.kCount; ++c) {
+        if (!mask.kept[c]) left_out += (left_out.empty() ? "" : " ") + tools::minor_name<N, M>(c);
+      }
+      std::printf("%s: %d of %d minors left out (zero by structure): %s\n", arm_name, mask.kCount - mask.kept_count(),
+                  mask.kCount, left_out.c_str());
+    }
+    std::printf("%s", tools::summary_table<N, M>(table).c_str());
+    if constexpr (M != 2) {
+      // Peak |tau_j| as a percentage of the joint's torque limit (the laws do not clamp unless
+      // --torque-limit is given); above 100 the run asks more than the motor can give.
+      std::printf("%-15s", "peak|tau_j|/limit [%]");
+      for (int j = 1; j <= N; ++j) std::printf(" %7s", ("j" + std::to_string(j)).c_str());
+      std::printf("\n");
+      for (const auto& [name, s] : table) {
+        std::printf("%-21s", name.c_str());
+        for (int j = 0; j < N; ++j) {
+          std::printf(" %7.0f", 100.0 * s.peak_abs_tau_Nm[j] / sc.arm.chain.joints[j].limits.torque_max_Nm);
+        }
+        std::printf("\n");
+      }
+    }
+  }
+  return exit_status;
+}
+
+
+// The per-arm entry points (run_<arm>.cpp); task_pose selects M = 6 on the spatial arms.
+int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
+                bool summary);
+int run_panda(bool task_pose, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+              const std::string& csv_dir, bool summary);
+int run_iiwa14(bool task_pose, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+               const std::string& csv_dir, bool summary);
+
+}  // namespace minorctl::sim
