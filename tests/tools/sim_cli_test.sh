@@ -7,14 +7,15 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
 
-for bad in "--method foo" "--q0 1,2" "--accel 1" "--dt -1" "--bogus" "--gravity nan" "--kappa x"; do
+for bad in "--method foo" "--q0 1,2" "--accel 1" "--dt -1" "--bogus" "--gravity nan" "--kappa x" \
+           "--arm ur5" "--task twist" "--task pose" "--arm panda --q0 1,2,3" "--arm iiwa14 --accel 1,2"; do
   $sim $bad > "$tmp/out" 2> "$tmp/err"; rc=$?
   check "'$bad' exits 2" "[ $rc -eq 2 ]"
   check "'$bad' prints one error line" "[ \$(wc -l < $tmp/err) -eq 1 ] && grep -q error $tmp/err"
 done
 
 $sim --help > "$tmp/help"; check "--help exits 0" "[ $? -eq 0 ]"
-for f in --method --gravity --kappa --kp --kv --dt --duration --q0 --accel --csv --summary; do
+for f in --method --arm --task --gravity --kappa --kp --kv --dt --duration --q0 --accel --csv --summary; do
   check "--help lists $f" "grep -q -- '$f' $tmp/help"
 done
 
@@ -22,6 +23,19 @@ $sim --method proposed --csv "$tmp/csv" > /dev/null; check "proposed run exits 0
 check "CSV header" "[ \"\$(head -1 $tmp/csv/proposed.csv | cut -d, -f1-17)\" = 't,q1,q2,q3,dq1,dq2,dq3,tau1,tau2,tau3,tau_norm,minor_12,minor_13,minor_23,H,task_err,status' ]"
 check "CSV has 1501 samples (0..3 s at 2 ms)" "[ \$(( \$(wc -l < $tmp/csv/proposed.csv) - 1 )) -eq 1501 ]"
 check "CSV last time is 3 s" "[ \"\$(tail -1 $tmp/csv/proposed.csv | cut -d, -f1)\" = 3 ]"
+
+# The spatial arms: 7 joints, one column per minor (7 for the pose task, 35 for the position task,
+# the masked ones 0), the tool and joint positions, the limits beside the runs.
+$sim --arm panda --task pose --method proposed --csv "$tmp/panda" --summary > "$tmp/panda.out"; rc=$?
+check "panda pose run exits 0" "[ $rc -eq 0 ]"
+check "panda CSV header" "head -1 $tmp/panda/proposed.csv | grep -q '^t,q1,q2,q3,q4,q5,q6,q7,dq1,.*,tau7,tau_norm,minor_123456,minor_123457,minor_123467,minor_123567,minor_124567,minor_134567,minor_234567,H,task_err,orient_err,tool_x,tool_y,tool_z,j1_x,'"
+check "panda limits.csv from the model" "grep -q '^2,-1.7628,1.7628,2.175,87$' $tmp/panda/limits.csv"
+check "panda summary has the limit table" "grep -q 'peak|tau_j|/limit' $tmp/panda.out"
+$sim --arm iiwa14 --task position --method proposed --csv "$tmp/iiwa" --summary > "$tmp/iiwa.out"; rc=$?
+check "iiwa14 position run exits 0" "[ $rc -eq 0 ]"
+check "iiwa14 summary names the 17 left-out minors" "grep -q '17 of 35 minors left out (zero by structure): 123 127' $tmp/iiwa.out"
+check "iiwa14 CSV has 35 minor columns" "[ \$(head -1 $tmp/iiwa/proposed.csv | tr , '\\n' | grep -c '^minor_') -eq 35 ]"
+check "iiwa14 masked minor 123 is 0" "[ \"\$(awk -F, 'NR==1{for(i=1;i<=NF;i++) if(\$i==\"minor_123\") c=i} NR==2{print \$c}' $tmp/iiwa/proposed.csv)\" = 0 ]"
 
 # A gain far beyond the sampling rate's stability limit makes the torque diverge.
 $sim --method khatib --kp 1e6 --kv 1e4 --dt 0.05 --duration 20 --csv "$tmp/div" > "$tmp/out" 2> "$tmp/err"; rc=$?

@@ -49,6 +49,7 @@ def blocks(binary):
                 "|---|---|---|---|---|---|---|"]
         for k in ("0", "0.001", "0.01", "0.1", "1"):
             lines = sim(binary, "--arm", arm, "--task", task, "--method", "proposed", "--summary", "--kappa", k).splitlines()
+            head = next(l for l in lines if l.startswith("method ")).split()
             line = next(l for l in lines if l.startswith("proposed ")).split()
             # spatial, > 7 kept minors: proposed peak rms min|kept| minor flip final m max m ...
             # spatial, <= 7 kept minors: proposed peak rms d... flip final m max m ...
@@ -57,7 +58,7 @@ def blocks(binary):
                 smallest, which = line[3], line[4]
             else:
                 vals = [float(v) for v in line[3:flip]]
-                smallest, which = "%.3g" % min(vals), "(%d)" % (vals.index(min(vals)) + 1)
+                smallest, which = "%.3g" % min(vals), head[3 + vals.index(min(vals))][5:-1]  # min|d123456| -> 123456
             rows.append("| %s | %s | %s | %s | %s | %s | %s |" % (k, line[1], smallest, which, line[flip], line[flip + 1],
                                                                  line[flip + 3]))
         out["kappa-" + key] = "\n".join(rows) + "\n"

@@ -128,7 +128,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
       for (const auto& [name, s] : table) {
         std::printf("%-21s", name.c_str());
         for (int j = 0; j < N; ++j) {
-          std::printf(" %7.0f", 100.0 * s.peak_abs_tau_Nm[j] / sc.arm.chain.joints[j].limits.torque_max_Nm);
+          const double percent = 100.0 * s.peak_abs_tau_Nm[j] / sc.arm.chain.joints[j].limits.torque_max_Nm;
+          std::printf(percent < 1e6 ? " %7.0f" : " %7.0e", percent);
         }
         std::printf("\n");
       }

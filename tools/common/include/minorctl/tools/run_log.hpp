@@ -170,7 +170,9 @@ std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N,
   }
   out += " status\n";
   for (const auto& [name, s] : runs) {
-    std::snprintf(buf, sizeof buf, "%-15s %10.1f %10.1f", name.c_str(), s.peak_tau_norm_Nm, s.rms_tau_norm_Nm());
+    // A diverging run's torques reach 1e50 and beyond: those in scientific notation.
+    std::snprintf(buf, sizeof buf, s.peak_tau_norm_Nm < 1e6 ? "%-15s %10.1f %10.1f" : "%-15s %10.2e %10.2e", name.c_str(),
+                  s.peak_tau_norm_Nm, s.rms_tau_norm_Nm());
     out += buf;
     if (per_minor) {
       for (int c = 0; c < RunSummary<N, M>::kMinors; ++c) {
