@@ -40,13 +40,18 @@ minorctl_core_test(core_spatial_test LABEL unit SOURCES
 # The four laws in closed loop on the Panda's pose task (a smoke test of the spatial core in use).
 minorctl_core_test(core_serial_arm_closed_loop_test LABEL sim SOURCES serial_arm_closed_loop_test.cpp)
 
-# No heap in the spatial step (10^6 proposed steps on the Panda): its own binary, because it
+# No heap in the spatial step (10^6 proposed steps on the Panda, 9 s; label sim, so the emulated
+# aarch64 tier leaves it out): its own binary, because it
 # replaces the global operator new (allocation_probe.hpp).
-minorctl_core_test(core_serial_arm_no_allocation_test LABEL unit SOURCES serial_arm_no_allocation_test.cpp)
+minorctl_core_test(core_serial_arm_no_allocation_test LABEL sim SOURCES serial_arm_no_allocation_test.cpp)
 
 # SerialArm against KDL (liborocos-kdl-dev, installed by tools/scripts/deps.sh), with the KDL chain
 # of tools/common (minorctl/tools/kdl_chain.hpp, which the benchmark's KDL peer shares). Without KDL
 # the check does not vanish: a test that fails with the reason takes its place.
+# Cross builds (aarch64) leave it out: KDL is a host library there, and the host tier runs it.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   find_library(MINORCTL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl)

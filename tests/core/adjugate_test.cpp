@@ -8,6 +8,8 @@
 // backward stable, so its adj and det are accurate to ~M^2 eps times the condition of A; random
 // Gaussian matrices of size <= 6 have cond ~ 10..1e3, hence 1e-11 (double) and 1e-3 (float), with
 // the condition number in the scale for the rank-deficient cases.
+#include "minorctl/core/adjugate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -16,7 +18,6 @@
 #include <random>
 
 #include "core_test_support.hpp"
-#include "minorctl/core/adjugate.hpp"
 #include "minorctl/core/minors.hpp"
 #include "minorctl/models/iiwa14.hpp"
 #include "minorctl/models/panda.hpp"
@@ -220,7 +221,9 @@ TYPED_TEST(Adjugate, IsZeroAtRankMMinusTwo) {
     B.col(M - 1) = B.col(0) + B.col(1);
     B.col(M - 2) = B.col(0) - Scalar(0.5) * B.col(1);
     const DetAdj<Scalar, M> got = lu_det_adj<Scalar, M>(B);
-    EXPECT_TRUE(laplace_adj(as_long<Scalar, M>(B)).isZero(1e-14L * cofactor_bound<Scalar, M>(B)));
+    // B itself is rank M - 2 only to the rounding of its combined columns in Scalar.
+    EXPECT_TRUE(laplace_adj(as_long<Scalar, M>(B))
+                    .isZero(static_cast<long double>(tolerance<Scalar>() * cofactor_bound<Scalar, M>(B))));
     const double bound = cofactor_bound<Scalar, M>(B);
     EXPECT_TRUE(near_matrix(got.adj, Mat<Scalar, M, M>::Zero(), 10 * tolerance<Scalar>(), bound));
     worst = std::max(worst, max_abs(got.adj) / bound);
@@ -326,7 +329,8 @@ double check_measure_gradient(const SerialArm<7, M>& arm, unsigned seed, const c
     // With the guard eps of the laws (1e-6 m^M): the gradient changes by (eps / min |minor|)^2 only.
     const auto guarded = minor_measure_with_gradient<double, M, 7>(d.J, d.dJ, 1e-6, arm.minor_mask());
     const double r = 1e-6 / got.smallest_abs_minor;
-    EXPECT_TRUE(near_matrix(guarded.gradient, got.gradient, 4 * r * r * static_cast<double>(got.minors.size()), max_abs(got.gradient)));
+    EXPECT_TRUE(near_matrix(guarded.gradient, got.gradient, 4 * r * r * static_cast<double>(got.minors.size()),
+                            max_abs(got.gradient)));
   }
   EXPECT_GE(checked, 32) << name << ": too many near-singular poses skipped";
   std::printf("grad H, %s M = %d: %d of 128 poses checked, worst relative error %.2e\n", name, M, checked, worst);

@@ -20,11 +20,12 @@
 namespace minorctl_alloc_probe {
 inline std::atomic<long> eigen_assert_failures{0};
 inline void eigen_assert_failed(const char* expr, const char* file, int line) {
-  if (eigen_assert_failures.fetch_add(1) < 5) std::fprintf(stderr, "eigen_assert failed: %s (%s:%d)\n", expr, file, line);
+  if (eigen_assert_failures.fetch_add(1) < 5)
+    std::fprintf(stderr, "eigen_assert failed: %s (%s:%d)\n", expr, file, line);
 }
 }  // namespace minorctl_alloc_probe
-#define eigen_assert(x)                                                                      \
-  do {                                                                                       \
+#define eigen_assert(x)                                                                             \
+  do {                                                                                              \
     if (!static_cast<bool>(x)) ::minorctl_alloc_probe::eigen_assert_failed(#x, __FILE__, __LINE__); \
   } while (false)
 

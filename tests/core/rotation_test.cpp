@@ -1,5 +1,7 @@
 // rotation.hpp (rotation vectors and the orientation error of the pose task), transform.hpp's
 // constructors and constexpr_trig.hpp, against Eigen's AngleAxis and quaternions and std::sin/cos.
+#include "minorctl/core/spatial/rotation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,7 +13,6 @@
 
 #include "core_test_support.hpp"
 #include "minorctl/core/spatial/constexpr_trig.hpp"
-#include "minorctl/core/spatial/rotation.hpp"
 #include "minorctl/core/spatial/transform.hpp"
 #include "minorctl/models/panda.hpp"
 
@@ -211,10 +212,10 @@ TEST(Transform3, XyzRpyAndModifiedDhMatchEigensCompositions) {
   for (int t = 0; t < 500; ++t) {
     const double x = u(rng), y = u(rng), z = u(rng), roll = u(rng), pitch = u(rng), yaw = u(rng);
     const auto T = Transform3<double>::from_xyz_rpy(x, y, z, roll, pitch, yaw);
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     EXPECT_TRUE(near_matrix(T.rotation(), R, 1e-15));
     EXPECT_TRUE(near_matrix(T.translation(), Eigen::Vector3d(x, y, z), 0.0));
 

@@ -11,6 +11,8 @@
 // each to 1e-10 relative to the largest entry of the KDL quantity. Arms: the Panda, the iiwa 14 and a
 // random chain with general (non-z) axes, rotated joint origins and tool, and products of inertia.
 #include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -18,8 +20,6 @@
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
-
-#include <Eigen/Dense>
 #include <memory>
 #include <random>
 #include <string>
@@ -106,8 +106,8 @@ struct Worst {
 
 // Compares every quantity over kStates random states (q within the limits, dq in [-2, 2] rad/s).
 template <int N>
-Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3>& mask3,
-                       const MinorMask<N, 6>& mask6, unsigned seed) {
+Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3>& mask3, const MinorMask<N, 6>& mask6,
+                       unsigned seed) {
   const SerialArm<N, 6, double> pose(chain, mask6);
   const SerialArm<N, 3, double> position(chain, mask3);
   const auto kdl = std::make_unique<KdlArm<N>>(chain);
@@ -164,8 +164,8 @@ void record(const Worst& w) {
   ::testing::Test::RecordProperty("max_relative_error_jacobian_pose", sci(w.jacobian6));
   ::testing::Test::RecordProperty("max_relative_error_jacobian_position", sci(w.jacobian3));
   ::testing::Test::RecordProperty("max_abs_error_tool_pose", sci(w.tool));
-  std::printf("worst relative errors against KDL: M %.2e, C dq %.2e, G %.2e, J(6) %.2e, J(3) %.2e, tool %.2e\n",
-              w.mass, w.coriolis, w.gravity, w.jacobian6, w.jacobian3, w.tool);
+  std::printf("worst relative errors against KDL: M %.2e, C dq %.2e, G %.2e, J(6) %.2e, J(3) %.2e, tool %.2e\n", w.mass,
+              w.coriolis, w.gravity, w.jacobian6, w.jacobian3, w.tool);
 }
 
 TEST(SerialArmKdl, PandaMatchesKdlMassCoriolisGravityAndJacobian) {
@@ -185,8 +185,8 @@ TEST(SerialArmKdl, RandomChainWithGeneralAxesMatchesKdl) {
   Worst worst;
   for (int trial = 0; trial < 4; ++trial) {
     const SerialChain<7, double> chain = random_chain<7>(rng);
-    const Worst w =
-        compare_with_kdl<7>(chain, MinorMask<7, 3>::all(), MinorMask<7, 6>::all(), 3000u + static_cast<unsigned>(trial));
+    const Worst w = compare_with_kdl<7>(chain, MinorMask<7, 3>::all(), MinorMask<7, 6>::all(),
+                                        3000u + static_cast<unsigned>(trial));
     worst.mass = std::max(worst.mass, w.mass);
     worst.coriolis = std::max(worst.coriolis, w.coriolis);
     worst.gravity = std::max(worst.gravity, w.gravity);

@@ -16,6 +16,8 @@
 //   eps |x| / h ~ 2e-10; asserted 1e-8.
 //   M as the Hessian of T: exact up to rounding, 1e-12. N by Lagrange with h = 1e-5 on M ~ 1 kg m^2:
 //   rounding 1e-16 / 1e-5 ~ 1e-11 relative, truncation h^2 ~ 1e-10; asserted 1e-7.
+#include "minorctl/core/spatial/serial_arm.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -26,7 +28,6 @@
 #include "minorctl/core/minors.hpp"
 #include "minorctl/core/planar_arm.hpp"
 #include "minorctl/core/rk4.hpp"
-#include "minorctl/core/spatial/serial_arm.hpp"
 #include "minorctl/models/iiwa14.hpp"
 #include "minorctl/models/panda.hpp"
 #include "spatial_test_support.hpp"
@@ -331,9 +332,10 @@ TEST(SerialArmDynamics, Rk4ConservesTheEnergyOfTheFreePandaToFourthOrder) {
     };
     const double d1 = relative_drift(2000), d_half = relative_drift(4000);
     const double d8 = relative_drift(250), d4 = relative_drift(500);
-    std::printf("free Panda, trial %d: E0 = %.4g J, relative drift %.2e (dt 1 ms), %.2e (0.5 ms); %.2e (8 ms) / "
-                "%.2e (4 ms) = %.1f\n",
-                trial, E0, d1, d_half, d8, d4, d8 / d4);
+    std::printf(
+        "free Panda, trial %d: E0 = %.4g J, relative drift %.2e (dt 1 ms), %.2e (0.5 ms); %.2e (8 ms) / "
+        "%.2e (4 ms) = %.1f\n",
+        trial, E0, d1, d_half, d8, d4, d8 / d4);
     RecordProperty("relative_drift_1ms_" + std::to_string(trial), sci(d1));
     RecordProperty("drift_ratio_8ms_4ms_" + std::to_string(trial), sci(d8 / d4));
     EXPECT_LE(d1, 1e-10) << "trial " << trial;
@@ -361,7 +363,7 @@ TEST(SerialArmFloat, FloatMatchesDoubleWithinTheRoundingBound) {
   const double bound_J = 4 * 7 * u, bound_dyn = 10 * 7 * u;
   double worst_J = 0, worst_M = 0, worst_N = 0;
   const std::pair<std::string, SerialChain<7, double>> arms[] = {{"panda", models::panda_chain<double>()},
-                                                                {"iiwa14", models::iiwa14_chain<double>()}};
+                                                                 {"iiwa14", models::iiwa14_chain<double>()}};
   for (const auto& [name, chain_d] : arms) {
     const SerialChain<7, float> chain_f = chain_d.cast<float>();
     const SerialArm<7, 6, float> af(chain_f);
@@ -382,8 +384,8 @@ TEST(SerialArmFloat, FloatMatchesDoubleWithinTheRoundingBound) {
       worst_N = std::max(worst_N, relative_error(af.bias_torque(qf, dqf), N));
     }
   }
-  std::printf("float vs double, worst relative to the largest entry: J %.2e, M %.2e, N %.2e (u = %.2e)\n",
-              worst_J, worst_M, worst_N, u);
+  std::printf("float vs double, worst relative to the largest entry: J %.2e, M %.2e, N %.2e (u = %.2e)\n", worst_J,
+              worst_M, worst_N, u);
   RecordProperty("max_relative_error_jacobian", sci(worst_J));
   RecordProperty("max_relative_error_mass", sci(worst_M));
   RecordProperty("max_relative_error_bias", sci(worst_N));
@@ -430,10 +432,10 @@ TEST(SerialArmModels, PandaFromMdhEqualsPandaFromUrdfXyzRpy) {
   struct Origin {
     double x, y, z, roll, pitch, yaw;
   };
-  constexpr Origin urdf[7] = {{0, 0, 0.333, 0, 0, 0},          {0, 0, 0, -pi / 2, 0, 0},
-                              {0, -0.316, 0, pi / 2, 0, 0},    {0.0825, 0, 0, pi / 2, 0, 0},
-                              {-0.0825, 0.384, 0, -pi / 2, 0, 0}, {0, 0, 0, pi / 2, 0, 0},
-                              {0.088, 0, 0, pi / 2, 0, 0}};
+  constexpr Origin urdf[7] = {
+      {0, 0, 0.333, 0, 0, 0},       {0, 0, 0, -pi / 2, 0, 0},           {0, -0.316, 0, pi / 2, 0, 0},
+      {0.0825, 0, 0, pi / 2, 0, 0}, {-0.0825, 0.384, 0, -pi / 2, 0, 0}, {0, 0, 0, pi / 2, 0, 0},
+      {0.088, 0, 0, pi / 2, 0, 0}};
   const SerialChain<7, double> mdh = models::panda_chain<double>();
   SerialChain<7, double> xyz_rpy = mdh;
   for (int i = 0; i < 7; ++i) {
@@ -455,8 +457,8 @@ TEST(SerialArmModels, PandaFromMdhEqualsPandaFromUrdfXyzRpy) {
     }
     EXPECT_TRUE(near_matrix(da.R_tool, db.R_tool, 1e-14));
     EXPECT_TRUE(near_matrix(da.p_tool, db.p_tool, 1e-14));
-    worst = std::max({worst, max_abs(Eigen::Vector3d(da.p_tool - db.p_tool)),
-                      max_abs(Eigen::Matrix3d(da.R_tool - db.R_tool))});
+    worst = std::max(
+        {worst, max_abs(Eigen::Vector3d(da.p_tool - db.p_tool)), max_abs(Eigen::Matrix3d(da.R_tool - db.R_tool))});
   }
   RecordProperty("max_abs_error", sci(worst));
 }

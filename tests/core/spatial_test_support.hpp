@@ -113,8 +113,7 @@ Eigen::VectorXd ref_bias(const SerialChain<N, double>& chain, const Vec<double, 
                          double h = 1e-5) {
   const Eigen::VectorXd dqx = dq;
   const Eigen::VectorXd Mdot_dq =
-      (ref_mass<N>(chain, Vec<double, N>(q + h * dq)) - ref_mass<N>(chain, Vec<double, N>(q - h * dq))) * dqx /
-      (2 * h);
+      (ref_mass<N>(chain, Vec<double, N>(q + h * dq)) - ref_mass<N>(chain, Vec<double, N>(q - h * dq))) * dqx / (2 * h);
   Eigen::VectorXd out(N);
   for (int k = 0; k < N; ++k) {
     const Vec<double, N> e = h * Vec<double, N>::Unit(k);

@@ -4,6 +4,8 @@
 // the test's own reference Jacobian (spatial_test_support.hpp) and its own determinants; a minor
 // that is zero only at some poses (the Panda's ready pose) stays in; and H over the kept minors is
 // non-zero where the plain product of all the iiwa's 6 x 6 minors is zero.
+#include "minorctl/core/structural_zeros.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -12,7 +14,6 @@
 
 #include "core_test_support.hpp"
 #include "minorctl/core/minors.hpp"
-#include "minorctl/core/structural_zeros.hpp"
 #include "minorctl/models/iiwa14.hpp"
 #include "minorctl/models/panda.hpp"
 #include "spatial_test_support.hpp"
@@ -86,10 +87,10 @@ void check_arm(const SerialArm<7, M>& arm, const MinorMask<7, M>& shipped, int e
       largest_zero = std::max({largest_zero, ratios[c], ref[c]});
     }
   }
-  std::printf("%s M = %d: left out %s(%d of %d); largest ratio of a left-out minor %.1e, smallest largest ratio "
-              "of a kept one %.1e\n",
-              name, M, describe(found).c_str(), found.kCount - found.kept_count(), found.kCount, largest_zero,
-              smallest_kept);
+  std::printf(
+      "%s M = %d: left out %s(%d of %d); largest ratio of a left-out minor %.1e, smallest largest ratio "
+      "of a kept one %.1e\n",
+      name, M, describe(found).c_str(), found.kCount - found.kept_count(), found.kCount, largest_zero, smallest_kept);
   ::testing::Test::RecordProperty(std::string(name) + "_M" + std::to_string(M) + "_largest_zero_ratio",
                                   sci(largest_zero));
   ::testing::Test::RecordProperty(std::string(name) + "_M" + std::to_string(M) + "_smallest_kept_ratio",

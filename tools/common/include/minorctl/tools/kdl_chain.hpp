@@ -24,14 +24,14 @@
 //
 // The chain is returned by value; KDL's solvers (ChainDynParam, ChainJntToJacSolver) keep a
 // reference to the chain they were built from, so keep the chain alive (and in place) while they exist.
+#include <array>
+#include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/joint.hpp>
 #include <kdl/rigidbodyinertia.hpp>
 #include <kdl/rotationalinertia.hpp>
 #include <kdl/segment.hpp>
-
-#include <cmath>
 #include <string>
 
 #include "minorctl/core/spatial/serial_chain.hpp"
@@ -50,17 +50,15 @@ inline KDL::Frame kdl_frame(const Transform3<double>& t) {
 inline KDL::Joint kdl_revolute_joint(const std::array<double, 3>& axis, const std::string& name) {
   if (axis[0] == 0.0 && axis[1] == 0.0 && axis[2] == 1.0) return KDL::Joint(name, KDL::Joint::RotZ);
   const double n = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-  return KDL::Joint(name, KDL::Vector::Zero(), KDL::Vector(axis[0] / n, axis[1] / n, axis[2] / n),
-                    KDL::Joint::RotAxis);
+  return KDL::Joint(name, KDL::Vector::Zero(), KDL::Vector(axis[0] / n, axis[1] / n, axis[2] / n), KDL::Joint::RotAxis);
 }
 
 // A link's inertia (given in its joint frame) expressed in the frame reached from the joint frame by
 // `tip` (the segment's tip frame): centre of mass R^T (c - p), inertia about it R^T I_c R.
-inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>& link,
-                                                      const Transform3<double>& tip) {
+inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>& link, const Transform3<double>& tip) {
   const KDL::Frame to_tip = kdl_frame(tip).Inverse();  // joint frame -> tip frame coordinates
   const KDL::Vector com = to_tip * KDL::Vector(link.com_m[0], link.com_m[1], link.com_m[2]);
-  const auto& v = link.inertia_kgm2;  // Ixx, Iyy, Izz, Ixy, Ixz, Iyz (KDL's order too)
+  const auto& v = link.inertia_kgm2;   // Ixx, Iyy, Izz, Ixy, Ixz, Iyz (KDL's order too)
   const KDL::Rotation& Rt = to_tip.M;  // R^T
   // I_tip = R^T I_c R, entry by entry (KDL::RotationalInertia has no rotation operator).
   const double I[3][3] = {{v[0], v[3], v[4]}, {v[3], v[1], v[5]}, {v[4], v[5], v[2]}};
