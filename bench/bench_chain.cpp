@@ -1,6 +1,9 @@
 // The parts of a control step on their own, the four laws' whole steps and the RK4 plant step for
 // one planar chain: compiled once per (scalar, N) with MINORCTL_BENCH_SCALAR and MINORCTL_BENCH_N
-// (bench/benchmarks.cmake), so the instantiations build in parallel and in bounded memory.
+// (bench/benchmarks.cmake), so the instantiations build in parallel and in bounded memory. The
+// parts come twice: as the one-shot queries of the arm (ForwardKinematics, Jacobian, ..., each
+// filling a workspace of its own, as tools and tests call them) and on the Data path the laws take
+// (Part/<part>/<scalar>/<N>, parts.hpp: one kinematics pass, then the rest from the workspace).
 #include <utility>
 #include <vector>
 
@@ -50,7 +53,7 @@ void reg(const std::string& head, Body body) {
 }
 
 template <typename Scalar, int N>
-void register_parts() {
+void register_queries() {
   using Arm = PlanarArm<N, Scalar>;
   using In = std::vector<StepInput<Scalar, N, 2>>;
   using Pre = Precomputed<Scalar, N>;
@@ -135,12 +138,22 @@ void register_steps() {
   register_step<RdcLaw<Arm>, Scalar, N>("rdc");
 }
 
+// The inputs of the Data-path parts: one table per chain, alive for the whole run.
+template <typename Scalar, int N>
+const std::vector<StepInput<Scalar, N, 2>>& chain_inputs() {
+  static const auto in = random_inputs<Scalar, N>();
+  return in;
+}
+
 }  // namespace
 
 template <typename Scalar, int N>
 void register_chain() {
-  register_parts<Scalar, N>();
+  register_queries<Scalar, N>();
   register_steps<Scalar, N>();
+  register_parts<PlanarArm<N, Scalar>>(
+      std::string(scalar_name<Scalar>()) + "/" + std::to_string(N), [] { return bench_arm<N, Scalar>(); },
+      []() -> const auto& { return chain_inputs<Scalar, N>(); }, 1);
 }
 
 template void register_chain<MINORCTL_BENCH_SCALAR, MINORCTL_BENCH_N>();

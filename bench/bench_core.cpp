@@ -1,5 +1,6 @@
-// The registration of the per-chain benchmarks (bench_chain.cpp) and the paper's whole
-// experiment through minorctl::simulate (the faster-than-real-time figure).
+// The registration of the per-chain benchmarks (bench_chain.cpp), the spatial arms'
+// (bench_spatial.cpp) and the paper's whole experiment through minorctl::simulate (the
+// faster-than-real-time figure).
 #include <string>
 
 #include "minorctl/core/experiment.hpp"
@@ -41,6 +42,9 @@ void register_core_benchmarks() {
   register_chain<double, 7>();
   register_chain<double, 8>();
   register_chain<float, 3>();
+  register_spatial<double, PandaPose>();
+  register_spatial<float, PandaPose>();
+  register_spatial<double, Iiwa14Position>();
   for (Method m : kAllMethods) register_simulate<double>(m);
   for (Method m : kAllMethods) register_simulate<float>(m);
 }

@@ -1,8 +1,9 @@
 # The benchmark suite (issue 6). Included by bench/CMakeLists.txt.
 #
-#   minorctl-bench        Google Benchmark: every part and step, the N and (N, M) scaling and, when
-#                         KDL is installed, the KDL peer Peer/KDL/proposed/double/3.
-#   minorctl-bench-steps  a plain driver, `minorctl-bench-steps <what> <scalar> <N> <iterations>`,
+#   minorctl-bench        Google Benchmark: every part and step, the N and (N, M) scaling, the spatial
+#                         arms (Step/<law>/<scalar>/panda, .../iiwa14-position) and, when KDL is
+#                         installed, the KDL peers Peer/KDL/proposed/double/{3,panda,iiwa14-position}.
+#   minorctl-bench-steps  a plain driver, `minorctl-bench-steps <what> <scalar> <arm> <iterations>`,
 #                         run under callgrind by tools/scripts/bench-instructions.
 #
 # Flags: tools/scripts/run-benchmarks configures CMAKE_BUILD_TYPE=Release with
@@ -58,11 +59,34 @@ foreach(chain ${_minorctl_chains})
   endforeach()
 endforeach()
 
+# bench_spatial.cpp and steps_spatial.cpp once per (scalar, spatial arm of fixtures.hpp).
+set(_minorctl_spatial double:PandaPose float:PandaPose double:Iiwa14Position)
+foreach(arm ${_minorctl_spatial})
+  string(REPLACE ":" ";" _parts ${arm})
+  list(GET _parts 0 _scalar)
+  list(GET _parts 1 _tag)
+  foreach(_kind bench steps)
+    set(_lib minorctl_${_kind}_spatial_${_scalar}_${_tag})
+    if(_kind STREQUAL "bench")
+      add_library(${_lib} OBJECT ${CMAKE_CURRENT_LIST_DIR}/bench_spatial.cpp)
+      target_link_libraries(${_lib} PRIVATE benchmark::benchmark)
+      target_link_libraries(minorctl-bench PRIVATE ${_lib})
+    else()
+      add_library(${_lib} OBJECT ${CMAKE_CURRENT_LIST_DIR}/steps_spatial.cpp)
+      target_link_libraries(minorctl-bench-steps PRIVATE ${_lib})
+    endif()
+    target_compile_definitions(${_lib} PRIVATE MINORCTL_BENCH_SCALAR=${_scalar} MINORCTL_BENCH_ARM=${_tag})
+    target_include_directories(${_lib} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+    target_link_libraries(${_lib} PRIVATE minorctl::core minorctl_policy)
+  endforeach()
+endforeach()
+
 foreach(t minorctl-bench minorctl-bench-steps)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
   if(MINORCTL_BENCH_HAVE_KDL)
     target_compile_definitions(${t} PRIVATE MINORCTL_BENCH_HAVE_KDL=1)
     target_include_directories(${t} SYSTEM PRIVATE ${MINORCTL_KDL_INCLUDE_DIR})
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/include)  # kdl_chain.hpp
     target_link_libraries(${t} PRIVATE ${MINORCTL_KDL_LIBRARY})
   endif()
 endforeach()

@@ -1,9 +1,12 @@
 #pragma once
 // Inputs shared by the Google Benchmark suite and the callgrind driver: the benchmarked arms,
-// tables of random joint states and task targets, and random generic M x N Jacobians.
+// tables of random joint states and task targets, random generic M x N Jacobians, and the inputs
+// of a spatial arm's closed loop.
 //
-// Every timed loop cycles through kStates precomputed inputs, so neither the compiler (the input
-// changes each iteration) nor the branch predictor (256 different states) sees one repeated state.
+// Every timed loop of a planar chain cycles through kStates precomputed inputs, so neither the
+// compiler (the input changes each iteration) nor the branch predictor (256 different states) sees
+// one repeated state. A spatial arm's loop cycles through the 1501 samples of its default
+// scenario's closed loop, in order: the inputs a controller of that arm sees.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +16,7 @@
 #include "minorctl/core/any_law.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/planar_arm.hpp"
+#include "minorctl/models/scenarios.hpp"
 
 namespace minorctl::bench {
 
@@ -81,6 +85,53 @@ std::vector<GenericJacobian<Scalar, M, N>> random_jacobians(std::uint32_t seed =
       }
     }
   }
+  return out;
+}
+
+// The spatial arms of the suite, by the name their benchmarks carry in the <N> slot
+// (Step/proposed/double/panda): the arm, its task and its default scenario (models/scenarios.hpp).
+struct PandaPose {
+  static constexpr const char* kName = "panda";  // Franka Emika Panda, pose task (M = 6, 7 minors)
+  static constexpr const char* kScenarioLabel = "models::panda_scenario<6>()";
+  static constexpr int kJoints = 7;
+  static constexpr int kTaskDim = 6;
+  template <typename Scalar>
+  static Scenario<SerialArm<7, 6, Scalar>> scenario() {
+    return models::panda_scenario<6, Scalar>();
+  }
+};
+struct Iiwa14Position {
+  static constexpr const char* kName = "iiwa14-position";  // KUKA iiwa 14, position task (M = 3, 18 of 35 minors)
+  static constexpr const char* kScenarioLabel = "models::iiwa14_scenario<3>()";
+  static constexpr int kJoints = 7;
+  static constexpr int kTaskDim = 3;
+  template <typename Scalar>
+  static Scenario<SerialArm<7, 3, Scalar>> scenario() {
+    return models::iiwa14_scenario<3, Scalar>();
+  }
+};
+
+template <typename ArmTag, typename Scalar>
+using SpatialArm = SerialArm<ArmTag::kJoints, ArmTag::kTaskDim, Scalar>;
+template <typename ArmTag, typename Scalar>
+using SpatialInput = StepInput<Scalar, ArmTag::kJoints, ArmTag::kTaskDim>;
+
+// The inputs of every sample of the arm's default scenario run by the proposed law in closed loop
+// (minorctl::simulate, in double), rounded to Scalar so float and double see the same states.
+template <typename ArmTag, typename Scalar>
+std::vector<SpatialInput<ArmTag, Scalar>> closed_loop_inputs() {
+  std::vector<SpatialInput<ArmTag, Scalar>> out;
+  const auto sc = ArmTag::template scenario<double>();
+  simulate(sc, Method::kProposed, [&](const auto& s) {
+    SpatialInput<ArmTag, Scalar> in;
+    in.q_rad = s.input.q_rad.template cast<Scalar>();
+    in.dq_radps = s.input.dq_radps.template cast<Scalar>();
+    in.target.position_m = s.input.target.position_m.template cast<Scalar>();
+    in.target.velocity_mps = s.input.target.velocity_mps.template cast<Scalar>();
+    in.target.acceleration_mps2 = s.input.target.acceleration_mps2.template cast<Scalar>();
+    out.push_back(in);
+    return true;
+  });
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "fixtures.hpp"
 #include "minorctl/core/rk4.hpp"
 #include "steps_driver.hpp"
+#include "steps_parts.hpp"
 
 #if !defined(MINORCTL_BENCH_SCALAR) || !defined(MINORCTL_BENCH_N)
 #error "compile with -DMINORCTL_BENCH_SCALAR=<double|float> -DMINORCTL_BENCH_N=<3..8>"
@@ -63,11 +64,11 @@ bool run_steps(std::string_view what, long iterations, double& sum) {
   } else if (what == "plant") {
     sum = run_plant<Scalar, N>(iterations);
   } else {
-    return false;
+    const Arm arm = bench_arm<N, Scalar>();
+    return run_part(arm, random_inputs<Scalar, N>(), 1, what, iterations, sum);
   }
   return true;
 }
-
 
 template bool run_steps<MINORCTL_BENCH_SCALAR, MINORCTL_BENCH_N>(std::string_view, long, double&);
 

@@ -259,6 +259,48 @@ TYPED_TEST(Adjugate, SatisfiesJacobisFormula) {
 }
 
 // The closed forms (M <= 3) against the same reference.
+// lu_det_adj pivots by rows and hands a zero pivot before the last column to the full-pivoting
+// version: a second column that is a multiple of the first gives exactly that (below, exact in both
+// types), with the adjugate non-zero (rank M - 1); without the fallback it would be inf or NaN. Both versions against the cofactors, and
+// lu_determinant against the Laplace determinant.
+TYPED_TEST(Adjugate, BothPivotingsAndTheDeterminantMatchTheCofactors) {
+  using Scalar = typename TypeParam::Scalar;
+  constexpr int M = TypeParam::M;
+  std::mt19937 rng(500u + M);
+  std::uniform_int_distribution<int> small(-5, 5);
+  int nonzero = 0;
+  for (int t = 0; t < 30; ++t) {
+    Mat<Scalar, M, M> A;
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < M; ++j) A(i, j) = static_cast<Scalar>(small(rng));
+    // Column 0 in [-4, 4] with a 4 on top: the pivot is +-4, every multiplier a_i / 4 is exact, so
+    // with column 1 = 2 column 0 the second pivot column is exactly zero after the first step.
+    std::uniform_int_distribution<int> quarter(-4, 4);
+    for (int i = 0; i < M; ++i) A(i, 0) = static_cast<Scalar>(quarter(rng));
+    A(0, 0) = Scalar(4);
+    A.col(1) = Scalar(2) * A.col(0);
+    const Eigen::MatrixXd ref = laplace_adj(as_long<Scalar, M>(A)).template cast<double>();
+    const double bound = cofactor_bound<Scalar, M>(A);
+    const double cond = condition<Scalar, M>(Mat<Scalar, M, M>(A + Mat<Scalar, M, M>::Identity() * Scalar(1e-3)));
+    const double tol = tolerance<Scalar>() * std::max(1.0, cond / 100);
+    EXPECT_TRUE(near_matrix(lu_det_adj<Scalar, M>(A).adj, ref, tol, bound));
+    EXPECT_TRUE(near_matrix(full_pivot_det_adj<Scalar, M>(A).adj, ref, tol, bound));
+    EXPECT_EQ((lu_det_adj<Scalar, M>(A).det), Scalar(0));
+    EXPECT_EQ((lu_determinant<Scalar, M>(A)), Scalar(0));
+    if (max_abs(ref) > 0) ++nonzero;
+  }
+  EXPECT_GT(nonzero, 10) << "too few rank M - 1 cases";
+  for (int t = 0; t < 30; ++t) {
+    const Mat<Scalar, M, M> A = random_matrix<Scalar, M>(rng);
+    const double det_ref = static_cast<double>(laplace_det(as_long<Scalar, M>(A)));
+    const double tol = tolerance<Scalar>() * std::max(1.0, condition<Scalar, M>(A) / 100);
+    const double scale = cofactor_bound<Scalar, M>(A) * A.col(0).norm() * 4;
+    EXPECT_NEAR(static_cast<double>(lu_determinant<Scalar, M>(A)), det_ref, tol * scale);
+    EXPECT_TRUE(near_matrix(full_pivot_det_adj<Scalar, M>(A).adj, lu_det_adj<Scalar, M>(A).adj, tol,
+                            cofactor_bound<Scalar, M>(A)));
+  }
+}
+
 TEST(AdjugateClosedForm, MatchesTheCofactorExpansionForOneTwoAndThree) {
   std::mt19937 rng(500u);
   for (int t = 0; t < 50; ++t) {

@@ -323,5 +323,110 @@ TYPED_TEST(MinorGuard, KeepsTheGradientBoundedAndPointingAwayFromAZeroMinor) {
   }
 }
 
+// ---- Products of many minors ----
+
+TEST(ScaledProduct, NeitherUnderflowsNorOverflowsInFloat) {
+  ScaledProduct<float> small, large, with_zero;
+  double log_small = 0, log_large = 0;
+  for (int i = 0; i < 60; ++i) {
+    const float a = 1e-3f * (1.0f + 0.01f * static_cast<float>(i));  // the plain product is 1e-180
+    const float b = -7e3f;
+    small.multiply(a);
+    large.multiply(b);
+    with_zero.multiply(i == 30 ? 0.0f : a);
+    log_small += std::log(static_cast<double>(a));
+    log_large += std::log(7e3);
+  }
+  EXPECT_NEAR(small.log_abs(), log_small, 1e-5 * std::abs(log_small));
+  EXPECT_NEAR(large.log_abs(), log_large, 1e-5 * log_large);
+  EXPECT_FALSE(small.is_zero());
+  EXPECT_TRUE(with_zero.is_zero());
+}
+
+// 66 minors of about 1e-2 each: their plain product (1e-132) is far below float's range; H and its
+// gradient in float agree with double.
+TEST(MinorMeasureGradient, ManySmallMinorsInFloatMatchDouble) {
+  std::mt19937 rng(123u);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  Mat<double, 2, 12> J;
+  std::array<Mat<double, 2, 12>, 12> dJ;
+  for (int i = 0; i < J.size(); ++i) J.data()[i] = u(rng) + (i % 2 == 0 ? 0.12 * (i / 2 % 3) : 0.0);
+  for (auto& d : dJ) {
+    for (int i = 0; i < d.size(); ++i) d.data()[i] = u(rng);
+  }
+  const Mat<float, 2, 12> Jf = J.cast<float>();
+  std::array<Mat<float, 2, 12>, 12> dJf;
+  for (int k = 0; k < 12; ++k) dJf[k] = dJ[k].cast<float>();
+  const auto md = minor_measure_with_gradient(Mat<double, 2, 12>(Jf.cast<double>()), [&] {
+    std::array<Mat<double, 2, 12>, 12> r;
+    for (int k = 0; k < 12; ++k) r[k] = dJf[k].cast<double>();
+    return r;
+  }(), 1e-9);
+  const auto mf = minor_measure_with_gradient(Jf, dJf, 1e-9f);
+  ASSERT_GT(md.measure, 1e-4);
+  ASSERT_LT(md.smallest_abs_minor, 1e-2);
+  EXPECT_NEAR(mf.measure, md.measure, 1e-4 * md.measure);
+  EXPECT_TRUE(near_matrix(mf.gradient, md.gradient, 1e-3 * md.gradient.norm()));
+}
+
+// ---- One degree of redundancy: W from one right inverse ----
+
+// The minor measure's gradient for N = M + 1 (M >= 4) takes every adjugate from one right inverse;
+// here it is compared with the sum over minors of Jacobi's formula with each minor's own
+// full-pivoting adjugate (a second algorithm), with every minor kept and with one masked out, on
+// random J and on a J whose condition number sends it to the per-minor fallback.
+template <int M, int N>
+Vec<double, N> per_minor_gradient(const Mat<double, M, N>& J, const std::array<Mat<double, M, N>, N>& dJ, double eps,
+                                  const MinorMask<N, M>& mask) {
+  using S = Subsets<N, M>;
+  Vec<double, N> g = Vec<double, N>::Zero();
+  double log_reg = 0;
+  int p = 0;
+  for (int c = 0; c < S::kCount; ++c) {
+    if (!mask.kept[c]) continue;
+    const auto& s = S::kAll[c];
+    const auto da = full_pivot_det_adj<double, M>(sub_jacobian(J, s));
+    const double reg = da.det * da.det + eps * eps;
+    log_reg += std::log(reg);
+    ++p;
+    for (int k = 0; k < N; ++k) {
+      double tr = 0;
+      for (int j = 0; j < M; ++j) tr += da.adj.row(j).dot(dJ[k].col(s[j]));
+      g[k] += da.det / reg * tr;
+    }
+  }
+  return g * std::exp(log_reg / (2 * p)) / p;
+}
+
+template <int M>
+void check_one_redundancy(unsigned seed) {
+  constexpr int N = M + 1;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01;
+  auto mask_one_out = MinorMask<N, M>::all();
+  mask_one_out.kept[2] = false;
+  double worst = 0;
+  for (int t = 0; t < 40; ++t) {
+    Mat<double, M, N> J;
+    std::array<Mat<double, M, N>, N> dJ;
+    for (int i = 0; i < J.size(); ++i) J.data()[i] = n01(rng);
+    if (t % 4 == 3) J.row(0) *= 1e-5;  // kappa ~ 1e5 > 8e3: the per-minor fallback
+    for (auto& d : dJ)
+      for (int i = 0; i < d.size(); ++i) d.data()[i] = n01(rng);
+    for (const auto& mask : {MinorMask<N, M>::all(), mask_one_out}) {
+      for (double eps : {1e-6, 0.5}) {
+        const auto got = minor_measure_with_gradient(J, dJ, eps, mask);
+        const Vec<double, N> ref = per_minor_gradient<M, N>(J, dJ, eps, mask);
+        EXPECT_TRUE(near_matrix(got.gradient, ref, 1e-10 * ref.norm())) << "trial " << t << " eps " << eps;
+        worst = std::max(worst, (got.gradient - ref).norm() / ref.norm());
+      }
+    }
+  }
+  ::testing::Test::RecordProperty("max_relative_error", sci(worst));
+}
+
+TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesFourByFive) { check_one_redundancy<4>(61u); }
+TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesSixBySeven) { check_one_redundancy<6>(62u); }
+
 }  // namespace
 }  // namespace minorctl::test

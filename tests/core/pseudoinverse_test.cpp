@@ -197,5 +197,131 @@ TEST(NullSpace3R, NullVectorIsTheSignedMinors) {
   }
 }
 
+// ---- M >= 4: the Cholesky bound in place of the eigenvalue solver ----
+
+// A random M x N matrix U diag(sigma) V^T with the given singular values, in double.
+template <int M, int N>
+Eigen::MatrixXd with_singular_values(std::mt19937& rng, const Eigen::VectorXd& sigma) {
+  std::normal_distribution<double> n01;
+  Eigen::MatrixXd a(M, M), b(N, N);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n01(rng);
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = n01(rng);
+  const Eigen::MatrixXd U = Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ();
+  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(b).householderQ();
+  return U * sigma.asDiagonal() * V.leftCols(M).transpose();
+}
+
+template <typename Case>
+class WidePseudoInverse : public ::testing::Test {
+ protected:
+  using ScalarT = typename Case::Scalar;
+  static constexpr int kN = Case::N;
+  static constexpr int kM = Case::N - 1;
+  static double tolerance() { return std::is_same_v<ScalarT, float> ? 2e-4 : 1e-11; }
+  std::mt19937 rng_{77u + static_cast<unsigned>(kN)};
+  // Singular values 1, ..., with the smallest one given.
+  Eigen::VectorXd sigmas(double smallest) {
+    std::uniform_real_distribution<double> u(0.3, 2.0);
+    Eigen::VectorXd s(kM);
+    for (int i = 0; i < kM - 1; ++i) s[i] = u(rng_);
+    s[kM - 1] = smallest;
+    return s;
+  }
+  Mat<ScalarT, kM, kN> jacobian(double smallest) {
+    return with_singular_values<kM, kN>(rng_, sigmas(smallest)).template cast<ScalarT>();
+  }
+  // Every singular value in [smallest, 1.3 smallest]: tr((J J^T)^-1) >= (1 + (M - 1) / 1.69) / smallest^2,
+  // so the bound 1 / sqrt(tr) is at most smallest / 1.67 (M >= 4).
+  Mat<ScalarT, kM, kN> clustered_jacobian(double smallest) {
+    std::uniform_real_distribution<double> u(1.0, 1.3);
+    Eigen::VectorXd s(kM);
+    for (int i = 0; i < kM - 1; ++i) s[i] = smallest * u(rng_);
+    s[kM - 1] = smallest;
+    return with_singular_values<kM, kN>(rng_, s).template cast<ScalarT>();
+  }
+};
+// (M, N) = (4, 5) and (6, 7) (the Panda's pose task), double and float.
+using WideCases = ::testing::Types<ArmCase<5, double>, ArmCase<7, double>, ArmCase<5, float>, ArmCase<7, float>>;
+TYPED_TEST_SUITE(WidePseudoInverse, WideCases);
+
+// Well away from sigma_0: the undamped J^T (J J^T)^-1, equal to the SVD pseudoinverse, and a
+// reported sigma_min that bounds the true one from below within sqrt(M).
+TYPED_TEST(WidePseudoInverse, AboveTheThresholdIsTheSvdPseudoInverseWithABoundedSigmaMin) {
+  constexpr int M = TestFixture::kM;
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto J = this->jacobian(0.05 + 0.2 * (trial % 5));
+    const Eigen::MatrixXd Jd = J.template cast<double>();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jd, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const double true_min = svd.singularValues()[M - 1];
+    const auto p = pseudo_inverse(J);
+    EXPECT_FALSE(p.damped);
+    EXPECT_TRUE(near_matrix(p.matrix, svd_pinv_rank(Jd, M), this->tolerance(), 1.0 / true_min));
+    EXPECT_LE(static_cast<double>(p.sigma_min), true_min * (1 + this->tolerance()));
+    EXPECT_GE(static_cast<double>(p.sigma_min), true_min / std::sqrt(double(M)) * (1 - this->tolerance()));
+  }
+}
+
+// Below sigma_0 and just above it (where the bound is below sigma_0 but sigma_min is not: clustered
+// singular values, bound <= sigma_min / 1.67 < 0.05) the exact sigma_min is reported, and damping is
+// applied exactly when it is below sigma_0.
+TYPED_TEST(WidePseudoInverse, NearTheThresholdSigmaMinIsExactAndDecidesTheDamping) {
+  using S = typename TestFixture::ScalarT;
+  constexpr int M = TestFixture::kM;
+  const DampingConfig<S> cfg{S(0.05)};
+  for (double smallest : {0.01, 0.04, 0.055, 0.07}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const auto J = this->clustered_jacobian(smallest);
+      const Eigen::MatrixXd Jd = J.template cast<double>();
+      const double true_min = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues()[M - 1];
+      const auto p = pseudo_inverse(J, cfg);
+      EXPECT_NEAR(static_cast<double>(p.sigma_min), true_min, this->tolerance() * 10) << smallest;
+      EXPECT_EQ(p.damped, true_min < 0.05) << smallest;
+      const double lambda2 = std::max(0.0, 0.05 * 0.05 - true_min * true_min);
+      const Eigen::MatrixXd G = Jd * Jd.transpose() + lambda2 * Eigen::MatrixXd::Identity(M, M);
+      EXPECT_TRUE(near_matrix(p.matrix, Jd.transpose() * G.inverse(), this->tolerance() * 10, 1.0 / 0.05))
+          << smallest;
+    }
+  }
+}
+
+// Eq. (2) for M >= 4, with the bound deciding that no damping is needed.
+TYPED_TEST(WidePseudoInverse, InertiaWeightedInverseMatchesEquation2) {
+  using S = typename TestFixture::ScalarT;
+  constexpr int N = TestFixture::kN;
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto J = this->jacobian(0.3);
+    const Eigen::MatrixXd Jd = J.template cast<double>();
+    const Eigen::MatrixXd B = with_singular_values<N, N>(this->rng_, this->sigmas(0.5).homogeneous());
+    const Eigen::MatrixXd mass = B * B.transpose() + 0.5 * Eigen::MatrixXd::Identity(N, N);
+    const Mat<S, N, N> mass_s = mass.template cast<S>();
+    const auto p = inertia_weighted_pseudo_inverse(J, mass_s);
+    EXPECT_FALSE(p.damped);
+    // The mass rounded to S, so that float compares with the matrix it was given.
+    const Eigen::MatrixXd Mi = mass_s.template cast<double>().inverse();
+    const Eigen::MatrixXd expected = Mi * Jd.transpose() * (Jd * Mi * Jd.transpose()).inverse();
+    EXPECT_TRUE(near_matrix(p.matrix, expected, this->tolerance() * 10, expected.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(Cholesky, FactorsAndInvertsAndRejectsWhatIsNotPositiveDefinite) {
+  std::mt19937 rng(9u);
+  const Eigen::MatrixXd B = with_singular_values<6, 6>(rng, Eigen::VectorXd::LinSpaced(6, 0.2, 2.0));
+  const Mat<double, 6, 6> G = B * B.transpose();
+  Mat<double, 6, 6> L;
+  ASSERT_TRUE((cholesky<double, 6>(G, L)));
+  EXPECT_TRUE(near_matrix(L, Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(G)).matrixL().toDenseMatrix(), 1e-12));
+  EXPECT_TRUE(near_matrix(lower_triangular_inverse<double, 6>(L) * L, Eigen::MatrixXd::Identity(6, 6), 1e-12));
+  Mat<double, 6, 6> indefinite = G;
+  indefinite(3, 3) = -1.0;
+  EXPECT_FALSE((cholesky<double, 6>(indefinite, L)));
+  Mat<double, 6, 6> nan = G;
+  nan(0, 0) = std::nan("");
+  EXPECT_FALSE((cholesky<double, 6>(nan, L)));
+  // A NaN Jacobian: no bound is claimed, the exact path runs and reports no finite clearance.
+  Mat<double, 6, 7> J = Mat<double, 6, 7>::Identity();
+  J(2, 2) = std::nan("");
+  EXPECT_FALSE((gram_bound<double, 6>(J * J.transpose(), 1e-3).above));
+}
+
 }  // namespace
 }  // namespace minorctl::test

@@ -1,6 +1,6 @@
 // Instruction-counting image of the Franka Emika Panda's pose task (tools/scripts/embedded-costs):
 // models::panda_scenario<6>() (the paper's straight line carried over to 7 joints, orientation held),
-// each law counted by stepcount.hpp from sample kFirst on, kSteps steps of firmware::panda::control_step,
+// each law counted by stepcount.hpp from sample kFirst on (25), kSteps steps of firmware::panda::control_step,
 // then the stack of each step measured by painting (a pass after the counted intervals).
 #include <cstdint>
 
@@ -12,8 +12,11 @@
 #ifndef MINORCTL_STEPCOUNT_STEPS
 #define MINORCTL_STEPCOUNT_STEPS 10
 #endif
+// 50 ms into the 3 s line, accelerating, every law past its first step. Earlier than the 3R image's
+// sample 100 only to keep the single-stepped warm-up short (a Panda sample with its RK4 is about 30
+// times a 3R one); the counts do not depend on the window (docs/embedded.md).
 #ifndef MINORCTL_STEPCOUNT_FIRST
-#define MINORCTL_STEPCOUNT_FIRST 100  // 0.2 s into the 3 s line, mid-acceleration, as for the 3R arm
+#define MINORCTL_STEPCOUNT_FIRST 25
 #endif
 
 extern "C" [[gnu::noinline]] void minorctl_mark() { asm volatile("" ::: "memory"); }

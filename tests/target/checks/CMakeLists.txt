@@ -128,7 +128,18 @@ function(minorctl_add_core_checks build_dir)
     set_tests_properties(${core}.HeapGuardRejects_${probe} PROPERTIES RESOURCE_LOCK ${build_dir})
   endforeach()
 
-  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault} ${experiment} ${MINORCTL_IMAGE_minorctl_stepcount})
+  # The instruction-counting images (tools/scripts/embedded-costs counts them; here they only have to run):
+  # every law's counted steps end without a fault, and the Panda image reports the stack of its steps.
+  add_test(NAME ${core}.StepcountImageRuns
+    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount} 0 "^stepcount_arm = 3r$" "^stepcount_law = proposed$"
+            "^last_status = [0-2]$" "^stepcount_law = rdc$" "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+  add_test(NAME ${core}.PandaStepcountImageRuns
+    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount_panda} 0 "^stepcount_arm = panda$" "^stepcount_law = proposed$"
+            "^last_status = [0-2]$" "^proposed[.]step_stack_peak_bytes = [1-9][0-9]*$" "^stepcount_law = rdc$"
+            "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+
+  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault} ${experiment} ${MINORCTL_IMAGE_minorctl_stepcount}
+             ${MINORCTL_IMAGE_minorctl_stepcount_panda})
   add_test(NAME ${core}.ImagesLinkNoAllocator
     COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "allocation symbols" "${ALLOCATION_SYMBOLS}" ${images})
   add_test(NAME ${core}.ImagesLinkNoExceptionHandling

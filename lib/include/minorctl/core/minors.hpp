@@ -13,6 +13,7 @@
 #include <cstddef>
 
 #include "minorctl/core/adjugate.hpp"
+#include "minorctl/core/cholesky.hpp"
 #include "minorctl/core/combinatorics.hpp"
 #include "minorctl/core/minor_mask.hpp"
 #include "minorctl/core/types.hpp"
@@ -33,7 +34,7 @@ Scalar minor_determinant(const Mat<Scalar, M, M>& A) {
   if constexpr (M <= 4) {
     return A.determinant();  // Eigen's closed form
   } else {
-    return lu_det_adj<Scalar, M>(A).det;
+    return lu_determinant<Scalar, M>(A);
   }
 }
 
@@ -89,6 +90,76 @@ struct MinorMeasure {
   Scalar smallest_abs_minor = 0;  // over the kept minors
 };
 
+// A product of many factors kept as mantissa x 2^exponent, so that the product of 35 small minors
+// neither underflows nor overflows in float; its logarithm costs one log instead of one per factor.
+template <typename Scalar>
+class ScaledProduct {
+ public:
+  void multiply(Scalar f) {
+    using std::abs;
+    mantissa_ *= f;
+    const Scalar a = abs(mantissa_);
+    if (a < kLow || a > kHigh) {  // rare: renormalise to [0.5, 1)
+      int e = 0;
+      mantissa_ = std::frexp(mantissa_, &e);
+      exponent_ += e;
+    }
+  }
+  bool is_zero() const { return mantissa_ == Scalar(0); }
+  // log |product|; -inf for a zero product.
+  Scalar log_abs() const {
+    using std::abs;
+    using std::log;
+    return log(abs(mantissa_)) + Scalar(exponent_) * Scalar(0.69314718055994530942);
+  }
+
+ private:
+  static constexpr Scalar kLow = Scalar(1.0 / 1152921504606846976.0);  // 2^-60
+  static constexpr Scalar kHigh = Scalar(1152921504606846976.0);       // 2^60
+  Scalar mantissa_ = Scalar(1);
+  int exponent_ = 0;
+};
+
+// The weighted adjugate sum W of minor_measure_with_gradient for one degree of redundancy
+// (N = M + 1), from one right inverse instead of one adjugate per minor. With Delta_o the minor
+// without column o, n_o = (-1)^o Delta_o is a null vector of J (the generalised cross product),
+// and for any R with J R = I the matrix R - n R.row(o) / n_o is a right inverse whose row o is
+// zero, so A_o^-1 is it without row o and
+//   adj(A_o) = Delta_o R_{-o} - (-1)^o n_{-o} R.row(o),
+// with no division by Delta_o. Summed with the weights w_o (a_o = w_o Delta_o, b_o = w_o (-1)^o)
+// over the kept minors, the terms of row i's own minor cancel (n_i b_i = a_i), leaving
+//   W^T = (sum_o a_o) R - n (sum_o b_o R.row(o)).
+// R = J^T (J J^T)^-1 by Cholesky, whose relative error grows like kappa^2 eps: the path is taken
+// only for kappa = ||J||_F ||L^-1||_F <= eps^-1/4 (about 8e3 in double, 50 in float); otherwise,
+// and at rank-deficient J, false, and the caller takes one adjugate per minor.
+template <typename Scalar, int M, int N>
+bool one_redundancy_weights(const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& omitted_minor,
+                            const Vec<Scalar, N>& weight, const MinorMask<N, M>& mask, Mat<Scalar, M, N>& W) {
+  static_assert(N == M + 1);
+  using std::sqrt;
+  Mat<Scalar, M, M> L;
+  if (!cholesky<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()), L)) return false;
+  const Mat<Scalar, M, M> L_inv = lower_triangular_inverse<Scalar, M>(L);
+  const Scalar kappa2 = J.squaredNorm() * L_inv.squaredNorm();
+  const Scalar eps_machine = Eigen::NumTraits<Scalar>::epsilon();
+  if (!(kappa2 * kappa2 * eps_machine <= Scalar(1))) return false;  // kappa^4 eps <= 1, also NaN
+  const Mat<Scalar, M, N> Y = L_inv * J;
+  const Mat<Scalar, N, M> R = Y.transpose() * L_inv;  // J^T (J J^T)^-1
+  Vec<Scalar, N> n;
+  Scalar a_sum = 0;
+  Eigen::Matrix<Scalar, 1, M> b_sum = Eigen::Matrix<Scalar, 1, M>::Zero();
+  for (int o = 0; o < N; ++o) {
+    const Scalar parity = (o % 2 == 0) ? Scalar(1) : Scalar(-1);
+    n[o] = parity * omitted_minor[o];
+    // Subset c of Subsets<N, N - 1> (lexicographic) leaves out column N - 1 - c.
+    if (!mask.kept[N - 1 - o]) continue;
+    a_sum += weight[o] * omitted_minor[o];
+    b_sum += (weight[o] * parity) * R.row(o);
+  }
+  W = (a_sum * R - n * b_sum).transpose();
+  return true;
+}
+
 // H and its gradient. d Delta_c / d theta_k = tr(adj(A_c) dA_c/dtheta_k) (Jacobi's formula), so
 // dH/dtheta = H/p * sum_c (d Delta_c/d theta) / Delta_c over the kept minors.
 // Guard: near a zero minor 1/Delta_c diverges. Each |Delta_c| is replaced by
@@ -96,44 +167,71 @@ struct MinorMeasure {
 // (eps/Delta_c)^2 and stays bounded (|Delta/(Delta^2+eps^2)| <= 1/(2 eps)) with its sign kept,
 // so the null-space term still pushes the minor away from zero. eps has the unit of a minor
 // (m^M for a positioning arm).
+// Cost: the sum over minors is taken once, as the M x N matrix W whose column s_j collects
+// w_c adj(A_c)^T e_j with w_c = Delta_c / (Delta_c^2 + eps^2); then dH/dtheta_k is the Frobenius
+// product <W, dJ/dtheta_k> (N M^2 operations in all instead of N p M^2).
 template <typename Scalar, int M, int N>
 MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
     const Mat<Scalar, M, N>& J, const std::array<Mat<Scalar, M, N>, static_cast<std::size_t>(N)>& dJ,
     Scalar eps, const MinorMask<N, M>& mask = MinorMask<N, M>::all()) {
   using std::abs;
   using std::exp;
-  using std::log;
   using S = Subsets<N, M>;
   constexpr int P = S::kCount;
   MinorMeasure<Scalar, N, P> out;
-  out.gradient.setZero();
   out.minors.setZero();
-  Scalar log_reg = 0;
+  Mat<Scalar, M, N> W = Mat<Scalar, M, N>::Zero();
+  ScaledProduct<Scalar> product, product_reg;  // prod |Delta_c| and prod (Delta_c^2 + eps^2)
   Scalar smallest = 0;
   bool first = true;
   int p = 0;
   const Scalar eps2 = eps * eps;
-  for (int c = 0; c < P; ++c) {
+  bool have_w = false;
+  if constexpr (M >= 4 && N == M + 1) {
+    // Every minor's determinant (masked ones too: n needs them), then W from one right inverse.
+    Vec<Scalar, N> omitted, weight;  // by omitted column o = N - 1 - c
+    for (int c = 0; c < P; ++c) {
+      const Scalar det = lu_determinant<Scalar, M>(sub_jacobian(J, S::kAll[c]));
+      omitted[N - 1 - c] = det;
+      weight[N - 1 - c] = det / (det * det + eps2);
+    }
+    if (one_redundancy_weights<Scalar, M, N>(J, omitted, weight, mask, W)) {
+      have_w = true;
+      for (int c = 0; c < P; ++c) {
+        if (!mask.kept[c]) continue;
+        const Scalar det = omitted[N - 1 - c];
+        out.minors[c] = det;
+        product.multiply(det);
+        product_reg.multiply(det * det + eps2);
+        smallest = (first || abs(det) < smallest) ? abs(det) : smallest;
+        first = false;
+        ++p;
+      }
+    }
+  }
+  for (int c = 0; c < P && !have_w; ++c) {
     if (!mask.kept[c]) continue;
     const auto& s = S::kAll[c];
     const DetAdj<Scalar, M> da = det_adj<Scalar, M>(sub_jacobian(J, s));
     const Scalar det = da.det;
     out.minors[c] = det;
     const Scalar reg = det * det + eps2;
-    log_reg += log(reg);
+    product.multiply(det);
+    product_reg.multiply(reg);
     const Scalar weight = det / reg;  // d log sqrt(det^2 + eps^2) / d det
-    for (int k = 0; k < N; ++k) {
-      // tr(adj(A) dA) = sum_j adj(A).row(j) . dA.col(j), dA.col(j) = dJ_k.col(s_j).
-      Scalar tr = 0;
-      for (int j = 0; j < M; ++j) tr += da.adj.row(j).dot(dJ[k].col(s[j]));
-      out.gradient[k] += weight * tr;
-    }
+    // tr(adj(A) dA) = sum_j adj(A).row(j) . dA.col(j), dA.col(j) = dJ_k.col(s_j).
+    for (int j = 0; j < M; ++j) W.col(s[j]) += weight * da.adj.row(j).transpose();
     smallest = (first || abs(det) < smallest) ? abs(det) : smallest;
     first = false;
     ++p;
   }
-  out.measure = minor_measure<Scalar, P, N, M>(out.minors, mask);
-  if (p > 0) out.gradient *= exp(log_reg / Scalar(2 * p)) / Scalar(p);
+  if (p == 0) {
+    out.gradient.setZero();
+    return out;
+  }
+  out.measure = product.is_zero() ? Scalar(0) : exp(product.log_abs() / Scalar(p));  // Eq. (7)
+  const Scalar scale = exp(product_reg.log_abs() / Scalar(2 * p)) / Scalar(p);
+  for (int k = 0; k < N; ++k) out.gradient[k] = scale * W.cwiseProduct(dJ[k]).sum();
   out.smallest_abs_minor = smallest;
   return out;
 }

@@ -8,10 +8,17 @@
 // below it the smallest eigenvalue of J J^T + lambda^2 I is held at sigma_0^2, so joint
 // velocities stay bounded at a singularity at the price of a task-space error along the
 // singular direction. The result reports whether damping was applied.
+//
+// sigma_min for M >= 4: an eigenvalue solver on J J^T costs more than the rest of J^+ together, and
+// only matters where sigma_min may be below sigma_0. The Cholesky factor J J^T = L L^T gives
+// tr((J J^T)^-1) = ||L^-1||_F^2 >= 1 / sigma_min^2, so sigma_min >= 1 / ||L^-1||_F. Where that
+// bound is at least sigma_0 there is no damping, J^+ = (L^-1 J)^T L^-1 from the same factor, and the
+// bound is what is reported (within a factor sqrt(M) of sigma_min); elsewhere sigma_min is exact.
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "minorctl/core/cholesky.hpp"
 #include "minorctl/core/combinatorics.hpp"
 #include "minorctl/core/types.hpp"
 
@@ -47,9 +54,33 @@ Scalar smallest_eigenvalue(const Mat<Scalar, M, M>& G) {
 template <typename Scalar, int M, int N>
 struct PseudoInverse {
   Mat<Scalar, N, M> matrix;
-  Scalar sigma_min = 0;  // smallest singular value of J
+  // Smallest singular value of J: exact below sigma_0 (and always for M <= 3); for M >= 4 above
+  // sigma_0 possibly the lower bound 1 / ||L^-1||_F (see the top of this file).
+  Scalar sigma_min = 0;
   bool damped = false;
 };
+
+// For M >= 4: L^-1 of G = J J^T = L L^T when the bound 1 / ||L^-1||_F shows sigma_min(J) >= s0, so
+// that J^+ needs no damping and no eigenvalue solver.
+template <typename Scalar, int M>
+struct GramBound {
+  bool above = false;  // sigma_min >= bound >= s0; L_inv is valid
+  Scalar bound = 0;    // 1 / ||L^-1||_F <= sigma_min
+  Mat<Scalar, M, M> L_inv;
+};
+
+template <typename Scalar, int M>
+GramBound<Scalar, M> gram_bound(const Mat<Scalar, M, M>& G, Scalar s0) {
+  using std::sqrt;
+  GramBound<Scalar, M> out;
+  Mat<Scalar, M, M> L;
+  if (!cholesky<Scalar, M>(G, L)) return out;
+  out.L_inv = lower_triangular_inverse<Scalar, M>(L);
+  const Scalar trace_inv = out.L_inv.squaredNorm();  // tr(G^-1) >= 1 / sigma_min^2
+  out.above = trace_inv * s0 * s0 <= Scalar(1);
+  out.bound = Scalar(1) / sqrt(trace_inv);
+  return out;
+}
 
 // J^+ = J^T (J J^T)^-1, damped below the threshold.
 template <typename Scalar, int M, int N>
@@ -58,12 +89,29 @@ PseudoInverse<Scalar, M, N> pseudo_inverse(const Mat<Scalar, M, N>& J,
   using std::sqrt;
   PseudoInverse<Scalar, M, N> out;
   Mat<Scalar, M, M> G = J * J.transpose();
+  if constexpr (M >= 4) {
+    const GramBound<Scalar, M> b = gram_bound<Scalar, M>(G, cfg.singular_value_threshold);
+    if (b.above) {
+      out.sigma_min = b.bound;
+      // Dense fixed-size products: Eigen's triangular kernels are slower at this size.
+      const Mat<Scalar, M, N> Y = b.L_inv * J;  // L^-1 J
+      out.matrix = Y.transpose() * b.L_inv;    // J^T L^-T L^-1 = J^T G^-1
+      return out;
+    }
+  }
   const Scalar ev = smallest_eigenvalue<Scalar, M>(G);
   out.sigma_min = ev > Scalar(0) ? sqrt(ev) : Scalar(0);
   const Scalar s0 = cfg.singular_value_threshold;
   if (out.sigma_min < s0) {
     G.diagonal().array() += s0 * s0 - out.sigma_min * out.sigma_min;
     out.damped = true;
+  }
+  if constexpr (M == 2) {  // the planar task: G^-1 = adj(G) / det(G), det >= sigma_0^4 > 0 here
+    const Scalar inv_det = Scalar(1) / (G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0));
+    Mat<Scalar, 2, 2> G_inv;
+    G_inv << G(1, 1) * inv_det, -G(0, 1) * inv_det, -G(1, 0) * inv_det, G(0, 0) * inv_det;
+    out.matrix = J.transpose() * G_inv;  // J^T G^-1
+    return out;
   }
   const Eigen::LDLT<Mat<Scalar, M, M>> ldlt(G);
   // Solved column by column: LDLT::solve with a matrix right-hand side can reach a heap path.
@@ -87,9 +135,17 @@ PseudoInverse<Scalar, M, N> inertia_weighted_pseudo_inverse(const Mat<Scalar, M,
   for (int i = 0; i < M; ++i) Y.col(i) = mass_ldlt.solve(J.row(i).transpose());
   Mat<Scalar, M, M> G = J * Y;
   const Mat<Scalar, M, M> JJt = J * J.transpose();
-  const Scalar ev = smallest_eigenvalue<Scalar, M>(JJt);
-  out.sigma_min = ev > Scalar(0) ? sqrt(ev) : Scalar(0);
   const Scalar s0 = cfg.singular_value_threshold;
+  bool above = false;
+  if constexpr (M >= 4) {
+    const GramBound<Scalar, M> b = gram_bound<Scalar, M>(JJt, s0);
+    above = b.above;
+    out.sigma_min = b.bound;
+  }
+  if (!above) {
+    const Scalar ev = smallest_eigenvalue<Scalar, M>(JJt);
+    out.sigma_min = ev > Scalar(0) ? sqrt(ev) : Scalar(0);
+  }
   if (out.sigma_min < s0) {
     G.diagonal().array() += (s0 * s0 - out.sigma_min * out.sigma_min) * G.trace() / JJt.trace();
     out.damped = true;
@@ -105,6 +161,14 @@ PseudoInverse<Scalar, M, N> inertia_weighted_pseudo_inverse(const Mat<Scalar, M,
 template <typename Scalar, int M, int N>
 Mat<Scalar, N, N> null_space_projector(const Mat<Scalar, M, N>& J, const Mat<Scalar, N, M>& pinv) {
   return Mat<Scalar, N, N>::Identity() - pinv * J;
+}
+
+// (I - J^+ J) v without forming the N x N projector.
+template <typename Scalar, int M, int N>
+Vec<Scalar, N> project_onto_null_space(const Mat<Scalar, M, N>& J, const Mat<Scalar, N, M>& pinv,
+                                       const Vec<Scalar, N>& v) {
+  const Vec<Scalar, M> Jv = J * v;
+  return v - pinv * Jv;
 }
 
 // An orthonormal basis Z (N x (N-M)) of the null space of J, of exactly rank N - M so that

@@ -54,7 +54,8 @@ struct StepOutput {
   StepStatus status = StepStatus::kOk;
   // Diagnostics.
   Vec<Scalar, N> ddq_command_radps2 = Vec<Scalar, N>::Zero();  // the commanded joint acceleration
-  Scalar sigma_min = 0;           // smallest singular value of J at the measured state
+  Scalar sigma_min = 0;           // smallest singular value of J at the measured state (for M >= 4 above
+                                  // the threshold possibly a lower bound, pseudoinverse.hpp)
   std::uint32_t saturated_mask = 0;  // bit j set: joint j was clamped
   int rdc_subset = -1;            // RDC only: index of the winning joint subset
 };

@@ -134,54 +134,37 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
   // M(theta) by the composite rigid body algorithm: H_ij = S_i^T Ic_max(i,j) S_j, the composite
   // inertias Ic_k of links k..N summed in the base frame. N(theta, dtheta) by inverse_dynamics.
   void compute_dynamics(Data& d, const JointVector& dq) const {
-    Inertia ic{};
-    std::array<Inertia, N> composite{};
+    std::array<Inertia, N> links;  // each link's inertia once, for CRBA and RNEA
+    std::array<Motion, N> S;
+    for (int i = 0; i < N; ++i) {
+      links[i] = link_inertia(d, i);
+      S[i] = subspace(d, i);
+    }
+    Inertia ic = Inertia::zero();
+    std::array<Inertia, N> composite;
     for (int i = N - 1; i >= 0; --i) {
-      const Inertia li = link_inertia(d, i);
-      ic.m += li.m;
-      ic.h += li.h;
-      ic.I += li.I;
+      ic.m += links[i].m;
+      ic.h += links[i].h;
+      ic.I += links[i].I;
       composite[i] = ic;
     }
     for (int j = 0; j < N; ++j) {
-      const Motion s = subspace(d, j);
-      const Force F = composite[j].apply(s);
+      const Force F = composite[j].apply(S[j]);
       for (int i = 0; i <= j; ++i) {
-        d.mass(i, j) = d.z[i].dot(F.n) + d.p[i].cross(d.z[i]).dot(F.f);
+        d.mass(i, j) = S[i].w.dot(F.n) + S[i].v.dot(F.f);
         d.mass(j, i) = d.mass(i, j);
       }
     }
-    d.bias_Nm = inverse_dynamics(d, dq, JointVector::Zero());
+    d.bias_Nm = rnea(d, links, dq, JointVector::Zero());
   }
 
   // tau = M ddtheta + N by the recursive Newton-Euler algorithm on spatial vectors in the base
   // frame: v_i = v_{i-1} + S_i dtheta_i, a_i = a_{i-1} + S_i ddtheta_i + v_i x S_i dtheta_i, gravity
   // as the base's acceleration a_0 = (0, -g); f_i = I_i a_i + v_i x* I_i v_i; tau_i = S_i^T sum_{k>=i} f_k.
   JointVector inverse_dynamics(const Data& d, const JointVector& dq, const JointVector& ddq) const {
-    Motion v{}, a{};
-    a.v = -V3(chain.gravity_mps2[0], chain.gravity_mps2[1], chain.gravity_mps2[2]);
-    std::array<Force, N> f{};
-    for (int i = 0; i < N; ++i) {
-      const Motion s = subspace(d, i);
-      const Motion sdq{dq[i] * s.w, dq[i] * s.v};
-      v.w += sdq.w;
-      v.v += sdq.v;
-      a.w += ddq[i] * s.w + v.w.cross(sdq.w);
-      a.v += ddq[i] * s.v + v.w.cross(sdq.v) + v.v.cross(sdq.w);
-      const Inertia I = link_inertia(d, i);
-      const Force Ia = I.apply(a);
-      const Force Iv = I.apply(v);
-      f[i].n = Ia.n + v.w.cross(Iv.n) + v.v.cross(Iv.f);
-      f[i].f = Ia.f + v.w.cross(Iv.f);
-    }
-    JointVector tau;
-    Force acc{};
-    for (int i = N - 1; i >= 0; --i) {
-      acc.n += f[i].n;
-      acc.f += f[i].f;
-      tau[i] = d.z[i].dot(acc.n) + d.p[i].cross(d.z[i]).dot(acc.f);
-    }
-    return tau;
+    std::array<Inertia, N> links;
+    for (int i = 0; i < N; ++i) links[i] = link_inertia(d, i);
+    return rnea(d, links, dq, ddq);
   }
 
   JointVector gravity_torque(const Data& d) const {
@@ -200,19 +183,24 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
   }
 
  private:
+  // No default member initialisers: the step's arrays of them are filled before they are read, and
+  // zeroing them first is a measurable share of the step on the board. zero() where a sum starts.
   struct Motion {
-    V3 w = V3::Zero();
-    V3 v = V3::Zero();
+    V3 w;
+    V3 v;
+    static Motion zero() { return {V3::Zero(), V3::Zero()}; }
   };
   struct Force {
-    V3 n = V3::Zero();
-    V3 f = V3::Zero();
+    V3 n;
+    V3 f;
+    static Force zero() { return {V3::Zero(), V3::Zero()}; }
   };
   // A spatial inertia about the base origin in compact form.
   struct Inertia {
-    Scalar m = 0;
-    V3 h = V3::Zero();  // m c
-    M3 I = M3::Zero();  // rotational inertia about the origin
+    Scalar m;
+    V3 h;  // m c
+    M3 I;  // rotational inertia about the origin
+    static Inertia zero() { return {Scalar(0), V3::Zero(), M3::Zero()}; }
     // I (w, v) = (I w + h x v, m v - h x w).
     Force apply(const Motion& s) const { return {I * s.w + h.cross(s.v), m * s.v - h.cross(s.w)}; }
   };
@@ -228,6 +216,34 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
     const M3 Ic = d.R[i] * link.inertia_matrix() * d.R[i].transpose();
     li.I = Ic + li.m * (c.squaredNorm() * M3::Identity() - c * c.transpose());
     return li;
+  }
+
+  JointVector rnea(const Data& d, const std::array<Inertia, N>& links, const JointVector& dq,
+                   const JointVector& ddq) const {
+    Motion v = Motion::zero(), a = Motion::zero();
+    a.v = -V3(chain.gravity_mps2[0], chain.gravity_mps2[1], chain.gravity_mps2[2]);
+    std::array<Force, N> f;
+    for (int i = 0; i < N; ++i) {
+      const Motion s = subspace(d, i);
+      const Motion sdq{dq[i] * s.w, dq[i] * s.v};
+      v.w += sdq.w;
+      v.v += sdq.v;
+      a.w += ddq[i] * s.w + v.w.cross(sdq.w);
+      a.v += ddq[i] * s.v + v.w.cross(sdq.v) + v.v.cross(sdq.w);
+      const Inertia& I = links[i];
+      const Force Ia = I.apply(a);
+      const Force Iv = I.apply(v);
+      f[i].n = Ia.n + v.w.cross(Iv.n) + v.v.cross(Iv.f);
+      f[i].f = Ia.f + v.w.cross(Iv.f);
+    }
+    JointVector tau;
+    Force acc = Force::zero();
+    for (int i = N - 1; i >= 0; --i) {
+      acc.n += f[i].n;
+      acc.f += f[i].f;
+      tau[i] = d.z[i].dot(acc.n) + d.p[i].cross(d.z[i]).dot(acc.f);
+    }
+    return tau;
   }
 };
 
