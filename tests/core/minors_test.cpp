@@ -20,6 +20,7 @@
 #include "minorctl/core/combinatorics.hpp"
 #include "minorctl/core/minors.hpp"
 #include "minorctl/core/planar_arm.hpp"
+#include "minorctl/core/pseudoinverse.hpp"
 
 namespace minorctl::test {
 namespace {
@@ -419,6 +420,15 @@ void check_one_redundancy(unsigned seed) {
         const Vec<double, N> ref = per_minor_gradient<M, N>(J, dJ, eps, mask);
         EXPECT_TRUE(near_matrix(got.gradient, ref, 1e-10 * ref.norm())) << "trial " << t << " eps " << eps;
         worst = std::max(worst, (got.gradient - ref).norm() / ref.norm());
+        // With the caller's J^+ as the right inverse (what the proposed law passes).
+        // (A threshold below every sigma_min here, so that the ill-conditioned J is not damped either:
+        // its kappa, not damping, must send it to the per-minor route.)
+        const auto pinv = pseudo_inverse(J, DampingConfig<double>{1e-12});
+        ASSERT_FALSE(pinv.damped);
+        const KnownRightInverse<double, M, N> known{&pinv.matrix, J.norm() / pinv.sigma_min};
+        const auto shared = minor_measure_with_gradient(J, dJ, eps, mask, known);
+        EXPECT_TRUE(near_matrix(shared.gradient, ref, 1e-10 * ref.norm())) << "trial " << t << " eps " << eps;
+        EXPECT_EQ(shared.measure, got.measure);
       }
     }
   }

@@ -50,7 +50,7 @@ DetAdj<Scalar, M> cofactor_det_adj(const Mat<Scalar, M, M>& A) {
 
 // The full-pivoting LU adjugate described above; lu_det_adj's fallback.
 template <typename Scalar, int M>
-DetAdj<Scalar, M> full_pivot_det_adj(const Mat<Scalar, M, M>& A) {
+[[gnu::noinline]] DetAdj<Scalar, M> full_pivot_det_adj(const Mat<Scalar, M, M>& A) {
   using std::abs;
   Mat<Scalar, M, M> lu = A;
   std::array<int, M> row{}, col{};  // P A Q = LU: row i of LU is row row[i] of A, column j is col[j]
@@ -143,6 +143,25 @@ DetAdj<Scalar, M> full_pivot_det_adj(const Mat<Scalar, M, M>& A) {
   return out;
 }
 
+// The row at or below k whose entry in column k is largest in magnitude, and that magnitude (NaN
+// if the diagonal entry is NaN).
+template <typename Scalar>
+struct Pivot {
+  int row;
+  Scalar magnitude;
+};
+
+template <typename Scalar, int M>
+[[gnu::always_inline]] inline Pivot<Scalar> partial_pivot(const Mat<Scalar, M, M>& lu, int k) {
+  using std::abs;
+  Pivot<Scalar> p{k, abs(lu(k, k))};
+  for (int i = k + 1; i < M; ++i) {
+    const Scalar a = abs(lu(i, k));
+    if (a > p.magnitude) p = {i, a};
+  }
+  return p;
+}
+
 // Partial (row) pivoting, P A = L U, written as rank-one updates of whole fixed-size matrices
 // with zero-padded vectors, which the compiler unrolls and vectorises by columns. The adjugate is
 // sign U1^-1 adj(D) L^-1 P as above. A zero pivot before the last column (rank M - 1 with a
@@ -150,34 +169,24 @@ DetAdj<Scalar, M> full_pivot_det_adj(const Mat<Scalar, M, M>& A) {
 // rare outside constructed examples, goes to full_pivot_det_adj. A tiny non-zero pivot needs no
 // fallback: the triangular solves are componentwise backward stable, so the product of the pivots
 // cancels the 1 / d_k they introduce.
+// Writes det and adj into out; false (out unspecified) at a zero pivot before the last column.
 template <typename Scalar, int M>
-DetAdj<Scalar, M> lu_det_adj(const Mat<Scalar, M, M>& A) {
-  using std::abs;
+[[gnu::noinline]] bool row_pivot_det_adj(const Mat<Scalar, M, M>& A, DetAdj<Scalar, M>& out) {
   using Matrix = Mat<Scalar, M, M>;
   using Col = Vec<Scalar, M>;
   using Row = Eigen::Matrix<Scalar, 1, M>;
-  Matrix lu = A;                  // its upper triangle becomes U; below it, what elimination left
-  Matrix lower = Matrix::Zero();  // strictly lower: the multipliers of L
-  std::array<int, M> row{};       // row i of P A is row row[i] of A
+  Matrix lu = A;             // U on and above the diagonal, the multipliers of L below it
+  std::array<int, M> row{};  // row i of P A is row row[i] of A
   for (int i = 0; i < M; ++i) row[i] = i;
   bool odd = false;
   for (int k = 0; k < M; ++k) {
-    int pr = k;
-    Scalar best = abs(lu(k, k));
-    for (int i = k + 1; i < M; ++i) {
-      const Scalar a = abs(lu(i, k));
-      if (a > best) {
-        best = a;
-        pr = i;
-      }
-    }
+    const auto [pr, best] = partial_pivot<Scalar, M>(lu, k);
     if (!(best > Scalar(0))) {
-      if (k + 1 < M) return full_pivot_det_adj<Scalar, M>(A);  // zero (or NaN) pivot before the last
+      if (k + 1 < M) return false;  // zero (or NaN) pivot before the last
       break;                                                   // d_M = 0: rank M - 1, no division needed
     }
     if (pr != k) {
       lu.row(k).swap(lu.row(pr));
-      lower.row(k).swap(lower.row(pr));
       std::swap(row[k], row[pr]);
       odd = !odd;
     }
@@ -187,10 +196,11 @@ DetAdj<Scalar, M> lu_det_adj(const Mat<Scalar, M, M>& A) {
       l[i] = Scalar(0);
       u[i] = Scalar(0);
     }
-    lower.col(k) = l;
-    lu.noalias() -= l * u;  // the trailing block only: l is zero above row k + 1, u left of column k + 1
+    // The trailing block only: l is zero above row k + 1, u left of column k + 1, so columns <= k,
+    // where the multipliers go, are untouched.
+    lu.noalias() -= l * u;
+    for (int i = k + 1; i < M; ++i) lu(i, k) = l[i];
   }
-  DetAdj<Scalar, M> out;
   const Scalar sign = odd ? Scalar(-1) : Scalar(1);
   Col adj_d;  // prod_{j != i} d_j, with the sign of P folded in
   Scalar prefix = Scalar(1);
@@ -207,10 +217,12 @@ DetAdj<Scalar, M> lu_det_adj(const Mat<Scalar, M, M>& A) {
   // X = L^-1 by forward elimination of I: row k is final once rows above it are subtracted.
   Matrix X = Matrix::Identity();
   for (int k = 0; k + 1 < M; ++k) {
+    Col c = lu.col(k);  // the multipliers of column k, below the diagonal
+    for (int i = 0; i <= k; ++i) c[i] = Scalar(0);
     const Row r = X.row(k);
-    X.noalias() -= lower.col(k) * r;
+    X.noalias() -= c * r;
   }
-  X = adj_d.asDiagonal() * X;  // sign adj(D) L^-1
+  for (int i = 0; i < M; ++i) X.row(i) *= adj_d[i];  // sign adj(D) L^-1
   // X <- U1^-1 X with U1 = D^-1 U by back substitution, bottom row up; column k of U1 above the
   // diagonal is column k of U divided row-wise by the pivots above the last (non-zero at rank >= M - 1).
   Col inv_d = Col::Zero();
@@ -223,25 +235,25 @@ DetAdj<Scalar, M> lu_det_adj(const Mat<Scalar, M, M>& A) {
   }
   // adj(A) = X P: column row[i] of adj(A) is column i of X.
   for (int i = 0; i < M; ++i) out.adj.col(row[i]) = X.col(i);
+  return true;
+}
+
+// Row pivoting, with full pivoting where it stops (the two are separate calls, not nested, so the
+// stack holds one of their frames at a time).
+template <typename Scalar, int M>
+DetAdj<Scalar, M> lu_det_adj(const Mat<Scalar, M, M>& A) {
+  DetAdj<Scalar, M> out;
+  if (!row_pivot_det_adj<Scalar, M>(A, out)) out = full_pivot_det_adj<Scalar, M>(A);
   return out;
 }
 
 // det(A) alone by partially pivoted elimination (no adjugate): M^3 / 3 operations.
 template <typename Scalar, int M>
 Scalar lu_determinant(const Mat<Scalar, M, M>& A) {
-  using std::abs;
   Mat<Scalar, M, M> lu = A;
   Scalar det = Scalar(1);
   for (int k = 0; k < M; ++k) {
-    int pr = k;
-    Scalar best = abs(lu(k, k));
-    for (int i = k + 1; i < M; ++i) {
-      const Scalar a = abs(lu(i, k));
-      if (a > best) {
-        best = a;
-        pr = i;
-      }
-    }
+    const auto [pr, best] = partial_pivot<Scalar, M>(lu, k);
     if (!(best > Scalar(0))) return best == Scalar(0) ? Scalar(0) : best;  // singular, or NaN
     if (pr != k) {
       for (int j = k; j < M; ++j) std::swap(lu(k, j), lu(pr, j));

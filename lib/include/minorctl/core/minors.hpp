@@ -120,6 +120,29 @@ class ScaledProduct {
   int exponent_ = 0;
 };
 
+// A right inverse of J that the caller already has (J R = I to rounding: an undamped J^+) and the
+// condition estimate it was found at, kappa = ||J||_F / sigma with sigma <= sigma_min(J). The
+// proposed law computes J^+ anyway; passing it spares the minors a second Cholesky factor.
+template <typename Scalar, int M, int N>
+struct KnownRightInverse {
+  const Mat<Scalar, N, M>* matrix = nullptr;
+  Scalar kappa = 0;
+};
+
+// R = J^T (J J^T)^-1 through the Cholesky factor L of J J^T, and kappa^2 = ||J||_F^2 ||L^-1||_F^2;
+// false if J J^T is not positive definite. Its own call, so that its temporaries are not on the
+// stack when the caller already has a right inverse.
+template <typename Scalar, int M, int N>
+[[gnu::noinline]] bool cholesky_right_inverse(const Mat<Scalar, M, N>& J, Mat<Scalar, N, M>& R, Scalar& kappa2) {
+  Mat<Scalar, M, M> L;
+  if (!cholesky<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()), L)) return false;
+  const Mat<Scalar, M, M> L_inv = lower_triangular_inverse<Scalar, M>(L);
+  kappa2 = J.squaredNorm() * L_inv.squaredNorm();
+  const Mat<Scalar, M, N> Y = L_inv * J;
+  R = Y.transpose() * L_inv;
+  return true;
+}
+
 // The weighted adjugate sum W of minor_measure_with_gradient for one degree of redundancy
 // (N = M + 1), from one right inverse instead of one adjugate per minor. With Delta_o the minor
 // without column o, n_o = (-1)^o Delta_o is a null vector of J (the generalised cross product),
@@ -129,22 +152,25 @@ class ScaledProduct {
 // with no division by Delta_o. Summed with the weights w_o (a_o = w_o Delta_o, b_o = w_o (-1)^o)
 // over the kept minors, the terms of row i's own minor cancel (n_i b_i = a_i), leaving
 //   W^T = (sum_o a_o) R - n (sum_o b_o R.row(o)).
-// R = J^T (J J^T)^-1 by Cholesky, whose relative error grows like kappa^2 eps: the path is taken
-// only for kappa = ||J||_F ||L^-1||_F <= eps^-1/4 (about 8e3 in double, 50 in float); otherwise,
-// and at rank-deficient J, false, and the caller takes one adjugate per minor.
+// R is the caller's (KnownRightInverse) or J^T (J J^T)^-1 by Cholesky; either way its relative
+// error grows like kappa^2 eps, so the path is taken only for kappa <= eps^-1/4 (about 8e3 in
+// double, 50 in float), kappa = ||J||_F ||L^-1||_F >= ||J||_F / sigma_min here; otherwise, and at
+// rank-deficient J, false, and the caller takes one adjugate per minor.
 template <typename Scalar, int M, int N>
 bool one_redundancy_weights(const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& omitted_minor,
-                            const Vec<Scalar, N>& weight, const MinorMask<N, M>& mask, Mat<Scalar, M, N>& W) {
+                            const Vec<Scalar, N>& weight, const MinorMask<N, M>& mask,
+                            const KnownRightInverse<Scalar, M, N>& known, Mat<Scalar, M, N>& W) {
   static_assert(N == M + 1);
-  using std::sqrt;
-  Mat<Scalar, M, M> L;
-  if (!cholesky<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()), L)) return false;
-  const Mat<Scalar, M, M> L_inv = lower_triangular_inverse<Scalar, M>(L);
-  const Scalar kappa2 = J.squaredNorm() * L_inv.squaredNorm();
   const Scalar eps_machine = Eigen::NumTraits<Scalar>::epsilon();
+  Mat<Scalar, N, M> own;  // J^T (J J^T)^-1 when the caller has none
+  const Mat<Scalar, N, M>* right_inverse = known.matrix;
+  Scalar kappa2 = known.kappa * known.kappa;
+  if (right_inverse == nullptr) {
+    if (!cholesky_right_inverse<Scalar, M, N>(J, own, kappa2)) return false;
+    right_inverse = &own;
+  }
   if (!(kappa2 * kappa2 * eps_machine <= Scalar(1))) return false;  // kappa^4 eps <= 1, also NaN
-  const Mat<Scalar, M, N> Y = L_inv * J;
-  const Mat<Scalar, N, M> R = Y.transpose() * L_inv;  // J^T (J J^T)^-1
+  const Mat<Scalar, N, M>& R = *right_inverse;
   Vec<Scalar, N> n;
   Scalar a_sum = 0;
   Eigen::Matrix<Scalar, 1, M> b_sum = Eigen::Matrix<Scalar, 1, M>::Zero();
@@ -160,6 +186,24 @@ bool one_redundancy_weights(const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& om
   return true;
 }
 
+// The per-minor route to W: each kept minor's determinant (into minors) and adjugate, weighted.
+// Its own call, so that its adjugate temporaries are not on the stack of the one-redundancy route.
+template <typename Scalar, int M, int N>
+[[gnu::noinline]] void per_minor_weights(const Mat<Scalar, M, N>& J, Scalar eps2, const MinorMask<N, M>& mask,
+                                         Vec<Scalar, binomial(N, M)>& minors, Mat<Scalar, M, N>& W) {
+  using S = Subsets<N, M>;
+  W.setZero();
+  for (int c = 0; c < S::kCount; ++c) {
+    if (!mask.kept[c]) continue;
+    const auto& s = S::kAll[c];
+    const DetAdj<Scalar, M> da = det_adj<Scalar, M>(sub_jacobian(J, s));
+    minors[c] = da.det;
+    const Scalar weight = da.det / (da.det * da.det + eps2);  // d log sqrt(det^2 + eps^2) / d det
+    // tr(adj(A) dA) = sum_j adj(A).row(j) . dA.col(j), dA.col(j) = dJ_k.col(s_j).
+    for (int j = 0; j < M; ++j) W.col(s[j]) += weight * da.adj.row(j).transpose();
+  }
+}
+
 // H and its gradient. d Delta_c / d theta_k = tr(adj(A_c) dA_c/dtheta_k) (Jacobi's formula), so
 // dH/dtheta = H/p * sum_c (d Delta_c/d theta) / Delta_c over the kept minors.
 // Guard: near a zero minor 1/Delta_c diverges. Each |Delta_c| is replaced by
@@ -173,19 +217,16 @@ bool one_redundancy_weights(const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& om
 template <typename Scalar, int M, int N>
 MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
     const Mat<Scalar, M, N>& J, const std::array<Mat<Scalar, M, N>, static_cast<std::size_t>(N)>& dJ,
-    Scalar eps, const MinorMask<N, M>& mask = MinorMask<N, M>::all()) {
+    Scalar eps, const MinorMask<N, M>& mask = MinorMask<N, M>::all(),
+    const KnownRightInverse<Scalar, M, N>& known = {}) {
   using std::abs;
   using std::exp;
   using S = Subsets<N, M>;
   constexpr int P = S::kCount;
   MinorMeasure<Scalar, N, P> out;
   out.minors.setZero();
-  Mat<Scalar, M, N> W = Mat<Scalar, M, N>::Zero();
-  ScaledProduct<Scalar> product, product_reg;  // prod |Delta_c| and prod (Delta_c^2 + eps^2)
-  Scalar smallest = 0;
-  bool first = true;
-  int p = 0;
   const Scalar eps2 = eps * eps;
+  Mat<Scalar, M, N> W;
   bool have_w = false;
   if constexpr (M >= 4 && N == M + 1) {
     // Every minor's determinant (masked ones too: n needs them), then W from one right inverse.
@@ -195,34 +236,20 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
       omitted[N - 1 - c] = det;
       weight[N - 1 - c] = det / (det * det + eps2);
     }
-    if (one_redundancy_weights<Scalar, M, N>(J, omitted, weight, mask, W)) {
-      have_w = true;
-      for (int c = 0; c < P; ++c) {
-        if (!mask.kept[c]) continue;
-        const Scalar det = omitted[N - 1 - c];
-        out.minors[c] = det;
-        product.multiply(det);
-        product_reg.multiply(det * det + eps2);
-        smallest = (first || abs(det) < smallest) ? abs(det) : smallest;
-        first = false;
-        ++p;
-      }
+    have_w = one_redundancy_weights<Scalar, M, N>(J, omitted, weight, mask, known, W);
+    if (have_w) {
+      for (int c = 0; c < P; ++c) out.minors[c] = mask.kept[c] ? omitted[N - 1 - c] : Scalar(0);
     }
   }
-  for (int c = 0; c < P && !have_w; ++c) {
+  if (!have_w) per_minor_weights<Scalar, M, N>(J, eps2, mask, out.minors, W);
+  ScaledProduct<Scalar> product, product_reg;  // prod |Delta_c| and prod (Delta_c^2 + eps^2)
+  int p = 0;
+  for (int c = 0; c < P; ++c) {
     if (!mask.kept[c]) continue;
-    const auto& s = S::kAll[c];
-    const DetAdj<Scalar, M> da = det_adj<Scalar, M>(sub_jacobian(J, s));
-    const Scalar det = da.det;
-    out.minors[c] = det;
-    const Scalar reg = det * det + eps2;
+    const Scalar det = out.minors[c];
     product.multiply(det);
-    product_reg.multiply(reg);
-    const Scalar weight = det / reg;  // d log sqrt(det^2 + eps^2) / d det
-    // tr(adj(A) dA) = sum_j adj(A).row(j) . dA.col(j), dA.col(j) = dJ_k.col(s_j).
-    for (int j = 0; j < M; ++j) W.col(s[j]) += weight * da.adj.row(j).transpose();
-    smallest = (first || abs(det) < smallest) ? abs(det) : smallest;
-    first = false;
+    product_reg.multiply(det * det + eps2);
+    out.smallest_abs_minor = (p == 0 || abs(det) < out.smallest_abs_minor) ? abs(det) : out.smallest_abs_minor;
     ++p;
   }
   if (p == 0) {
@@ -232,7 +259,6 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
   out.measure = product.is_zero() ? Scalar(0) : exp(product.log_abs() / Scalar(p));  // Eq. (7)
   const Scalar scale = exp(product_reg.log_abs() / Scalar(2 * p)) / Scalar(p);
   for (int k = 0; k < N; ++k) out.gradient[k] = scale * W.cwiseProduct(dJ[k]).sum();
-  out.smallest_abs_minor = smallest;
   return out;
 }
 

@@ -39,8 +39,12 @@ class ProposedStep {
     model.compute_kinematics(data, in.dq_radps);
     model.compute_jacobian_partials(data);
     const auto& J = data.J;
-    const auto measure = minor_measure_with_gradient(J, data.dJ, cfg.minor_epsilon, model.minor_mask());
     const auto pinv = pseudo_inverse(J, cfg.damping);
+    // The undamped J^+ is a right inverse of J, which the minors' one-redundancy path can reuse.
+    KnownRightInverse<Scalar, M, N> right_inverse;
+    if (!pinv.damped && pinv.sigma_min > Scalar(0)) right_inverse = {&pinv.matrix, J.norm() / pinv.sigma_min};
+    const auto measure =
+        minor_measure_with_gradient(J, data.dJ, cfg.minor_epsilon, model.minor_mask(), right_inverse);
     out.sigma_min = pinv.sigma_min;
     out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
 
