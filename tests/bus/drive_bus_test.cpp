@@ -23,6 +23,7 @@ struct Bench {
   bus::Outbox<> from_master, from_drives;
   std::uint32_t now = 1000;
   std::vector<can::Frame> wire;  // every frame that crossed the bus
+  std::vector<int> tpdo1_frames;  // TPDO1s each drive sends per SYNC in cycle() (empty: one each)
 
   static canopen::NodeList<8> make_nodes(std::initializer_list<int> ids) {
     canopen::NodeList<8> l;
@@ -61,9 +62,10 @@ struct Bench {
   void cycle(const Eigen::Vector3d& tau, std::int32_t pos_inc = 0, std::int32_t vel_inc = 0) {
     now += 2000;
     master.begin_cycle();
-    for (auto& d : drives) {
-      d.latch(from_drives);
-      d.send_tpdo1(pos_inc, vel_inc, from_drives);
+    for (std::size_t i = 0; i < drives.size(); ++i) {
+      drives[i].latch(from_drives);
+      const int frames = i < tpdo1_frames.size() ? tpdo1_frames[i] : 1;
+      for (int k = 0; k < frames; ++k) drives[i].send_tpdo1(pos_inc, vel_inc, from_drives);
     }
     deliver();
     master.send_torques(tau, now, from_master);
@@ -275,3 +277,43 @@ TEST(DriveBus, TorqueBeyondTheFrameRangeIsReportedAsSaturated) {
 }
 
 }  // namespace
+
+// Two drives answering to one node id send two TPDO1s per SYNC: the master counts each node's
+// TPDO1s against its SYNCs over the last 8 cycles and faults at a surplus of 3, naming the node.
+// Late frames (none in one cycle, two in the next) and occasional extra frames are no fault.
+TEST(DriveBus, MoreFeedbackFramesThanSyncsFromOneNodeAreADuplicateNodeId) {
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  struct Pattern {
+    const char* name;
+    int (*frames_of_node_2)(int cycle);
+  };
+  const Pattern tolerated[] = {
+      {"late every other cycle", [](int k) { return k % 2 == 0 ? 0 : 2; }},
+      {"one extra frame every 4th cycle", [](int k) { return k % 4 == 0 ? 2 : 1; }},
+      {"lost every 3rd cycle", [](int k) { return k % 3 == 0 ? 0 : 1; }},
+  };
+  for (const auto& p : tolerated) {
+    Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+    b.boot_and_configure();
+    b.master.arm_tpdo_timeout(b.now);
+    for (int k = 0; k < 40; ++k) {
+      b.tpdo1_frames = {1, p.frames_of_node_2(k), 1};
+      b.cycle(zero);
+    }
+    EXPECT_FALSE(b.master.faulted()) << p.name << ": " << bus::to_string(b.master.fault().fault);
+  }
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
+  b.boot_and_configure();
+  b.master.arm_tpdo_timeout(b.now);
+  b.cycle(zero);
+  b.tpdo1_frames = {1, 2, 1};
+  for (int k = 0; k < 2; ++k) {
+    b.cycle(zero);
+    EXPECT_FALSE(b.master.faulted()) << k;
+  }
+  b.cycle(zero);  // the third cycle with two frames
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kDuplicateFeedback);
+  EXPECT_EQ(b.master.fault().node, 2);
+  EXPECT_EQ(b.master.fault().detail, 3u);
+}

@@ -4,17 +4,13 @@
 # Line tables only (-g1) for these binaries: full debug info of the typed Eigen tests makes
 # objects of ~200 MB and multiplies the compile time on the shared build machines, while line
 # tables keep usable backtraces. A failing test is debugged by rebuilding with -g locally.
+# -O1: these tests instantiate the laws and algorithms for several arms, tasks and both scalar
+# types, and their compile time is the largest part of CI's; -O1 keeps it about a third lower than
+# -O2, and the results are the same IEEE arithmetic (no -ffast-math at any level). The programs
+# (minorctl-sim, -ctrl, the images, the benchmarks) keep the build type's optimisation.
 function(minorctl_core_test name)
   minorctl_add_test(${name} ${ARGN})
-  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1>)
-endfunction()
-
-# The spatial tests instantiate the laws and algorithms on 7 joints for two tasks and two scalar
-# types: -O1 keeps their compile time (the largest part of CI's) about a third lower, and the
-# results are the same IEEE arithmetic (no -ffast-math at any level).
-function(minorctl_spatial_test name)
-  minorctl_core_test(${name} ${ARGN})
-  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O1>)
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
 endfunction()
 
 # Kinematics and dynamics of PlanarArm, RK4.
@@ -39,19 +35,19 @@ minorctl_core_test(core_paper_experiment_test LABEL sim SOURCES paper_experiment
 # ---- The spatial core (SerialArm, models, adjugate, structural zeros, rotations): issue 9, sec. 5 ----
 # Kinematics and dynamics of SerialArm against independent references, the adjugate, the
 # structural zeros of the shipped arms, rotation vectors and the constexpr trigonometry.
-minorctl_spatial_test(core_spatial_test LABEL unit SOURCES
+minorctl_core_test(core_spatial_test LABEL unit SOURCES
   serial_arm_test.cpp
   adjugate_test.cpp
   structural_zeros_test.cpp
   rotation_test.cpp)
 
 # The four laws in closed loop on the Panda's pose task (a smoke test of the spatial core in use).
-minorctl_spatial_test(core_serial_arm_closed_loop_test LABEL sim SOURCES serial_arm_closed_loop_test.cpp)
+minorctl_core_test(core_serial_arm_closed_loop_test LABEL sim SOURCES serial_arm_closed_loop_test.cpp)
 
 # No heap in the spatial step (10^6 proposed steps on the Panda, 9 s; label sim, so the emulated
 # aarch64 tier leaves it out): its own binary, because it
 # replaces the global operator new (allocation_probe.hpp).
-minorctl_spatial_test(core_serial_arm_no_allocation_test LABEL sim SOURCES serial_arm_no_allocation_test.cpp)
+minorctl_core_test(core_serial_arm_no_allocation_test LABEL sim SOURCES serial_arm_no_allocation_test.cpp)
 
 # SerialArm against KDL (liborocos-kdl-dev, installed by tools/scripts/deps.sh), with the KDL chain
 # of tools/common (minorctl/tools/kdl_chain.hpp, which the benchmark's KDL peer shares). Without KDL
@@ -66,7 +62,7 @@ if(orocos_kdl_FOUND)
   find_path(MINORCTL_KDL_INCLUDE_DIR kdl/chaindynparam.hpp HINTS ${orocos_kdl_INCLUDE_DIRS})
 endif()
 if(MINORCTL_KDL_LIBRARY AND MINORCTL_KDL_INCLUDE_DIR)
-  minorctl_spatial_test(core_serial_arm_kdl_test LABEL unit SOURCES serial_arm_kdl_test.cpp
+  minorctl_core_test(core_serial_arm_kdl_test LABEL unit SOURCES serial_arm_kdl_test.cpp
     LIBS ${MINORCTL_KDL_LIBRARY})
   target_include_directories(core_serial_arm_kdl_test SYSTEM PRIVATE ${MINORCTL_KDL_INCLUDE_DIR})
   target_include_directories(core_serial_arm_kdl_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/include)

@@ -344,6 +344,36 @@ TEST(ScaledProduct, NeitherUnderflowsNorOverflowsInFloat) {
   EXPECT_TRUE(with_zero.is_zero());
 }
 
+// The guard's factor prod(Delta^2 + eps^2)^(1/(2p)) / p, by its series where every minor is far
+// from eps and by logarithms elsewhere, against the same product in long double: both routes, and
+// the switch between them (eps swept across it), within a few rounding units.
+template <typename Scalar>
+void check_guarded_gradient_scale(double tolerance) {
+  std::mt19937 rng(321u);
+  std::uniform_real_distribution<double> minor(0.05, 2.0), sign(-1.0, 1.0);
+  for (int p : {1, 3, 7, 35}) {
+    for (double eps : {1e-12, 1e-6, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 1.0}) {
+      ScaledProduct<Scalar> product, product_reg;
+      long double log_reg = 0, log_abs = 0;
+      for (int c = 0; c < p; ++c) {
+        const Scalar d = static_cast<Scalar>((sign(rng) < 0 ? -1.0 : 1.0) * minor(rng));
+        const Scalar e = static_cast<Scalar>(eps);
+        product.multiply(d);
+        product_reg.multiply(d * d + e * e);
+        log_reg += std::log(static_cast<long double>(d) * d + static_cast<long double>(e) * e);
+        log_abs += std::log(std::abs(static_cast<long double>(d)));
+      }
+      const Scalar measure = static_cast<Scalar>(std::exp(log_abs / p));
+      const long double expected = std::exp(log_reg / (2 * p)) / p;
+      const Scalar scale = guarded_gradient_scale(product, product_reg, measure, p);
+      EXPECT_NEAR(static_cast<double>(static_cast<long double>(scale) / expected), 1.0, tolerance) << "p " << p << " eps " << eps;
+    }
+  }
+}
+
+TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesDouble) { check_guarded_gradient_scale<double>(2e-15); }
+TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesFloat) { check_guarded_gradient_scale<float>(2e-6); }
+
 // 66 minors of about 1e-2 each: their plain product (1e-132) is far below float's range; H and its
 // gradient in float agree with double.
 TEST(MinorMeasureGradient, ManySmallMinorsInFloatMatchDouble) {

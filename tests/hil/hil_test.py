@@ -219,10 +219,15 @@ def case_lockstep(h, method):
     subprocess.run([a.bound, "--method", method, "--out", h.path("bound.csv"), "--model", h.path("model.csv")],
                    check=True)
     h.start_plant("--lockstep", log="plant.csv")
-    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", method, "--csv", h.path("ctrl.csv"))
+    # The baselines leave any sane bound on this line (peak |dq_j| 21-147 rad/s, |tau_j| 5-204 kN m;
+    # the case "supervision" shows the stop): compared with the simulator unsupervised.
+    supervision = [] if method == "proposed" else ["--no-supervision"]
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", method, "--csv", h.path("ctrl.csv"), *supervision)
     prc, perr, nodes = h.stop_plant()
     check(rc == 0, "minorctl-ctrl --lockstep --method %s exits 0 (got %d)" % (method, rc))
     check("SAFE STOP" not in err, "no safe stop")
+    if method == "proposed":
+        check("supervision: every bound held" in out, "the proposed run stays within the default supervision bounds")
     check(prc == 0, "minorctl-plant exits 0 on SIGTERM")
     check(plant_counter(perr, "drive faults") == 0, "no drive fault")
     check(plant_counter(perr, "malformed frames") == 0 and ctrl_counter(out, "malformed frames") == 0,
@@ -333,6 +338,104 @@ def case_realtime(h, rate):
                                              per[-1], comp[len(comp) // 2], comp[int(len(comp) * 0.99)], comp[-1],
                                              os.environ.get("MINORCTL_VCAN_RUNNER", "?")))
     check(bool(timing), "the controller prints its cycle timing")
+
+
+def case_supervision(h):
+    """Hollerbach-Suh's law leaves the line (peak |tau_j| 204 kN m): with the default bounds the
+    controller stops before that torque goes out, names the bound and the joint, and exits 3."""
+    h.start_plant("--lockstep")
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "hollerbach-suh", "--csv", h.path("ctrl.csv"))
+    prc, perr, nodes = h.stop_plant()
+    check(rc == 3, "minorctl-ctrl exits 3 when a bound is crossed (got %d)" % rc)
+    m = re.search(r"SAFE STOP: supervision: (.*?): joint (\d), (\S+) against the bound (\S+), at t = (\S+) s", err)
+    check(m is not None, "the safe stop names the bound, the joint and the values")
+    check("supervision: BOUND CROSSED" in out, "the summary says a bound was crossed")
+    row = [l for l in out.splitlines() if l.startswith("hollerbach-suh")]
+    check(bool(row) and row[0].split()[-1] == "stopped", "the summary's row reads 'stopped', not ok (%s)" % row)
+    if m:
+        value, bound = abs(float(m.group(3))), float(m.group(4))
+        check(value > bound, "the reported value (%g) is beyond the bound (%g)" % (value, bound))
+        rows = load_csv(h.path("ctrl.csv"))
+        t_stop = float(m.group(5))
+        check(rows and float(rows[-1]["t"]) < t_stop + 1e-9, "no row logged after the stop (last %s, stop %.3f)"
+              % (rows[-1]["t"] if rows else "-", t_stop))
+        peak = max(abs(float(r["tau%d" % j])) for r in rows for j in (1, 2, 3))
+        check(peak <= 1000.0, "no commanded |tau_j| above the default 1000 N m went out (peak logged %.1f)" % peak)
+    for node in (1, 2, 3):
+        check(nodes.get(node, (None, None))[1] == 0, "plant: node %d ends with zero torque (got %s)" % (node, nodes.get(node)))
+
+
+class SecondDrive:
+    """A second drive answering to `node`'s id in cyclic operation: every SYNC gets a TPDO1 from it
+    too, a copy of the last one the real drive sent (so its values alone look plausible)."""
+
+    def __init__(self, iface, node):
+        self.sock = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        self.sock.bind((iface,))
+        self.sock.settimeout(0.05)
+        self.tpdo1 = 0x180 + node
+        self.sent = 0
+        self.running = True
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        last = None
+        while self.running:
+            try:
+                raw = self.sock.recv(16)
+            except socket.timeout:
+                continue
+            except OSError:
+                return
+            can_id, dlc, data = struct.unpack(Bus.FMT, raw)
+            if can_id == self.tpdo1:
+                last = raw
+            elif can_id == 0x080 and last is not None:
+                self.sock.send(last)
+                self.sent += 1
+
+    def close(self):
+        self.running = False
+        self.thread.join()
+        self.sock.close()
+
+
+def case_duplicate_node(h):
+    """Two drives answer to one node id (a wiring or configuration mistake). The controller must not
+    finish the run with status ok. A second set of drives at start-up garbles the SDO configuration
+    (exit 1, naming a node); a second drive that answers only in cyclic operation sends a second
+    TPDO1 per SYNC, which the controller takes as a duplicate node id within 3 cycles (exit 3)."""
+    # 1. A second drive answering SYNCs for node 2 once the run is on.
+    h.start_plant("--lockstep")
+    second = SecondDrive(h.iface, 2)
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", timeout_s=120)
+    second.close()
+    h.stop_plant()
+    check(rc == 3, "with a second TPDO1 per SYNC from node 2 the controller safe-stops, exit 3 (got %d)" % rc)
+    check("SAFE STOP: node 2: two feedback frames per cycle from one node" in err,
+          "the message names node 2 and the duplicate feedback")
+    print("info: the second drive sent %d TPDO1s before the stop" % second.sent)
+    check(0 < second.sent <= 3 + 2, "the stop came within 3 cycles of duplicates (+2 of frame timing; sent %d)" % second.sent)
+
+    # 2. Two whole sets of drives with ids 1-3.
+    h.start_plant("--lockstep")
+    first = h.plant_proc
+    first_err = h.plant_err
+    h.start_plant("--lockstep")  # the second set of drives, same ids
+    second = h.plant_proc
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", "--boot-timeout", "5", timeout_s=120)
+    for p in (first, second):
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+    print("first plant stderr:\n" + open(first_err).read().rstrip())
+    check(rc != 0, "minorctl-ctrl does not exit 0 with two drives per node id (got %d)" % rc)
+    check(re.search(r"node \d", err) is not None, "its message names a node")
+    check("supervision: every bound held" not in out, "it does not report a supervised success")
 
 
 def case_plant_killed(h):
@@ -560,7 +663,8 @@ def main():
              "plant-killed": lambda: case_plant_killed(h), "ctrl-killed": lambda: case_ctrl_killed(h),
              "malformed": lambda: case_malformed(h), "error-frame": lambda: case_error_frame(h, a.arg),
              "bad-iface": lambda: case_bad_iface(h), "never-boots": lambda: case_never_boots(h),
-             "tshark": lambda: case_tshark(h)}
+             "tshark": lambda: case_tshark(h), "supervision": lambda: case_supervision(h),
+             "duplicate-node": lambda: case_duplicate_node(h)}
     if a.case not in cases:
         print("unknown case " + a.case)
         return 2

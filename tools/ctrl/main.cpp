@@ -2,7 +2,10 @@
 // NMT start, CiA 402 enable while holding the arm), then runs the chosen law at the control rate:
 // SYNC, TPDO1 in, law, RPDO1 out. At the end it holds, ramps the torque to zero and disables.
 // Any fault gives a safe stop (zero torque, quick stop, disable voltage) and a non-zero exit status
-// naming the node and the cause. Exit status: 0 done, 1 could not start (interface, a node that
+// naming the node and the cause. A supervisor (on by default, --no-supervision) watches the task
+// error, the joints' position, speed, commanded torque and position steps, and how long the law
+// stays near-singular or saturated; crossing a bound is a safe stop too, naming what and which
+// joint. Exit status: 0 done with every bound held, 1 could not start (interface, a node that
 // never boots, configuration), 2 bad flags, 3 safe stop during the run.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -18,6 +21,7 @@
 #include "minorctl/tools/node_flags.hpp"
 #include "minorctl/tools/run_log.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
+#include "minorctl/tools/supervision_flags.hpp"
 
 namespace {
 
@@ -112,12 +116,14 @@ int main(int argc, char** argv) {
   int rt_priority = 80;
   bool summary = true;
   tools::ScenarioFlags flags;
+  tools::SupervisionFlags supervision_flags;
   app.add_option("--iface", iface, "CAN interface")->capture_default_str();
   app.add_option("--nodes", node_ids, "node-id of each joint, comma separated")->delimiter(',')->capture_default_str();
   app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
   app.add_option("--rate", rate_hz, "control rate in Hz")->capture_default_str()->check(CLI::Range(1.0, 20000.0));
   app.add_flag("--lockstep", lockstep, "no wall clock: each cycle waits for the drives' TPDO1s");
   flags.add_to(app, false);
+  supervision_flags.add_to(app);
   app.add_option("--csv", csv_path, "write the run (minorctl-sim's columns plus cycle timing) to FILE");
   app.add_option("--boot-timeout", boot_timeout_s, "wait this long for every node's boot-up or heartbeat, s")
       ->capture_default_str()->check(CLI::Range(0.01, 600.0));
@@ -147,7 +153,9 @@ int main(int argc, char** argv) {
   std::string error;
   flags.dt_s = 1.0 / rate_hz;
   PlanarScenario<double, kN> sc = paper_scenario<double>();
-  if (!tools::build_node_list(node_ids, kN, nodes, error) || !flags.build(sc, error)) {
+  SupervisionLimits<double, kN> supervision_limits;
+  if (!tools::build_node_list(node_ids, kN, nodes, error) || !flags.build(sc, error) ||
+      !supervision_flags.build<kN>(1.0 / rate_hz, supervision_limits, error)) {
     std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
     return 2;
   }
@@ -223,6 +231,7 @@ int main(int argc, char** argv) {
   stats.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + max_enable_cycles + 8));
 
   AnyLaw<Arm> law(method, sc.arm, sc.law);
+  Supervisor<double, kN> supervisor(supervision_limits);
   StraightLineTrajectory<double, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
   Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), q_hold = q;
   Vec<double, kN> tau = Vec<double, kN>::Zero(), hold_tau = tau;
@@ -297,6 +306,14 @@ int main(int argc, char** argv) {
         stop_reason = std::string("law: ") + to_string(method) + " returned " + to_string(st);
         break;
       }
+      const double task_err_m = (step_in.target.position_m - sc.arm.forward_kinematics(q)).norm();
+      // The time since the last cycle: one period in lockstep, the clock's in real time (a late
+      // cycle's larger position change is not a jump).
+      const double elapsed_s = (lockstep || this_period_us <= 0) ? period_s : this_period_us * 1e-6;
+      if (!supervisor.check(q, dq, task_err_m, step_out, elapsed_s) && supervision_flags.enabled) {
+        stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), t_s);
+        break;  // before this cycle's torque goes out: the safe stop sends zero instead
+      }
       tau = step_out.torque_Nm;
       LoggedCycle lc;
       lc.row.t_s = t_s;
@@ -305,7 +322,7 @@ int main(int argc, char** argv) {
       lc.row.tau_Nm = tau;
       lc.row.minors = minors(sc.arm.jacobian(q));
       lc.row.measure = minor_measure<double, tools::RunRow<kN, 2>::kMinors>(lc.row.minors);
-      lc.row.task_err_m = (step_in.target.position_m - sc.arm.forward_kinematics(q)).norm();
+      lc.row.task_err_m = task_err_m;
       lc.row.status = st;
       lc.period_us = this_period_us;
       if (log.size() < log.capacity()) log.push_back(lc);
@@ -356,6 +373,7 @@ int main(int argc, char** argv) {
   tools::RunSummary<kN, 2> sum;
   // The summary covers the trajectory (t = 0..T), as minorctl-sim's does; the hold after it is in the CSV only.
   for (std::size_t i = 0; i < log.size() && i < static_cast<std::size_t>(sc.sample_count()); ++i) sum.add(log[i].row);
+  sum.stopped = faulted;
   const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
   if (summary) {
     std::printf("%s", tools::summary_table<kN, 2>({{to_string(method), sum}}).c_str());
@@ -366,6 +384,7 @@ int main(int argc, char** argv) {
                 rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
     std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, send failures %u\n",
                 master.malformed_frames(), master.foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures());
+    std::printf("%s", tools::supervision_summary(supervisor, supervision_flags.enabled, faulted, period_s).c_str());
     if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
   }
   return faulted ? 3 : 0;

@@ -35,6 +35,7 @@ enum class BusFault : std::uint8_t {
   kBusOff,            // the CAN controller went bus-off
   kErrorPassive,      // the CAN controller is error passive
   kController,        // the CAN controller reported a problem (overflow, ...)
+  kDuplicateFeedback, // a node sent more TPDO1s than it had SYNCs (detail: the surplus)
 };
 
 constexpr const char* to_string(BusFault f) {
@@ -53,6 +54,7 @@ constexpr const char* to_string(BusFault f) {
     case BusFault::kBusOff: return "CAN bus-off";
     case BusFault::kErrorPassive: return "CAN error passive";
     case BusFault::kController: return "CAN controller problem";
+    case BusFault::kDuplicateFeedback: return "two feedback frames per cycle from one node (duplicate node id?)";
   }
   return "unknown";
 }
@@ -68,6 +70,10 @@ struct DriveMasterConfig {
   std::uint32_t heartbeat_timeout_us = 250'000;  // 2.5 heartbeat periods without one: lost
   std::uint32_t tpdo_timeout_us = 20'000;      // no TPDO1 this long while cyclic: lost
   std::uint32_t sdo_timeout_us = 200'000;
+  // A node whose TPDO1s outnumber the SYNCs by this many over the last kFeedbackWindow cycles:
+  // two drives answer to its id. A late frame only moves one from a cycle to the next (0, then 2),
+  // which this count does not see, whatever the order the frames arrive in.
+  std::uint8_t duplicate_feedback_frames = 3;
   canopen::EnablerConfig enabler{};
 };
 
@@ -77,6 +83,7 @@ template <typename Scalar, std::size_t MaxNodes = 8>
 class DriveMaster {
  public:
   using Nodes = canopen::NodeList<MaxNodes>;
+  static constexpr std::size_t kFeedbackWindow = 8;  // cycles over which TPDO1s are counted against SYNCs
 
   struct Node {
     std::uint8_t id = 0;
@@ -89,6 +96,11 @@ class DriveMaster {
     canopen::DriveScaling scaling{};
     canopen::Tpdo1 tpdo1{};
     bool tpdo1_fresh = false;  // received since the last SYNC
+    std::uint8_t tpdo1_count = 0;  // received since the last SYNC
+    std::array<std::uint8_t, kFeedbackWindow - 1> tpdo1_counts{};  // of the cycles before, a ring
+    std::uint8_t counts_filled = 0;  // how many of tpdo1_counts hold a finished cycle
+    std::uint8_t counts_next = 0;    // the ring's oldest entry
+    int counts_sum = 0;
     bool tpdo1_seen = false;
     std::uint32_t last_tpdo1_us = 0;
     std::uint16_t statusword = 0;
@@ -143,6 +155,13 @@ class DriveMaster {
         break;
       }
       case canopen::MessageType::kTpdo1:
+        if (n.tpdo1_count < 0xFF) ++n.tpdo1_count;
+        {  // frames over the window (this cycle and the finished ones) against its SYNCs
+          const int surplus = n.counts_sum + n.tpdo1_count - (n.counts_filled + 1);
+          if (surplus >= cfg_.duplicate_feedback_frames) {
+            raise(BusFault::kDuplicateFeedback, n.id, static_cast<std::uint32_t>(surplus));
+          }
+        }
         n.tpdo1 = m.tpdo1;
         n.tpdo1_fresh = true;
         n.tpdo1_seen = true;
@@ -249,7 +268,23 @@ class DriveMaster {
 
   // Marks the start of a cycle (call when sending SYNC).
   void begin_cycle() {
-    for (std::size_t i = 0; i < size(); ++i) node_[i].tpdo1_fresh = false;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      if (!cycle_open_) break;  // the first SYNC: no cycle has finished yet
+      if (n.counts_filled == n.tpdo1_counts.size()) {
+        n.counts_sum -= n.tpdo1_counts[n.counts_next];
+      } else {
+        ++n.counts_filled;
+      }
+      n.tpdo1_counts[n.counts_next] = n.tpdo1_count;
+      n.counts_sum += n.tpdo1_count;
+      n.counts_next = static_cast<std::uint8_t>((n.counts_next + 1) % n.tpdo1_counts.size());
+    }
+    for (std::size_t i = 0; i < size(); ++i) {
+      node_[i].tpdo1_fresh = false;
+      node_[i].tpdo1_count = 0;
+    }
+    cycle_open_ = true;
   }
   bool all_tpdo1_fresh() const {
     for (std::size_t i = 0; i < size(); ++i) {
@@ -402,6 +437,7 @@ class DriveMaster {
   std::uint32_t malformed_ = 0;
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
+  bool cycle_open_ = false;  // begin_cycle() has been called: a cycle is running
 };
 
 }  // namespace minorctl::bus

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "minorctl/core/adjugate.hpp"
 #include "minorctl/core/cholesky.hpp"
@@ -49,47 +50,6 @@ Vec<Scalar, binomial(N, M)> minors(const Mat<Scalar, M, N>& J, const MinorMask<N
   return d;
 }
 
-// Eq. (7): H = |prod_i Delta_i|^(1/p) over the kept minors. Summed in logarithms so that a product
-// of many small minors does not underflow in float.
-template <typename Scalar, int P, int N, int M>
-Scalar minor_measure(const Vec<Scalar, P>& d, const MinorMask<N, M>& mask) {
-  static_assert(P == MinorMask<N, M>::kCount);
-  using std::abs;
-  using std::exp;
-  using std::log;
-  Scalar log_sum = 0;
-  int p = 0;
-  for (int i = 0; i < P; ++i) {
-    if (!mask.kept[i]) continue;
-    if (d[i] == Scalar(0)) return Scalar(0);
-    log_sum += log(abs(d[i]));
-    ++p;
-  }
-  return p == 0 ? Scalar(0) : exp(log_sum / Scalar(p));
-}
-
-// Eq. (7) with every minor kept.
-template <typename Scalar, int P>
-Scalar minor_measure(const Vec<Scalar, P>& d) {
-  using std::abs;
-  using std::exp;
-  using std::log;
-  Scalar log_sum = 0;
-  for (int i = 0; i < P; ++i) {
-    if (d[i] == Scalar(0)) return Scalar(0);
-    log_sum += log(abs(d[i]));
-  }
-  return exp(log_sum / Scalar(P));
-}
-
-template <typename Scalar, int N, int P>
-struct MinorMeasure {
-  Vec<Scalar, P> minors;        // Delta_c, lexicographic subsets; masked ones 0
-  Scalar measure = 0;           // H of Eq. (7) over the kept minors
-  Vec<Scalar, N> gradient;      // dH/dtheta (guarded, see minor_measure_with_gradient)
-  Scalar smallest_abs_minor = 0;  // over the kept minors
-};
-
 // A product of many factors kept as mantissa x 2^exponent, so that the product of 35 small minors
 // neither underflows nor overflows in float; its logarithm costs one log instead of one per factor.
 template <typename Scalar>
@@ -106,6 +66,13 @@ class ScaledProduct {
     }
   }
   bool is_zero() const { return mantissa_ == Scalar(0); }
+  // |this| / other^2, for a nonzero other.
+  Scalar ratio_to_square_of(const ScaledProduct& other) const {
+    using std::abs;
+    const Scalar r = abs(mantissa_) / (other.mantissa_ * other.mantissa_);
+    const int e = exponent_ - 2 * other.exponent_;
+    return e == 0 ? r : std::ldexp(r, e);
+  }
   // log |product|; -inf for a zero product.
   Scalar log_abs() const {
     using std::abs;
@@ -118,6 +85,43 @@ class ScaledProduct {
   static constexpr Scalar kHigh = Scalar(1152921504606846976.0);       // 2^60
   Scalar mantissa_ = Scalar(1);
   int exponent_ = 0;
+};
+
+// Eq. (7): H = |prod Delta|^(1/p) from the product of the p kept minors (0 if one is 0).
+template <typename Scalar>
+Scalar minor_measure_of(const ScaledProduct<Scalar>& product, int p) {
+  using std::exp;
+  return (p == 0 || product.is_zero()) ? Scalar(0) : exp(product.log_abs() / Scalar(p));
+}
+
+// Eq. (7) over the minors the mask keeps.
+template <typename Scalar, int P, int N, int M>
+Scalar minor_measure(const Vec<Scalar, P>& d, const MinorMask<N, M>& mask) {
+  static_assert(P == MinorMask<N, M>::kCount);
+  ScaledProduct<Scalar> product;
+  int p = 0;
+  for (int i = 0; i < P; ++i) {
+    if (!mask.kept[i]) continue;
+    product.multiply(d[i]);
+    ++p;
+  }
+  return minor_measure_of(product, p);
+}
+
+// Eq. (7) with every minor kept.
+template <typename Scalar, int P>
+Scalar minor_measure(const Vec<Scalar, P>& d) {
+  ScaledProduct<Scalar> product;
+  for (int i = 0; i < P; ++i) product.multiply(d[i]);
+  return minor_measure_of(product, P);
+}
+
+template <typename Scalar, int N, int P>
+struct MinorMeasure {
+  Vec<Scalar, P> minors;        // Delta_c, lexicographic subsets; masked ones 0
+  Scalar measure = 0;           // H of Eq. (7) over the kept minors
+  Vec<Scalar, N> gradient;      // dH/dtheta (guarded, see minor_measure_with_gradient)
+  Scalar smallest_abs_minor = 0;  // over the kept minors
 };
 
 // A right inverse of J that the caller already has (J R = I to rounding: an undamped J^+) and the
@@ -204,6 +208,26 @@ template <typename Scalar, int M, int N>
   }
 }
 
+// The factor prod(Delta_c^2 + eps^2)^(1/(2p)) / p of the guarded gradient, from the products of
+// |Delta_c| and of Delta_c^2 + eps^2 and H = |prod Delta_c|^(1/p). It is H q^(1/(2p)) / p with
+// q = prod(1 + eps^2 / Delta_c^2). Where q - 1 = u is below 2^-(digits/3) (every minor far from
+// eps, the usual case), (1 + u)^a with a = 1/(2p) is taken to second order, whose error
+// a(1-a)(2-a)/6 u^3 <= u^3/16 is below the rounding unit; this spares a log and an exp per step.
+template <typename Scalar>
+Scalar guarded_gradient_scale(const ScaledProduct<Scalar>& product, const ScaledProduct<Scalar>& product_reg,
+                              Scalar measure, int p) {
+  using std::exp;
+  constexpr Scalar kSeriesLimit = Scalar(1) / Scalar(1ull << (std::numeric_limits<Scalar>::digits / 3));
+  if (!product.is_zero()) {
+    const Scalar u = product_reg.ratio_to_square_of(product) - Scalar(1);
+    if (u <= kSeriesLimit) {  // false for NaN
+      const Scalar a = Scalar(1) / Scalar(2 * p);
+      return measure * (Scalar(1) + a * u * (Scalar(1) + Scalar(0.5) * (a - Scalar(1)) * u)) / Scalar(p);
+    }
+  }
+  return exp(product_reg.log_abs() / Scalar(2 * p)) / Scalar(p);
+}
+
 // H and its gradient. d Delta_c / d theta_k = tr(adj(A_c) dA_c/dtheta_k) (Jacobi's formula), so
 // dH/dtheta = H/p * sum_c (d Delta_c/d theta) / Delta_c over the kept minors.
 // Guard: near a zero minor 1/Delta_c diverges. Each |Delta_c| is replaced by
@@ -220,7 +244,6 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
     Scalar eps, const MinorMask<N, M>& mask = MinorMask<N, M>::all(),
     const KnownRightInverse<Scalar, M, N>& known = {}) {
   using std::abs;
-  using std::exp;
   using S = Subsets<N, M>;
   constexpr int P = S::kCount;
   MinorMeasure<Scalar, N, P> out;
@@ -256,8 +279,8 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
     out.gradient.setZero();
     return out;
   }
-  out.measure = product.is_zero() ? Scalar(0) : exp(product.log_abs() / Scalar(p));  // Eq. (7)
-  const Scalar scale = exp(product_reg.log_abs() / Scalar(2 * p)) / Scalar(p);
+  out.measure = minor_measure_of(product, p);  // Eq. (7)
+  const Scalar scale = guarded_gradient_scale(product, product_reg, out.measure, p);
   for (int k = 0; k < N; ++k) out.gradient[k] = scale * W.cwiseProduct(dJ[k]).sum();
   return out;
 }

@@ -120,8 +120,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
   // motion subspace of joint i is S_i = (1, p_iy, -p_ix), and H_ij = S_i^T Ic_max(i,j) S_j with
   // Ic_k the composite inertia of links k..N. N(theta, dtheta) by inverse_dynamics.
   void compute_dynamics(Data& d, const JointVector& dq) const {
-    std::array<Vec<Scalar, 3>, N> S{};
-    std::array<Mat<Scalar, 3, 3>, N> Ic{};
+    std::array<Vec<Scalar, 3>, N> S;  // every entry written below
+    std::array<Mat<Scalar, 3, 3>, N> Ic;
     for (int i = 0; i < N; ++i) {
       const V2& p = d.p[i];
       S[i] = Vec<Scalar, 3>(Scalar(1), p.y(), -p.x());
@@ -147,8 +147,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
   // tau = M(theta) ddtheta + N(theta, dtheta) by the recursive Newton-Euler algorithm in the base
   // frame. Gravity enters as an upward acceleration -g of the base.
   JointVector inverse_dynamics(const Data& d, const JointVector& dq, const JointVector& ddq) const {
-    std::array<V2, N> ac{};             // acceleration of centre of mass i
-    std::array<Scalar, N> alpha{};      // angular acceleration of link i
+    std::array<V2, N> ac;             // acceleration of centre of mass i
+    std::array<Scalar, N> alpha;      // angular acceleration of link i
     V2 a(-gravity_mps2[0], -gravity_mps2[1]);  // acceleration of joint i
     Scalar omega = 0;
     Scalar dot_omega = 0;

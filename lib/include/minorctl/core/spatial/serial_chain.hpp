@@ -5,8 +5,8 @@
 // link's inertia and the joint's limits; a tool frame on the last link; gravity in the base frame.
 // The task (position or pose) and the minor mask are added by SerialArm.
 #include <array>
-#include <limits>
 
+#include "minorctl/core/joint_limits.hpp"
 #include "minorctl/core/spatial/transform.hpp"
 #include "minorctl/core/types.hpp"
 
@@ -26,14 +26,6 @@ struct LinkInertia {
     I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
     return I;
   }
-};
-
-template <typename Scalar>
-struct JointLimits {
-  Scalar q_min_rad = -std::numeric_limits<Scalar>::infinity();
-  Scalar q_max_rad = std::numeric_limits<Scalar>::infinity();
-  Scalar dq_max_radps = std::numeric_limits<Scalar>::infinity();
-  Scalar torque_max_Nm = std::numeric_limits<Scalar>::infinity();
 };
 
 template <typename Scalar>

@@ -108,6 +108,9 @@ struct RunSummary {
   double max_orient_err_rad = 0;
   Vec<double, N> peak_abs_tau_Nm = Vec<double, N>::Zero();
   StepStatus worst_status = StepStatus::kOk;
+  // The run was cut short by a safe stop (a fault or a crossed bound): the status column says
+  // "stopped" whatever the law reported, since the run did not succeed.
+  bool stopped = false;
 
   void add(const RunRow<N, M>& r) {
     const double n = r.tau_Nm.norm();
@@ -196,7 +199,7 @@ std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N,
       out += buf;
     }
     out += " ";
-    out += to_string(s.worst_status);
+    out += s.stopped ? "stopped" : to_string(s.worst_status);
     out += "\n";
   }
   return out;

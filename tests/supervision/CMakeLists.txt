@@ -1,0 +1,1 @@
+minorctl_add_test(supervision_supervisor_test LABEL unit SOURCES supervisor_test.cpp)

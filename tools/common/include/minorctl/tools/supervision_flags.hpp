@@ -1,0 +1,123 @@
+#pragma once
+// The supervision flags of minorctl-ctrl (GNU style, CLI11) and the summary line they report.
+// Defaults suit the paper's arm (1 m, 10 kg rods): 0.05 m of task error, 10 rad/s and 1000 N m per
+// joint, no position range; the proposed law's run stays well inside them (peak |dq_j| 1.6 rad/s,
+// peak |tau_j| 407 N m, largest task error 0.013 m, docs/hil.md).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "minorctl/supervision/supervisor.hpp"
+
+namespace minorctl::tools {
+
+struct SupervisionFlags {
+  bool enabled = true;
+  double task_error_max_m = 0.05;
+  double joint_torque_max_Nm = 1000;
+  double joint_velocity_max_radps = 10;
+  std::vector<double> joint_min_deg;  // empty: no range
+  std::vector<double> joint_max_deg;
+  double position_rate_max_radps = 0;  // 0: twice the velocity limit
+  double near_singular_max_s = 0.5;
+  double saturated_max_s = 0.1;
+
+  void add_to(CLI::App& app) {
+    app.add_flag("!--no-supervision", enabled, "do not watch the bounds below (the run is not checked)");
+    app.add_option("--max-task-error", task_error_max_m, "safe stop when |x_d - x| exceeds this, m")
+        ->capture_default_str()->check(CLI::Range(1e-9, 1e3));
+    app.add_option("--max-joint-torque", joint_torque_max_Nm, "safe stop when a commanded |tau_j| exceeds this, N m")
+        ->capture_default_str()->check(CLI::Range(1e-9, 1e9));
+    app.add_option("--max-joint-velocity", joint_velocity_max_radps, "safe stop when a measured |dq_j| exceeds this, rad/s")
+        ->capture_default_str()->check(CLI::Range(1e-9, 1e6));
+    app.add_option("--joint-min", joint_min_deg, "lower joint limits in degrees, one per joint (default: none)")
+        ->delimiter(',')->expected(1, 16);
+    app.add_option("--joint-max", joint_max_deg, "upper joint limits in degrees, one per joint (default: none)")
+        ->delimiter(',')->expected(1, 16);
+    app.add_option("--max-position-rate", position_rate_max_radps,
+                   "safe stop when a joint's position changes faster than this between two cycles, rad/s "
+                   "(0: twice --max-joint-velocity; catches encoder jumps and another node's feedback)")
+        ->capture_default_str()->check(CLI::Range(0.0, 1e3));
+    app.add_option("--max-near-singular", near_singular_max_s, "safe stop when the law damps for longer than this, s")
+        ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+    app.add_option("--max-saturated", saturated_max_s, "safe stop when the law clamps torque for longer than this, s")
+        ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  }
+
+  // The limits for N joints at the control period; false (with a message) on inconsistent values.
+  template <int N>
+  bool build(double period_s, SupervisionLimits<double, N>& limits, std::string& error) const {
+    limits = SupervisionLimits<double, N>{};
+    if (!enabled) return true;
+    for (double v : {task_error_max_m, joint_torque_max_Nm, joint_velocity_max_radps, position_rate_max_radps,
+                     near_singular_max_s, saturated_max_s}) {
+      if (!std::isfinite(v)) { error = "supervision bounds must be finite"; return false; }
+    }
+    const auto range = [&](const std::vector<double>& v, const char* name) {
+      if (!v.empty() && static_cast<int>(v.size()) != N) {
+        error = std::string(name) + ": the arm has " + std::to_string(N) + " joints, got " + std::to_string(v.size()) + " values";
+        return false;
+      }
+      for (double x : v) {
+        if (!std::isfinite(x)) { error = std::string(name) + ": values must be finite"; return false; }
+      }
+      return true;
+    };
+    if (!range(joint_min_deg, "--joint-min") || !range(joint_max_deg, "--joint-max")) return false;
+    constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+    for (int j = 0; j < N; ++j) {
+      auto& lim = limits.joints[static_cast<std::size_t>(j)];
+      lim.torque_max_Nm = joint_torque_max_Nm;
+      lim.dq_max_radps = joint_velocity_max_radps;
+      if (!joint_min_deg.empty()) lim.q_min_rad = joint_min_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
+      if (!joint_max_deg.empty()) lim.q_max_rad = joint_max_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
+      if (!(lim.q_min_rad < lim.q_max_rad)) {
+        error = "--joint-min/--joint-max: joint " + std::to_string(j + 1) + " has an empty range";
+        return false;
+      }
+    }
+    limits.task_error_max_m = task_error_max_m;
+    limits.position_rate_max_radps = position_rate_max_radps > 0 ? position_rate_max_radps : 2 * joint_velocity_max_radps;
+    limits.near_singular_max_cycles = static_cast<std::int32_t>(near_singular_max_s / period_s + 0.5);
+    limits.saturated_max_cycles = static_cast<std::int32_t>(saturated_max_s / period_s + 0.5);
+    return true;
+  }
+};
+
+// "joint 2: value 12.3 > bound 10" style text of a breach; t_s is the time of its cycle.
+template <typename Scalar>
+std::string describe_breach(const BreachInfo<Scalar>& b, double t_s) {
+  char buf[200];
+  if (b.what == Breach::kNonFinite || b.what == Breach::kLawFault) {
+    std::snprintf(buf, sizeof buf, "%s at t = %.3f s", to_string(b.what), t_s);
+  } else if (b.joint >= 0) {
+    std::snprintf(buf, sizeof buf, "%s: joint %d, %.6g against the bound %.6g, at t = %.3f s", to_string(b.what),
+                  b.joint + 1, static_cast<double>(b.value), static_cast<double>(b.bound), t_s);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s: %.6g against the bound %.6g, at t = %.3f s", to_string(b.what),
+                  static_cast<double>(b.value), static_cast<double>(b.bound), t_s);
+  }
+  return buf;
+}
+
+// The summary line: whether every bound held over the whole run, and what the law reported on the
+// way. A run cut short by another fault (stopped) is not called a success here either.
+template <typename Scalar, int N>
+std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bool stopped, double period_s) {
+  char buf[320];
+  const char* verdict = !enabled      ? "off (bounds not checked)"
+                        : s.breached() ? "BOUND CROSSED"
+                        : stopped      ? "no bound crossed before the safe stop (see its cause)"
+                                       : "every bound held";
+  std::snprintf(buf, sizeof buf,
+                "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld, peak task error %.4g m%s%s\n",
+                verdict, static_cast<long long>(s.cycles()), static_cast<long long>(s.near_singular_cycles()),
+                static_cast<long long>(s.saturated_cycles()), static_cast<double>(s.peak_task_error_m()),
+                s.breached() ? "; " : "",
+                s.breached() ? describe_breach(s.breach(), static_cast<double>(s.breach().cycle) * period_s).c_str() : "");
+  return buf;
+}
+
+}  // namespace minorctl::tools
