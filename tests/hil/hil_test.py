@@ -416,7 +416,10 @@ def case_duplicate_node(h):
     check("SAFE STOP: node 2: two feedback frames per cycle from one node" in err,
           "the message names node 2 and the duplicate feedback")
     print("info: the second drive sent %d TPDO1s before the stop" % second.sent)
-    check(0 < second.sent <= 3 + 2, "the stop came within 3 cycles of duplicates (+2 of frame timing; sent %d)" % second.sent)
+    # The master stops at the third surplus frame it receives (bus_tests checks that exactly); here
+    # the responder is a Python thread beside a loaded emulated kernel, whose frames can queue up
+    # behind the SYNCs, so only "early in the run" is checked (measured: 3 idle, 6 beside a build).
+    check(0 < second.sent <= 10, "the stop came early: the second drive had sent %d TPDO1s (at most 10)" % second.sent)
 
     # 2. Two whole sets of drives with ids 1-3.
     h.start_plant("--lockstep")
