@@ -84,7 +84,9 @@ class Bus:
     CAN_ERR_FLAG = 0x20000000
     FMT = "=IB3x8s"
 
-    def __init__(self, iface):
+    def __init__(self, iface, on_frame=None):
+        """on_frame(can_id, raw): called for every received frame, on the receive thread."""
+        self.on_frame = on_frame
         self.sock = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
         self.sock.setsockopt(socket.SOL_CAN_RAW, getattr(socket, "CAN_RAW_ERR_FILTER", 2), 0x1FFFFFFF)
         self.sock.bind((iface,))
@@ -106,6 +108,8 @@ class Bus:
             can_id, dlc, data = struct.unpack(self.FMT, raw)
             with self.lock:
                 self.frames.append((time.monotonic(), can_id, data[:dlc]))
+            if self.on_frame is not None:
+                self.on_frame(can_id, raw)
 
     def send(self, can_id, data):
         self.sock.send(struct.pack(self.FMT, can_id, len(data), bytes(data).ljust(8, b"\0")))
@@ -370,35 +374,20 @@ class SecondDrive:
     too, a copy of the last one the real drive sent (so its values alone look plausible)."""
 
     def __init__(self, iface, node):
-        self.sock = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-        self.sock.bind((iface,))
-        self.sock.settimeout(0.05)
         self.tpdo1 = 0x180 + node
+        self.last = None
         self.sent = 0
-        self.running = True
-        self.thread = threading.Thread(target=self._run, daemon=True)
-        self.thread.start()
+        self.bus = Bus(iface, on_frame=self._on_frame)
 
-    def _run(self):
-        last = None
-        while self.running:
-            try:
-                raw = self.sock.recv(16)
-            except socket.timeout:
-                continue
-            except OSError:
-                return
-            can_id, dlc, data = struct.unpack(Bus.FMT, raw)
-            if can_id == self.tpdo1:
-                last = raw
-            elif can_id == 0x080 and last is not None:
-                self.sock.send(last)
-                self.sent += 1
+    def _on_frame(self, can_id, raw):
+        if can_id == self.tpdo1:
+            self.last = raw
+        elif can_id == 0x080 and self.last is not None:
+            self.bus.sock.send(self.last)
+            self.sent += 1
 
     def close(self):
-        self.running = False
-        self.thread.join()
-        self.sock.close()
+        self.bus.close()
 
 
 def case_duplicate_node(h):
