@@ -319,6 +319,44 @@ TYPED_TEST(LawEquations, ProposedResetRestartsFromTheMeasurement) {
   EXPECT_TRUE(near_matrix(out.torque_Nm, tau, this->base_tol(), tau.norm()));
 }
 
+// The scale-free null-space form: an arm twice the size, commanded twice the task velocity, gets
+// the same desired joint velocity of Eq. (6) with kappa grad log H, while with the paper's
+// kappa grad H its null-space part grows by 2^M = 4 (H and its gradient scale with the minors,
+// which scale with length^2). Checked against the 1 m arm's step in each form.
+TEST(ProposedNullSpaceForm, LogMeasureDoesNotDependOnTheArmsSize) {
+  using Arm = PlanarArm<3, double>;
+  const Arm small = Arm::uniform_rods(1.0, 10.0, 9.81);
+  const Arm large = Arm::uniform_rods(2.0, 10.0, 9.81);
+  StepInput<double, 3, 2> in;
+  in.q_rad = Vec<double, 3>(2.44, -0.87, -0.17);
+  in.target.velocity_mps = Vec<double, 2>(0.3, -0.2);
+  auto desired_velocity = [&](const Arm& arm, double size, NullSpaceForm form, double kappa) {
+    LawConfig<double, 3> cfg;
+    cfg.null_space = form;
+    cfg.kappa = kappa;
+    cfg.minor_epsilon = 0;
+    ProposedLaw<Arm> law(arm, cfg);
+    StepInput<double, 3, 2> scaled = in;
+    scaled.target.position_m = arm.forward_kinematics(in.q_rad);
+    scaled.target.velocity_mps *= size;
+    StepOutput<double, 3> out;
+    EXPECT_EQ(law.step(scaled, out), StepStatus::kOk);
+    return Vec<double, 3>(law.desired_velocity_radps());
+  };
+  const Vec<double, 3> min_norm = desired_velocity(small, 1, NullSpaceForm::kMeasure, 0);
+  EXPECT_TRUE(near_matrix(desired_velocity(large, 2, NullSpaceForm::kMeasure, 0), min_norm, 1e-12, min_norm.norm()));
+  for (double kappa : {0.1, 1.0}) {
+    const Vec<double, 3> log_small = desired_velocity(small, 1, NullSpaceForm::kLogMeasure, kappa);
+    const Vec<double, 3> log_large = desired_velocity(large, 2, NullSpaceForm::kLogMeasure, kappa);
+    ASSERT_GT((log_small - min_norm).norm(), 1e-3 * kappa) << "the null-space term must act";
+    EXPECT_TRUE(near_matrix(log_large, log_small, 1e-12, log_small.norm())) << "kappa " << kappa;
+    const Vec<double, 3> paper_small = desired_velocity(small, 1, NullSpaceForm::kMeasure, kappa);
+    const Vec<double, 3> paper_large = desired_velocity(large, 2, NullSpaceForm::kMeasure, kappa);
+    const Vec<double, 3> expected_large = min_norm + 4.0 * (paper_small - min_norm);
+    EXPECT_TRUE(near_matrix(paper_large, expected_large, 1e-12, expected_large.norm())) << "kappa " << kappa;
+  }
+}
+
 // ---- Safety in the step ----
 
 template <typename Scalar>

@@ -253,6 +253,71 @@ TYPED_TEST(MinorMeasureGradient, MatchesFiniteDifferencesOfTheMeasure) {
   this->RecordProperty("max_relative_error", sci(worst));
 }
 
+// grad log H against central differences of the guarded log measure
+// (1/p) sum_c log sqrt(Delta_c^2 + eps^2), minors by the test's own loops. eps = 0.05 L^2, so the
+// guard is exercised: configurations are drawn without excluding small minors.
+TYPED_TEST(MinorMeasureGradient, LogGradientMatchesFiniteDifferencesOfTheGuardedLogMeasure) {
+  using Scalar = typename TypeParam::Scalar;
+  constexpr int N = TypeParam::N;
+  constexpr int P = binomial(N, 2);
+  const double tol = std::is_same_v<Scalar, float> ? 2e-3 : 1e-6;
+  const double h = 1e-6;
+  for (int t = 0; t < 20; ++t) {
+    const auto arm_d = representable<Scalar>(random_arm<N>(this->rng_));
+    const Vec<double, N> q = representable<Scalar>(random_vector<N>(this->rng_, -3.2, 3.2));
+    double Lm = 0;
+    for (const auto& l : arm_d.links) Lm += l.length_m / N;
+    const double eps = static_cast<double>(static_cast<Scalar>(0.05 * Lm * Lm));
+    auto log_h = [&](const Vec<double, N>& x) {
+      double sum = 0;
+      for (double d : ref_minors<N>(arm_d.jacobian(x))) sum += 0.5 * std::log(d * d + eps * eps);
+      return sum / P;
+    };
+    Eigen::VectorXd fd(N);
+    for (int k = 0; k < N; ++k) {
+      const Vec<double, N> e = h * Vec<double, N>::Unit(k);
+      fd[k] = (log_h(q + e) - log_h(q - e)) / (2 * h);
+    }
+    const auto arm = cast_arm<Scalar>(arm_d);
+    const Vec<Scalar, N> qs = q.template cast<Scalar>();
+    const auto m = minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), static_cast<Scalar>(eps));
+    EXPECT_TRUE(near_matrix(m.log_gradient, fd, tol, fd.norm())) << "trial " << t;
+  }
+}
+
+// Rescaling the task rows of J by s_1 .. s_M (another unit, a larger arm) multiplies every M x M
+// minor by s_1 ... s_M, and so H and grad H: grad log H does not change. Both routes to W (one
+// adjugate per minor, M = 2; one right inverse, M = 6 with N = 7).
+template <int M, int N>
+void expect_log_gradient_invariant_under_row_scaling(std::mt19937& rng) {
+  for (int t = 0; t < 10; ++t) {
+    const Mat<double, M, N> J = Mat<double, M, N>::Random();
+    std::array<Mat<double, M, N>, static_cast<std::size_t>(N)> dJ;
+    for (auto& d : dJ) d = Mat<double, M, N>::Random();
+    Vec<double, M> s;
+    for (int i = 0; i < M; ++i) s[i] = std::uniform_real_distribution<double>(0.2, 5.0)(rng);
+    std::array<Mat<double, M, N>, static_cast<std::size_t>(N)> dJs;
+    for (int k = 0; k < N; ++k) dJs[k] = s.asDiagonal() * dJ[k];
+    const double eps = 1e-12;  // far below every minor of a random J: the guard is negligible
+    const auto a = minor_measure_with_gradient<double, M, N>(J, dJ, eps);
+    const auto b = minor_measure_with_gradient<double, M, N>(Mat<double, M, N>(s.asDiagonal() * J), dJs, eps);
+    EXPECT_TRUE(near_matrix(b.log_gradient, a.log_gradient, 1e-9, a.log_gradient.norm())) << "M = " << M << " trial " << t;
+    const double factor = s.prod();
+    EXPECT_TRUE(near_matrix(b.gradient, (factor * a.gradient).eval(), 1e-9, factor * a.gradient.norm()))
+        << "M = " << M << " trial " << t;
+    EXPECT_NEAR(b.measure, factor * a.measure, 1e-9 * factor * a.measure);
+    // And grad log H is grad H / H there.
+    EXPECT_TRUE(near_matrix(a.log_gradient, (a.gradient / a.measure).eval(), 1e-9, a.log_gradient.norm()));
+  }
+}
+
+TEST(MinorLogGradient, DoesNotChangeWhenATaskRowIsRescaled) {
+  std::mt19937 rng(2026u);
+  expect_log_gradient_invariant_under_row_scaling<2, 3>(rng);
+  expect_log_gradient_invariant_under_row_scaling<2, 5>(rng);
+  expect_log_gradient_invariant_under_row_scaling<6, 7>(rng);
+}
+
 // ---- The eps guard ----
 
 template <typename Scalar>

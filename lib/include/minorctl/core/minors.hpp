@@ -121,6 +121,10 @@ struct MinorMeasure {
   Vec<Scalar, P> minors;        // Delta_c, lexicographic subsets; masked ones 0
   Scalar measure = 0;           // H of Eq. (7) over the kept minors
   Vec<Scalar, N> gradient;      // dH/dtheta (guarded, see minor_measure_with_gradient)
+  // d log H / d theta (guarded the same way): (1/p) sum_c Delta_c grad Delta_c / (Delta_c^2 + eps^2).
+  // Unlike dH/dtheta it does not change when a task row of J is rescaled (a unit, the arm's size):
+  // that multiplies every minor by the same factor, which log H turns into a constant.
+  Vec<Scalar, N> log_gradient;
   Scalar smallest_abs_minor = 0;  // over the kept minors
 };
 
@@ -277,11 +281,17 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
   }
   if (p == 0) {
     out.gradient.setZero();
+    out.log_gradient.setZero();
     return out;
   }
   out.measure = minor_measure_of(product, p);  // Eq. (7)
   const Scalar scale = guarded_gradient_scale(product, product_reg, out.measure, p);
-  for (int k = 0; k < N; ++k) out.gradient[k] = scale * W.cwiseProduct(dJ[k]).sum();
+  const Scalar inv_p = Scalar(1) / Scalar(p);
+  for (int k = 0; k < N; ++k) {
+    const Scalar w_dot_dJ = W.cwiseProduct(dJ[k]).sum();
+    out.gradient[k] = scale * w_dot_dJ;
+    out.log_gradient[k] = inv_p * w_dot_dJ;
+  }
   return out;
 }
 

@@ -67,10 +67,20 @@ struct Gains {
   Scalar kv_per_s = Scalar(40);
 };
 
+// What the null-space term of Eq. (6) follows. The paper's kappa grad H has kappa in
+// rad^2 s^-1 m^-M: its effect grows with the arm's size to the power M and depends on the task's
+// units (a pose task mixes m and rad). kappa grad log H has kappa in s^-1 whatever the arm and the
+// units, and grows as a minor nears zero (docs/results.md, "Beyond the paper's line").
+enum class NullSpaceForm : std::uint8_t {
+  kMeasure = 0,     // kappa grad H, Eq. (6) as the paper writes it (the default)
+  kLogMeasure = 1,  // kappa grad log H
+};
+
 template <typename Scalar, int N>
 struct LawConfig {
   Scalar period_s = Scalar(0.002);     // Delta t of Eqs. (8) and (9)
   Scalar kappa = Scalar(0.001);        // null-space gain of Eq. (6)
+  NullSpaceForm null_space = NullSpaceForm::kMeasure;
   Gains<Scalar> task{};                // K_p, K_v of Eqs. (3) and (5)
   Gains<Scalar> joint{};               // K'_p, K'_v of Eq. (10)
   // Closed-loop (CLIK) task correction added to dx_d in Eq. (6): dx_d + clik_gain (x_d - x).

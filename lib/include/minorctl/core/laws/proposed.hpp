@@ -52,8 +52,10 @@ class ProposedStep {
     if (cfg.clik_gain_per_s != Scalar(0)) {
       dx_cmd += cfg.clik_gain_per_s * model.task_error(data, in.target.position_m);
     }
+    const Vec<Scalar, N>& ascent =
+        cfg.null_space == NullSpaceForm::kLogMeasure ? measure.log_gradient : measure.gradient;
     const Vec<Scalar, N> dq_d_next =
-        pinv.matrix * dx_cmd + cfg.kappa * project_onto_null_space(J, pinv.matrix, measure.gradient);  // Eq. (6)
+        pinv.matrix * dx_cmd + cfg.kappa * project_onto_null_space(J, pinv.matrix, ascent);  // Eq. (6)
     const Vec<Scalar, N> ddq_d =
         first ? Vec<Scalar, N>::Zero() : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
     out.ddq_command_radps2 = ddq_d;
