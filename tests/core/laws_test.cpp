@@ -319,11 +319,11 @@ TYPED_TEST(LawEquations, ProposedResetRestartsFromTheMeasurement) {
   EXPECT_TRUE(near_matrix(out.torque_Nm, tau, this->base_tol(), tau.norm()));
 }
 
-// The scale-free null-space form: an arm twice the size, commanded twice the task velocity, gets
-// the same desired joint velocity of Eq. (6) with kappa grad log H, while with the paper's
-// kappa grad H its null-space part grows by 2^M = 4 (H and its gradient scale with the minors,
-// which scale with length^2). Checked against the 1 m arm's step in each form.
-TEST(ProposedNullSpaceForm, LogMeasureDoesNotDependOnTheArmsSize) {
+// The scale-free null-space forms: an arm twice the size, commanded twice the task velocity, gets
+// the same desired joint velocity of Eq. (6) with kappa P grad log H and with the speed-scaled
+// form, while with the paper's kappa P grad H its null-space part grows by 2^M = 4 (H and its
+// gradient scale with the minors, which scale with length^2). Checked against the 1 m arm's step.
+TEST(ProposedNullSpaceForm, ScaleFreeFormsDoNotDependOnTheArmsSize) {
   using Arm = PlanarArm<3, double>;
   const Arm small = Arm::uniform_rods(1.0, 10.0, 9.81);
   const Arm large = Arm::uniform_rods(2.0, 10.0, 9.81);
@@ -354,6 +354,15 @@ TEST(ProposedNullSpaceForm, LogMeasureDoesNotDependOnTheArmsSize) {
     const Vec<double, 3> paper_large = desired_velocity(large, 2, NullSpaceForm::kMeasure, kappa);
     const Vec<double, 3> expected_large = min_norm + 4.0 * (paper_small - min_norm);
     EXPECT_TRUE(near_matrix(paper_large, expected_large, 1e-12, expected_large.norm())) << "kappa " << kappa;
+    // The speed-scaled form: the null-space part is kappa |J^+ dx_d| long, along the paper's
+    // null-space part, and the same for both arms.
+    const Vec<double, 3> speed_small = desired_velocity(small, 1, NullSpaceForm::kSpeedScaled, kappa);
+    const Vec<double, 3> speed_large = desired_velocity(large, 2, NullSpaceForm::kSpeedScaled, kappa);
+    const Vec<double, 3> null_part = speed_small - min_norm;
+    EXPECT_NEAR(null_part.norm(), kappa * min_norm.norm(), 1e-12 * min_norm.norm()) << "kappa " << kappa;
+    const Vec<double, 3> paper_null = paper_small - min_norm;
+    EXPECT_NEAR(null_part.dot(paper_null), null_part.norm() * paper_null.norm(), 1e-9 * null_part.norm() * paper_null.norm());
+    EXPECT_TRUE(near_matrix(speed_large, speed_small, 1e-12, speed_small.norm())) << "kappa " << kappa;
   }
 }
 

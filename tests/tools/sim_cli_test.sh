@@ -8,14 +8,16 @@ fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
 
 for bad in "--method foo" "--q0 1,2" "--accel 1" "--dt -1" "--bogus" "--gravity nan" "--kappa x" \
-           "--arm ur5" "--task twist" "--task pose" "--arm panda --q0 1,2,3" "--arm iiwa14 --accel 1,2"; do
+           "--arm ur5" "--task twist" "--task pose" "--null-space grad" "--study --task pose" "--study --tasks -1" \
+           "--study --jobs 0" "--study --arm ur5" "--arm panda --q0 1,2,3" "--arm iiwa14 --accel 1,2"; do
   $sim $bad > "$tmp/out" 2> "$tmp/err"; rc=$?
   check "'$bad' exits 2" "[ $rc -eq 2 ]"
   check "'$bad' prints one error line" "[ \$(wc -l < $tmp/err) -eq 1 ] && grep -q error $tmp/err"
 done
 
 $sim --help > "$tmp/help"; check "--help exits 0" "[ $? -eq 0 ]"
-for f in --method --arm --task --gravity --kappa --kp --kv --dt --duration --q0 --accel --csv --summary; do
+for f in --method --arm --task --gravity --kappa --kp --kv --dt --duration --q0 --accel --csv --summary \
+         --null-space --study --tasks --seed --jobs --kappas --log-kappas --speed-kappas; do
   check "--help lists $f" "grep -q -- '$f' $tmp/help"
 done
 
@@ -43,4 +45,22 @@ check "diverging run exits 1" "[ $rc -eq 1 ]"
 check "diverging run says it stopped" "grep -q 'stopped at t' $tmp/err"
 check "diverging run still wrote its samples" "[ \$(wc -l < $tmp/div/khatib.csv) -gt 2 ]"
 check "diverging run stopped before the end" "[ \$(wc -l < $tmp/div/khatib.csv) -lt 401 ]"
+# The study: the same tasks and results whatever the number of threads, other tasks for another
+# seed, every line within the arm's lengths (0.5 to 4 m planar, 0.2 to 0.8 m spatial) and start
+# poses within the joint ranges less their 10 % margins (panda: joint 4 in [-3.0718, -0.0698], less 0.3002 at each end).
+$sim --study --tasks 6 --jobs 1 --csv "$tmp/s1" > "$tmp/s1.out"; rc=$?
+check "study exits 0" "[ $rc -eq 0 ]"
+$sim --study --tasks 6 --jobs 3 --csv "$tmp/s3" > "$tmp/s3.out"
+check "study CSV does not depend on --jobs" "cmp -s $tmp/s1/study.csv $tmp/s3/study.csv"
+check "study tables do not depend on --jobs" "cmp -s $tmp/s1.out $tmp/s3.out"
+check "study CSV: 6 tasks x 14 variants" "[ \$(( \$(wc -l < $tmp/s1/study.csv) - 1 )) -eq 84 ]"
+check "study table: one line per variant" "[ \$(awk '/^variant /{f=1; next} /^peak.tau. by/{f=0} f' $tmp/s1.out | wc -l) -eq 14 ]"
+$sim --study --tasks 6 --seed 2 --csv "$tmp/s2" > /dev/null
+check "another seed draws other tasks" "! cmp -s $tmp/s1/study.csv $tmp/s2/study.csv"
+check "planar lines within 0.5..4 m" "awk -F, 'NR>1 && (\$8 < 0.5 || \$8 > 4) {bad=1} END {exit bad}' $tmp/s1/study.csv"
+$sim --study --arm panda --task pose --tasks 2 --kappas 0 --log-kappas 1 --speed-kappas 0.5 --csv "$tmp/sp" > /dev/null; rc=$?
+check "panda study exits 0" "[ $rc -eq 0 ]"
+check "panda study: 2 tasks x 6 variants" "[ \$(( \$(wc -l < $tmp/sp/study.csv) - 1 )) -eq 12 ]"
+check "panda lines within 0.2..0.8 m" "awk -F, 'NR>1 && (\$13 < 0.2 || \$13 > 0.8) {bad=1} END {exit bad}' $tmp/sp/study.csv"
+check "panda start poses within the joint ranges' margins" "awk -F, 'NR>1 && (\$6 < -2.7716 || \$6 > -0.3700) {bad=1} END {exit bad}' $tmp/sp/study.csv"
 exit $fail

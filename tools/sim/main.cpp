@@ -1,14 +1,17 @@
 // minorctl-sim: runs the control laws against the simulated arm offline and writes the results.
 // Defaults reproduce the paper's experiment (Sec. 4); --arm panda|iiwa14 with --task position|pose
-// runs the spatial arms' default scenarios (models/scenarios.hpp). Exit status: 0 done, 1 a run
-// stopped on a fault (diverged), 2 bad flags or values.
+// runs the spatial arms' default scenarios (models/scenarios.hpp); --study runs the laws over a
+// seeded ensemble of tasks instead (study.hpp). Exit status: 0 done, 1 a run stopped on a fault
+// (diverged; not in a study, where faults are a result), 2 bad flags or values.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include "run.hpp"
+#include "study.hpp"
 
 
 int main(int argc, char** argv) {
@@ -27,6 +30,28 @@ int main(int argc, char** argv) {
   flags.add_to(app);
   app.add_option("--csv", csv_dir, "write DIR/<method>.csv");
   app.add_flag("--summary", summary, "print the summary table on stdout");
+  bool study = false;
+  sim::StudyRequest request;
+  request.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  request.kappas = {0, 0.001, 0.01, 0.1, 1};
+  request.log_kappas = {0.01, 0.1, 1};
+  request.speed_kappas = {0.1, 0.3, 1};
+  app.add_flag("--study", study,
+               "run the proposed law at every --kappas, --log-kappas and --speed-kappas and the baselines over a "
+               "seeded ensemble of "
+               "line tasks; print the tables (and write DIR/study.csv with --csv); --q0, --accel, --kappa and "
+               "--null-space do not apply");
+  app.add_option("--tasks", request.tasks, "study: number of tasks (0: the arm's default, 1000 planar, 200 spatial)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  app.add_option("--seed", request.seed, "study: seed of the ensemble")->capture_default_str();
+  app.add_option("--jobs", request.jobs, "study: worker threads (the result does not depend on it)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--kappas", request.kappas, "study: kappa of the paper's form, comma separated (the first 0: the pairing)")
+      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
+  app.add_option("--log-kappas", request.log_kappas, "study: kappa of the log-measure form in 1/s, comma separated")
+      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
+  app.add_option("--speed-kappas", request.speed_kappas, "study: kappa of the speed-scaled form, comma separated")
+      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -63,6 +88,18 @@ int main(int argc, char** argv) {
   }
   const bool pose = task_name == "pose";
   const char* arm = arm_name.c_str();
+  if (study) {
+    if (!csv_dir.empty()) request.csv_path = (std::filesystem::path(csv_dir) / "study.csv").string();
+    if (arm_name == "planar3" && pose) {
+      std::fprintf(stderr, "minorctl-sim: error: --task pose needs a spatial arm (panda|iiwa14)\n");
+      return 2;
+    }
+    if (arm_name == "planar3") return sim::study_planar3(flags, request);
+    if (arm_name == "panda") return sim::study_panda(pose, flags, request);
+    if (arm_name == "iiwa14") return sim::study_iiwa14(pose, flags, request);
+    std::fprintf(stderr, "minorctl-sim: error: --arm: unknown arm '%s' (planar3|panda|iiwa14)\n", arm);
+    return 2;
+  }
   if (arm_name == "planar3") {
     if (pose) {
       std::fprintf(stderr, "minorctl-sim: error: --task pose needs a spatial arm (panda|iiwa14)\n");

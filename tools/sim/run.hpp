@@ -19,6 +19,9 @@ struct RunResult {
   bool faulted = false;
   double fault_t_s = 0;
   StepStatus fault_status = StepStatus::kOk;
+  // The joint range the run covered.
+  Vec<double, Arm::kJoints> min_q_rad = Vec<double, Arm::kJoints>::Constant(INFINITY);
+  Vec<double, Arm::kJoints> max_q_rad = Vec<double, Arm::kJoints>::Constant(-INFINITY);
 };
 
 template <ArmModel Arm>
@@ -48,6 +51,8 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
     }
     row.status = s.output.status;
     res.summary.add(row);
+    res.min_q_rad = res.min_q_rad.cwiseMin(row.q_rad);
+    res.max_q_rad = res.max_q_rad.cwiseMax(row.q_rad);
     if (csv) std::fprintf(csv, "%s\n", tools::csv_row(row).c_str());
     if (is_fault(s.output.status)) {
       res.faulted = true;
@@ -138,6 +143,7 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
   return exit_status;
 }
 
+struct StudyRequest;  // study.hpp: --study and its flags
 
 // The per-arm entry points (run_<arm>.cpp); task_pose selects M = 6 on the spatial arms.
 int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
@@ -146,5 +152,9 @@ int run_panda(bool task_pose, const tools::ScenarioFlags& flags, const std::vect
               const std::string& csv_dir, bool summary);
 int run_iiwa14(bool task_pose, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
                const std::string& csv_dir, bool summary);
+// minorctl-sim --study on each arm (study.hpp).
+int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
+int study_panda(bool task_pose, const tools::ScenarioFlags& flags, const StudyRequest& request);
+int study_iiwa14(bool task_pose, const tools::ScenarioFlags& flags, const StudyRequest& request);
 
 }  // namespace minorctl::sim

@@ -67,13 +67,15 @@ struct Gains {
   Scalar kv_per_s = Scalar(40);
 };
 
-// What the null-space term of Eq. (6) follows. The paper's kappa grad H has kappa in
-// rad^2 s^-1 m^-M: its effect grows with the arm's size to the power M and depends on the task's
-// units (a pose task mixes m and rad). kappa grad log H has kappa in s^-1 whatever the arm and the
-// units, and grows as a minor nears zero (docs/results.md, "Beyond the paper's line").
+// What the null-space term of Eq. (6) adds to J^+ dx_d. The paper's kappa P grad H (P = I - J^+ J)
+// has kappa in rad^2 s^-1 m^-M: its effect grows with the arm's size to the power M and depends on
+// the task's units (a pose task mixes m and rad). The other two forms do not change when a task
+// row is rescaled (docs/results.md, "Beyond the paper's line").
 enum class NullSpaceForm : std::uint8_t {
-  kMeasure = 0,     // kappa grad H, Eq. (6) as the paper writes it (the default)
-  kLogMeasure = 1,  // kappa grad log H
+  kMeasure = 0,      // kappa P grad H, Eq. (6) as the paper writes it (the default)
+  kLogMeasure = 1,   // kappa P grad log H, kappa in 1/s; grows as a minor nears zero (up to the guard)
+  kSpeedScaled = 2,  // kappa |J^+ dx_d| P grad H / |P grad H|: a null-space speed of kappa times the
+                     // minimum-norm joint speed along the ascent of H; kappa without unit
 };
 
 template <typename Scalar, int N>

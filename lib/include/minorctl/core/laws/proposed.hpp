@@ -54,8 +54,13 @@ class ProposedStep {
     }
     const Vec<Scalar, N>& ascent =
         cfg.null_space == NullSpaceForm::kLogMeasure ? measure.log_gradient : measure.gradient;
-    const Vec<Scalar, N> dq_d_next =
-        pinv.matrix * dx_cmd + cfg.kappa * project_onto_null_space(J, pinv.matrix, ascent);  // Eq. (6)
+    const Vec<Scalar, N> dq_min_norm = pinv.matrix * dx_cmd;
+    Vec<Scalar, N> dq_null = project_onto_null_space(J, pinv.matrix, ascent);
+    if (cfg.null_space == NullSpaceForm::kSpeedScaled) {
+      const Scalar n = dq_null.norm();
+      dq_null = n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
+    }
+    const Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
     const Vec<Scalar, N> ddq_d =
         first ? Vec<Scalar, N>::Zero() : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
     out.ddq_command_radps2 = ddq_d;

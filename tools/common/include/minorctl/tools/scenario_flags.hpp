@@ -23,6 +23,8 @@ struct ScenarioFlags {
   std::vector<double> accel_mps2{1.4, -1.1};
   double clik_per_s = 0;
   double torque_limit_Nm = 0;  // 0: no limit
+  double minor_epsilon = 1e-6;  // the guard of grad H, in the minors' unit (m^M)
+  std::string null_space = "measure";  // the null-space form of Eq. (6): measure | log-measure | speed-scaled
   CLI::Option* q0_option = nullptr;
   CLI::Option* accel_option = nullptr;
 
@@ -42,6 +44,14 @@ struct ScenarioFlags {
         ->delimiter(',')->expected(1, 16)->capture_default_str();
     app.add_option("--clik", clik_per_s, "closed-loop task correction gain of the proposed law in s^-1 (0: off, as the paper)")
         ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+    app.add_option("--null-space", null_space,
+                   "the null-space term of Eq. (6): measure (kappa P grad H, the paper) | log-measure (kappa P grad "
+                   "log H, kappa in 1/s) | speed-scaled (kappa |J+ dx_d| along P grad H, kappa without unit)")
+        ->capture_default_str()->check(CLI::IsMember({"measure", "log-measure", "speed-scaled"}));
+    app.add_option("--minor-epsilon", minor_epsilon,
+                   "guard of the minor-measure gradient in the minors' unit (m^M): |Delta| is taken as "
+                   "sqrt(Delta^2 + eps^2) in the gradient")
+        ->capture_default_str()->check(CLI::Range(0.0, 1e3));
     app.add_option("--torque-limit", torque_limit_Nm, "per-joint torque limit in N m (0: none, as the paper)")
         ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   }
@@ -55,7 +65,8 @@ struct ScenarioFlags {
     constexpr int kLine = kPlanar ? 2 : 3;  // the line's coordinates
     const std::pair<const char*, double> scalars[] = {
         {"--gravity", gravity_mps2}, {"--kappa", kappa}, {"--kp", kp_per_s2}, {"--kv", kv_per_s},
-        {"--dt", dt_s}, {"--duration", duration_s}, {"--clik", clik_per_s}, {"--torque-limit", torque_limit_Nm}};
+        {"--dt", dt_s}, {"--duration", duration_s}, {"--clik", clik_per_s}, {"--torque-limit", torque_limit_Nm},
+        {"--minor-epsilon", minor_epsilon}};
     for (const auto& [name, v] : scalars) {
       if (!std::isfinite(v)) { error = std::string(name) + ": value must be finite"; return false; }
     }
@@ -91,9 +102,13 @@ struct ScenarioFlags {
     sc.duration_s = duration_s;
     sc.law.period_s = dt_s;
     sc.law.kappa = kappa;
+    sc.law.null_space = null_space == "log-measure"    ? NullSpaceForm::kLogMeasure
+                        : null_space == "speed-scaled" ? NullSpaceForm::kSpeedScaled
+                                                       : NullSpaceForm::kMeasure;
     sc.law.task = {kp_per_s2, kv_per_s};
     sc.law.joint = {kp_per_s2, kv_per_s};
     sc.law.clik_gain_per_s = clik_per_s;
+    sc.law.minor_epsilon = minor_epsilon;
     if (torque_limit_Nm > 0) {
       sc.law.limit_torque = true;
       sc.law.torque_limit_Nm.setConstant(torque_limit_Nm);

@@ -1,0 +1,183 @@
+#!/usr/bin/python3
+"""Regenerates the section "Beyond the paper's line" of docs/results.md from `minorctl-sim --study`.
+
+  make-study.py --sim build/tools/sim/minorctl-sim [--arm planar3|panda|iiwa14] [--csv-dir DIR] [--check]
+
+For each arm (default: all three) runs the default study (and, on the planar arm, the same with
+a wider guard, --minor-epsilon 0.01), writes DIR/<key>.csv (one row per task and variant;
+DIR defaults to build/study, the files are a few MB and not kept in git), rewrites the block
+<!-- BEGIN study-<key> --> of docs/results.md with what the program prints, and draws
+docs/figures/study/<key>-cdf.png (kappa = 0 against the study's best variant) and, for each task
+where that variant helps most, <key>-task<k>.png (the paper's Figs. 2-4 for both: the arm's
+motion (planar) or joint angles, the kept minors, the torque norm). With --check it only
+compares the block with what the program prints now and exits 1 on a difference (a CTest runs this).
+Only python3-numpy and python3-matplotlib (Debian) are needed.
+"""
+import argparse
+import csv
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DOC = os.path.join(ROOT, "docs", "results.md")
+FIG_DIR = os.path.join(ROOT, "docs", "figures", "study")
+
+# The studies of the section: (arm, task, extra flags, block key).
+ARMS = (("planar3", "position", [], "planar3-position"),
+        ("planar3", "position", ["--minor-epsilon", "0.01"], "planar3-position-eps0.01"),
+        ("panda", "pose", [], "panda-pose"),
+        ("iiwa14", "position", [], "iiwa14-position"))
+
+
+def run(binary, *args):
+    r = subprocess.run([binary, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit("make-study: %s %s failed (%d): %s" % (binary, " ".join(args), r.returncode, r.stderr))
+    return r.stdout
+
+
+def study(binary, arm, task, extra, csv_dir=None):
+    args = ["--study", "--arm", arm, "--task", task, *extra]
+    if csv_dir:
+        args += ["--csv", csv_dir]
+    return run(binary, *args)
+
+
+def replace_block(text, name, body):
+    pat = re.compile(r"(<!-- BEGIN %s -->\n)(.*?)(<!-- END %s -->)" % (re.escape(name), re.escape(name)), re.S)
+    if not pat.search(text):
+        raise SystemExit("make-study: docs/results.md has no block " + name)
+    return pat.sub(lambda m: m.group(1) + body + m.group(3), text)
+
+
+def variant_flags(name):
+    """minorctl-sim flags of a study variant: kappa=K, log:kappa=K, speed:kappa=K."""
+    forms = {"log": "log-measure", "speed": "speed-scaled"}
+    if ":" in name:
+        return ["--method", "proposed", "--null-space", forms[name.split(":")[0]], "--kappa", name.split("=")[1]]
+    return ["--method", "proposed", "--kappa", name.split("=")[1]]
+
+
+def plots(binary, arm, task, extra, key, out, csv_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    best = re.search(r"^best: (\S+)", out, re.M)
+    if not best or best.group(1) == "none":
+        return
+    best = best.group(1)
+    rows = list(csv.DictReader(open(csv_path)))
+    os.makedirs(FIG_DIR, exist_ok=True)
+    cols = (("peak_tau", "peak |tau| [N m]", True), ("max_err", "largest task error [m]", True),
+            ("smallest_minor", "smallest kept |minor| reached", True))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    for ax, (col, label, logx) in zip(axes, cols):
+        for name, style in (("kappa=0", "-"), (best, "--")):
+            v = np.sort([float(r[col]) for r in rows if r["variant"] == name])
+            v = np.maximum(v, 1e-12) if logx else v
+            ax.step(v, np.arange(1, len(v) + 1) / len(v), style, where="post", label=name)
+        if logx:
+            ax.set_xscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("fraction of tasks")
+        ax.grid(True, which="both", lw=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("%s, %s task: kappa = 0 against %s over the study's tasks" % (arm, task, best))
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG_DIR, key + "-cdf.png"), dpi=100)
+    plt.close(fig)
+
+    for m in re.finditer(r"^helped: task (\d+) --q0 (\S+) --accel (\S+)", out, re.M):
+        k, q0, accel = m.groups()
+        runs = {}
+        for name in ("kappa=0", best):
+            with tempfile.TemporaryDirectory() as tmp:
+                run(binary, "--arm", arm, "--task", task, *extra, "--q0", q0, "--accel", accel, "--csv", tmp,
+                    *variant_flags(name))
+                with open(os.path.join(tmp, "proposed.csv")) as f:
+                    header = f.readline().strip().split(",")
+                use = [i for i, h in enumerate(header) if h != "status"]
+                data = np.genfromtxt(os.path.join(tmp, "proposed.csv"), delimiter=",", skip_header=1, usecols=use, ndmin=2)
+                runs[name] = {header[i]: data[:, j] for j, i in enumerate(use)}
+        fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+        for (name, r), color in zip(runs.items(), ("C3", "C0")):
+            t = r["t"]
+            ax = axes[0]
+            if arm == "planar3":  # Fig. 2: the arm every 0.25 s
+                phi = np.cumsum(np.stack([r["q1"], r["q2"], r["q3"]]), axis=0)
+                x = np.vstack([np.zeros_like(t), np.cumsum(np.cos(phi), axis=0)])
+                y = np.vstack([np.zeros_like(t), np.cumsum(np.sin(phi), axis=0)])
+                for i in range(0, len(t), max(1, int(round(0.25 / (t[1] - t[0]))))):
+                    ax.plot(x[:, i], y[:, i], "-", color=color, lw=0.7, alpha=0.6)
+                ax.plot(x[-1], y[-1], "k-", lw=1)
+                ax.set_aspect("equal")
+                ax.set_xlabel("x [m]")
+                ax.set_ylabel("y [m]")
+                ax.set_title("arm every 0.25 s (Fig. 2)")
+            else:  # the joint angles
+                for j in range(1, 8):
+                    ax.plot(t, r["q%d" % j], "-", color=color, lw=0.8)
+                ax.set_xlabel("t [s]")
+                ax.set_ylabel("joint angles [rad]")
+                ax.set_title("joint angles")
+            minors = [c for c in r if c.startswith("minor_") and np.any(r[c] != 0)]
+            for c in minors:  # Fig. 3: each kept minor divided by its start value
+                axes[1].plot(t, r[c] / r[c][0], "-", color=color, lw=0.8)
+            axes[2].semilogy(t, np.maximum(r["tau_norm"], 1e-3), "-", color=color, lw=1, label=name)  # Fig. 4
+        axes[1].axhline(0.0, color="k", lw=0.5)
+        axes[1].set_xlabel("t [s]")
+        axes[1].set_ylabel("minor / its start value")
+        axes[1].set_title("kept minors (Fig. 3); red kappa = 0, blue " + best)
+        axes[2].set_xlabel("t [s]")
+        axes[2].set_ylabel("|tau| [N m]")
+        axes[2].set_title("torque norm (Fig. 4)")
+        axes[2].legend(fontsize=8)
+        for ax in axes:
+            ax.grid(True, lw=0.3)
+        fig.suptitle("%s, %s task %s: %s --q0 %s --accel %s" % (arm, task, k, " ".join(extra), q0, accel), fontsize=9)
+        fig.tight_layout()
+        fig.savefig(os.path.join(FIG_DIR, "%s-task%s.png" % (key, k)), dpi=100)
+        plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--arm", choices=sorted({a for a, _, _, _ in ARMS}))
+    ap.add_argument("--csv-dir", default=os.path.join(ROOT, "build", "study"))
+    ap.add_argument("--check", action="store_true")
+    args = ap.parse_args()
+    text = open(DOC).read()
+    new = text
+    for arm, task, extra, key in ARMS:
+        if args.arm and arm != args.arm:
+            continue
+        if args.check:
+            out = study(args.sim, arm, task, extra)
+        else:
+            os.makedirs(args.csv_dir, exist_ok=True)
+            with tempfile.TemporaryDirectory() as tmp:
+                out = study(args.sim, arm, task, extra, tmp)
+                csv_path = os.path.join(args.csv_dir, key + ".csv")
+                shutil.move(os.path.join(tmp, "study.csv"), csv_path)
+            plots(args.sim, arm, task, extra, key, out, csv_path)
+        new = replace_block(new, "study-" + key, "```\n" + out + "```\n")
+    if args.check:
+        if new != text:
+            print("make-study: docs/results.md differs from what minorctl-sim --study prints now; "
+                  "run tools/scripts/make-study.py --sim ...", file=sys.stderr)
+            return 1
+        print("docs/results.md matches minorctl-sim --study")
+        return 0
+    open(DOC, "w").write(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
