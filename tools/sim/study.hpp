@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "minorctl/tools/quantile.hpp"
 #include "run.hpp"
 
 namespace minorctl::sim {
@@ -223,12 +224,16 @@ StudyOutcome run_variant(const Scenario<Arm>& sc, const Variant& v) {
   return o;
 }
 
-// Quantile q of the values (nearest rank on the sorted copy); NaN if empty.
+// Quantile q of the values (nearest rank); NaN if empty.
 inline double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-  return v[i];
+  return tools::quantile_of_sorted(v, q);
+}
+
+// A value for the quantiles: a run that stopped on a fault, or a NaN, counts as if_fault.
+inline double counted(const StudyOutcome& o, double x, double if_fault) {
+  return o.fault || std::isnan(x) ? if_fault : x;
 }
 
 // The study's tables, the per-task CSV and the tasks where the measure helps most. Returns the
@@ -300,8 +305,7 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
     std::vector<double> c;
     for (int k = 0; k < cfg.tasks; ++k) {
       const StudyOutcome& o = out[k * V + v];
-      const double x = get(o);
-      c.push_back(o.fault || std::isnan(x) ? if_fault : x);
+      c.push_back(counted(o, get(o), if_fault));
     }
     return c;
   };
@@ -339,7 +343,7 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
     std::vector<double> changed, kept;
     for (int k = 0; k < cfg.tasks; ++k) {
       const StudyOutcome& o = out[k * V + v];
-      (o.flip ? changed : kept).push_back(o.fault || std::isnan(o.peak_tau_Nm) ? INFINITY : o.peak_tau_Nm);
+      (o.flip ? changed : kept).push_back(counted(o, o.peak_tau_Nm, INFINITY));
     }
     std::printf("%-16s", variants[v].name.c_str());
     for (double x : {quantile(changed, 0.5), quantile(changed, 0.9), quantile(kept, 0.5), quantile(kept, 0.9)}) {

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "minorctl/tools/quantile.hpp"
+
 namespace minorctl::tools {
 
 inline std::int64_t monotonic_ns() {
@@ -112,9 +114,8 @@ class CycleStats {
     s.cycles = jitter.size();
     s.mean_period_us = sum / static_cast<double>(jitter.size()) / 1e3;
     std::sort(jitter.begin(), jitter.end());
-    auto pct = [&](double q) { return jitter[std::min(jitter.size() - 1, static_cast<std::size_t>(q * static_cast<double>(jitter.size() - 1) + 0.5))]; };
-    s.p50_jitter_us = pct(0.50);
-    s.p99_jitter_us = pct(0.99);
+    s.p50_jitter_us = quantile_of_sorted(jitter, 0.50);
+    s.p99_jitter_us = quantile_of_sorted(jitter, 0.99);
     s.max_jitter_us = jitter.back();
     return s;
   }
