@@ -4,10 +4,13 @@ if(TARGET minorctl-sim)
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-results.py --sim $<TARGET_FILE:minorctl-sim> --check)
   set_tests_properties(ResultsDocMatchesSimulator PROPERTIES LABELS sim)
   # The study of docs/results.md ("Beyond the paper's line"), one test per arm so they run in parallel.
+  # Label `study`, not `sim`: together about 4 minutes, so the test suite (tools/scripts/run-tests, CI)
+  # leaves them out and `ctest -L study` (or make-study.py --check) runs them. SimCliContract checks the
+  # study's mode itself (determinism across --jobs, row counts, ranges, bad values) in CI.
   foreach(arm planar3 panda iiwa14)
     add_test(NAME StudyDocMatchesSimulator_${arm}
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-study.py --sim $<TARGET_FILE:minorctl-sim> --arm ${arm} --check)
-    set_tests_properties(StudyDocMatchesSimulator_${arm} PROPERTIES LABELS sim)
+    set_tests_properties(StudyDocMatchesSimulator_${arm} PROPERTIES LABELS study)
   endforeach()
   add_test(NAME SimCliContract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:minorctl-sim>)
   set_tests_properties(SimCliContract PROPERTIES LABELS sim)
