@@ -23,6 +23,9 @@ cmake_dependent_option(MINORCTL_BUILD_BENCH "Build the Google Benchmark suite" O
   "MINORCTL_IS_TOP_LEVEL;NOT MINORCTL_BARE_METAL" OFF)
 option(MINORCTL_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(MINORCTL_WERROR "Treat warnings as errors" ON)
+# Sanitizers for the project's own targets (GCC/Clang -fsanitize list, e.g. "address,undefined"
+# or "thread"); the sanitizer tier of tools/scripts/run-tests sets it. Empty: none.
+set(MINORCTL_SANITIZE "" CACHE STRING "Sanitizers for the project's targets (address,undefined | thread)")
 
 if(NOT CMAKE_CXX_STANDARD)
   set(CMAKE_CXX_STANDARD 20)
@@ -38,6 +41,12 @@ add_library(minorctl_policy INTERFACE)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(minorctl_policy INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion $<$<BOOL:${MINORCTL_WERROR}>:-Werror>)
+  if(MINORCTL_SANITIZE)
+    # Every finding is fatal (no recovery), so a test that provokes one fails.
+    target_compile_options(minorctl_policy INTERFACE -fsanitize=${MINORCTL_SANITIZE} -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+    target_link_options(minorctl_policy INTERFACE -fsanitize=${MINORCTL_SANITIZE})
+  endif()
 endif()
 
 add_subdirectory(lib)

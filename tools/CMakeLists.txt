@@ -1,5 +1,5 @@
 add_subdirectory(common)
-foreach(tool sim plant ctrl model)
+foreach(tool sim plant ctrl impair model)
   if(NOT TARGET minorctl::socketcan AND NOT tool MATCHES "^(sim|model)$")
     continue()
   endif()

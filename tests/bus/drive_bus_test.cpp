@@ -24,6 +24,7 @@ struct Bench {
   std::uint32_t now = 1000;
   std::vector<can::Frame> wire;  // every frame that crossed the bus
   std::vector<int> tpdo1_frames;  // TPDO1s each drive sends per SYNC in cycle() (empty: one each)
+  std::size_t missing_last_cycle = 0;  // what end_collection() returned in the last cycle()
 
   static canopen::NodeList<8> make_nodes(std::initializer_list<int> ids) {
     canopen::NodeList<8> l;
@@ -68,6 +69,7 @@ struct Bench {
       for (int k = 0; k < frames; ++k) drives[i].send_tpdo1(pos_inc, vel_inc, from_drives);
     }
     deliver();
+    missing_last_cycle = master.end_collection();
     master.send_torques(tau, now, from_master);
     deliver();
     for (auto& d : drives) d.tick(now, from_drives);
@@ -159,12 +161,15 @@ TEST(DriveBus, DriveFaultsOnRpdoTimeoutWithEmcy8250AndTheMasterStops) {
   b.master.start_enabling(b.now);
   for (int i = 0; i < 5; ++i) b.cycle(Eigen::Vector3d(1, 1, 1));
   ASSERT_EQ(b.drives[1].state(), canopen::DriveState::kOperationEnabled);
+  EXPECT_EQ(b.drives[1].last_fault_code(), 0);
   b.now += 10'001;  // the controller goes silent
   b.drives[1].tick(b.now, b.from_drives);
   b.deliver();
   EXPECT_EQ(b.drives[1].state(), canopen::DriveState::kFault);
   EXPECT_EQ(b.drives[1].applied_torque_permille(), 0);
   EXPECT_TRUE(b.drives[1].brake_engaged());
+  EXPECT_EQ(b.drives[1].last_fault_code(), canopen::emcy_code::kRpdoTimeout);  // the plant reports it
+  EXPECT_EQ(b.drives[0].last_fault_code(), 0);
   ASSERT_GE(b.count_id(0x082), 1);
   // EMCY bytes: 0x8250 little endian, error register with the communication bit.
   for (const auto& f : b.wire) {
@@ -208,6 +213,46 @@ TEST(DriveBus, TpdoTimeoutIsDetected) {
   b.master.poll(b.now, true, b.from_master);
   ASSERT_TRUE(b.master.faulted());
   EXPECT_EQ(b.master.fault().fault, bus::BusFault::kTpdoTimeout);
+}
+
+// --feedback-tolerance K: a node's TPDO1 may be missing from K cycles in a row, its last values
+// standing in; the (K+1)-th in a row is a TPDO1 timeout naming the node and the cycles; a frame
+// in between starts the count again.
+TEST(DriveBus, MissingFeedbackIsToleratedForTheConfiguredCyclesInARowAndNoMore) {
+  constexpr std::uint32_t kTolerance = 2;
+  bus::DriveMasterConfig mc;
+  mc.feedback_tolerance_cycles = kTolerance;
+  mc.tpdo_timeout_us = 1'000'000;  // the time-based timeout out of the way
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
+  b.boot_and_configure();
+  b.master.start_enabling(b.now);
+  for (int i = 0; i < 5; ++i) b.cycle(Eigen::Vector3d::Zero(), 1000);
+  ASSERT_FALSE(b.master.faulted());
+  EXPECT_EQ(b.missing_last_cycle, 0u);
+  // Node 2 silent for K cycles, then back: tolerated, and its last position stands in.
+  b.tpdo1_frames = {1, 0, 1};
+  for (std::uint32_t i = 0; i < kTolerance; ++i) {
+    b.cycle(Eigen::Vector3d::Zero(), 2000);
+    EXPECT_EQ(b.missing_last_cycle, 1u);
+  }
+  EXPECT_FALSE(b.master.faulted());
+  Eigen::Vector3d q, dq;
+  ASSERT_TRUE(b.master.joint_state(q, dq));
+  EXPECT_DOUBLE_EQ(q[1], 1000 * 2 * M_PI / (1u << 20));  // the last TPDO1 node 2 sent
+  EXPECT_DOUBLE_EQ(q[0], 2000 * 2 * M_PI / (1u << 20));
+  b.tpdo1_frames = {};
+  b.cycle(Eigen::Vector3d::Zero());
+  EXPECT_FALSE(b.master.faulted());
+  // Silent again: K cycles pass, the K+1-th faults.
+  b.tpdo1_frames = {1, 0, 1};
+  for (std::uint32_t i = 0; i < kTolerance; ++i) b.cycle(Eigen::Vector3d::Zero());
+  EXPECT_FALSE(b.master.faulted());
+  b.cycle(Eigen::Vector3d::Zero());
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, bus::BusFault::kTpdoTimeout);
+  EXPECT_EQ(b.master.fault().node, 2);
+  EXPECT_EQ(b.master.fault().detail, kTolerance + 1);
+  EXPECT_EQ(b.master.missed_feedback_cycles(), 2 * kTolerance + 1);
 }
 
 TEST(DriveBus, MalformedFramesAreCountedAndChangeNothing) {

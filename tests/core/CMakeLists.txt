@@ -23,8 +23,14 @@ minorctl_core_test(core_minors_test LABEL unit SOURCES
   minors_test.cpp
   pseudoinverse_test.cpp)
 
-# The four laws against their equations, safety in the step, the trajectory.
+# The portable random generator of the samplings (no Eigen: a small binary).
+minorctl_add_test(core_splitmix64_test LABEL unit SOURCES splitmix64_test.cpp)
+
+# The four laws against their equations, safety in the step.
 minorctl_core_test(core_laws_test LABEL unit SOURCES laws_test.cpp)
+
+# The task's trajectories: the paper's line, forth and back.
+minorctl_core_test(core_trajectory_test LABEL unit SOURCES trajectory_test.cpp)
 
 # No heap in the step: its own binary, because it replaces the global operator new.
 minorctl_core_test(core_no_allocation_test LABEL unit SOURCES no_allocation_test.cpp)

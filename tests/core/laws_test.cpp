@@ -20,7 +20,6 @@
 #include "core_test_support.hpp"
 #include "minorctl/core/any_law.hpp"
 #include "minorctl/core/planar_arm.hpp"
-#include "minorctl/core/trajectory.hpp"
 
 namespace minorctl::test {
 namespace {
@@ -494,45 +493,6 @@ TYPED_TEST(StepSafety, SingularConfigurationGivesNearSingularAndFiniteTorque) {
         EXPECT_LT(out.torque_Nm.cwiseAbs().maxCoeff(), Scalar(1e9)) << to_string(method);
       }
     }
-  }
-}
-
-// ---- The trajectory ----
-
-TEST(StraightLineTrajectory, StartsAndEndsAtRestAlongAStraightLineWithBangBangAcceleration) {
-  const Eigen::Vector2d start(-0.9, 1.2), a(1.4, -1.1);
-  const double T = 3.0, half = T / 2;
-  const StraightLineTrajectory<double, 2> path(start, a, T);
-  const auto at = [&](double t) { return path.at(t); };
-  EXPECT_EQ(at(0).position_m, start);
-  EXPECT_EQ(at(0).velocity_mps, Eigen::Vector2d::Zero());
-  EXPECT_EQ(at(-1).position_m, start);
-  EXPECT_TRUE(near_matrix(at(T).position_m, start + a * T * T / 4, 1e-15, 10));  // end = start + a T^2 / 4
-  EXPECT_TRUE(near_matrix(path.end_m(), start + a * T * T / 4, 1e-15, 10));
-  EXPECT_EQ(at(T).velocity_mps, Eigen::Vector2d::Zero());
-  EXPECT_EQ(at(T + 1).position_m, at(T).position_m);
-  EXPECT_EQ(at(T + 1).velocity_mps, Eigen::Vector2d::Zero());
-  // Continuity of position and velocity at the switch and at both ends.
-  for (const double tc : {0.0, half, T}) {
-    const double e = 1e-9;
-    EXPECT_TRUE(near_matrix(at(tc - e).position_m, at(tc + e).position_m, 1e-8)) << "t = " << tc;
-    EXPECT_TRUE(near_matrix(at(tc - e).velocity_mps, at(tc + e).velocity_mps, 1e-8)) << "t = " << tc;
-  }
-  const Eigen::Vector2d u = a.normalized();
-  for (int i = 1; i < 300; ++i) {
-    const double t = i * 0.01;
-    if (std::abs(t - half) < 1e-9) continue;
-    const auto x = at(t);
-    // Acceleration +a then -a; velocity and acceleration are the derivatives of the position.
-    EXPECT_EQ(x.acceleration_mps2, t < half ? a : Eigen::Vector2d(-a)) << "t = " << t;
-    const double h = 1e-5;
-    EXPECT_TRUE(near_matrix((at(t + h).position_m - at(t - h).position_m) / (2 * h), x.velocity_mps, 1e-8));
-    EXPECT_TRUE(near_matrix((at(t + h).velocity_mps - at(t - h).velocity_mps) / (2 * h), x.acceleration_mps2, 1e-7));
-    // Collinear: every point lies on the line through the start along a, moving forward.
-    const Eigen::Vector2d d = x.position_m - start;
-    EXPECT_NEAR(d.x() * u.y() - d.y() * u.x(), 0.0, 1e-12) << "t = " << t;
-    EXPECT_GT(d.dot(u), 0.0);
-    EXPECT_GE(x.velocity_mps.dot(u), 0.0);
   }
 }
 

@@ -1,7 +1,7 @@
 # Hardware-in-the-loop tests (label hil): minorctl-ctrl against minorctl-plant in closed loop over
 # a vcan interface. Run them through tools/scripts/hil-tests (inside tools/scripts/with-vcan); with
 # no vcan or no AF_CAN they report SKIPPED with the reason (exit 77). docs/hil.md explains them.
-if(NOT (TARGET minorctl-plant AND TARGET minorctl-ctrl AND TARGET minorctl-sim))
+if(NOT (TARGET minorctl-plant AND TARGET minorctl-ctrl AND TARGET minorctl-sim AND TARGET minorctl-impair))
   return()
 endif()
 
@@ -12,7 +12,7 @@ target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl_too
 
 set(hil_driver /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py
   --plant $<TARGET_FILE:minorctl-plant> --ctrl $<TARGET_FILE:minorctl-ctrl> --sim $<TARGET_FILE:minorctl-sim>
-  --bound $<TARGET_FILE:hil-quantisation-bound> --work ${CMAKE_CURRENT_BINARY_DIR}/work)
+  --bound $<TARGET_FILE:hil-quantisation-bound> --impair $<TARGET_FILE:minorctl-impair> --work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # hil_case(<test name> <case> [args...]): one case of hil_test.py as a CTest test.
 function(hil_case name case)
@@ -34,6 +34,15 @@ hil_case(HilBusOffFrameSafeStops error-frame bus-off)
 hil_case(HilWrongInterfaceNameIsReported bad-iface)
 hil_case(HilNodeThatNeverBootsIsReported never-boots)
 hil_case(HilCandumpDecodesInTsharkCanopen tshark)
-set_tests_properties(HilRealTime500HzCompletesTrajectory HilRealTime1kHzCompletesTrajectory PROPERTIES RUN_SERIAL TRUE)
+hil_case(HilStalledControllerDoesNotSendAStaleTorque stall)
+# A lossy, late bus (minorctl-impair between the controller on vcan4 and the plant on vcan3), 10 %
+# of each kind in lockstep. tools/scripts/impairment-table runs every kind and rate, both modes.
+foreach(kind drop duplicate reorder corrupt delay)
+  hil_case(HilImpairedBus_${kind}_10pct_TracksOrSafeStops impaired ${kind}=0.1)
+endforeach()
+# Node 2's feedback (TPDO1, 0x182) lost for good: the stop names it within 3 cycles of the tolerance.
+hil_case(HilSilencedFeedbackIsActedOnWithinItsTolerance impaired silence=0x182,tolerance=2)
+set_tests_properties(HilRealTime500HzCompletesTrajectory HilRealTime1kHzCompletesTrajectory
+  HilStalledControllerDoesNotSendAStaleTorque PROPERTIES RUN_SERIAL TRUE)
 hil_case(HilSupervisionStopsALawThatLeavesThePath supervision)
 hil_case(HilDuplicateNodeIdsAreNotASuccess duplicate-node)

@@ -13,6 +13,17 @@ Cases (docs/hil.md explains each and what it checks):
   bad-iface          a wrong interface name: both programs exit 1 naming it
   never-boots        --nodes 1,2,9 against drives 1,2,3: "node 9 never booted", exit 1
   tshark             a candump -l recording decodes in tshark's CANopen dissector, nothing malformed
+  impaired SPEC      the controller on vcan4, minorctl-impair between it and the plant on vcan3:
+                     SPEC is KIND=RATE[,tolerance=K][,rt=HZ][,seed=S] (KIND: drop, duplicate,
+                     reorder, corrupt, delay; or silence=ID: every frame of ID lost, e.g. 0x182,
+                     node 2's feedback); the run either tracks (path error against
+                     minorctl-sim within the bound) or safe-stops, every drive ends stopped, a
+                     missing feedback is acted on within 3 cycles of its tolerance; prints a ROW
+  soak MODE=MINUTES  a long run, not in the test suite (tools/scripts/soak): MODE lockstep (MINUTES
+                     of simulated time) or rt (MINUTES of wall clock, only on a kernel with vcan);
+                     the line forth and back, resident memory sampled, no fault, counters consistent
+  stall              SIGSTOP of the real-time controller for 50 ms: the drives' RPDO timeout fires,
+                     no torque computed before the stall goes out after it, both report it, exit 3
 
 Exit status: 0 passed, 1 failed, 77 skipped (no vcan, no AF_CAN, a missing tool; the reason is
 printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), else
@@ -322,6 +333,9 @@ def case_realtime(h, rate):
     timing = [l for l in out.splitlines() if l.startswith("cycle timing")]
     print("TIMING %s Hz: %s" % (rate, timing[0] if timing else "(no cycle timing line)"))
     m = re.search(r"(\d+) cycles, .*deadline misses (\d+)", timing[0] if timing else "")
+    if uml and rc == 3 and "SAFE STOP: overrun:" in err:
+        skip("user-mode Linux stalled the controller for several periods in a row (the overrun stop, see "
+             "its message above): a real-time run means nothing here; run it on a kernel with vcan")
     if uml and rc == 3 and m and int(m.group(2)) > 0.1 * int(m.group(1)):
         skip("user-mode Linux could not hold %s Hz on this machine (%s of %s deadlines missed, see the timing "
              "above): a real-time run means nothing here; run it on a kernel with vcan" % (rate, m.group(2), m.group(1)))
@@ -507,6 +521,321 @@ def case_ctrl_killed(h):
     check(prc == 0, "the plant keeps running and exits 0 on SIGTERM")
 
 
+def read_candump(path):
+    """candump -L lines as (kernel time s, id, data)."""
+    frames = []
+    for line in open(path):
+        parts = line.split()
+        if len(parts) != 3 or "#" not in parts[2]:
+            continue
+        cid, data = parts[2].split("#")
+        if data.startswith("R"):
+            continue
+        frames.append((float(parts[0].strip("()")), int(cid, 16), bytes.fromhex(data)))
+    return frames
+
+
+IMPAIRED_IFACE = "vcan4"
+PATH_ERROR_BOUND_M = 0.05  # minorctl-ctrl's default --max-task-error
+
+
+def fk3(q1, q2, q3):
+    """End point of the paper's arm (three 1 m rods) in m."""
+    a, b, c = q1, q1 + q2, q1 + q2 + q3
+    return (math.cos(a) + math.cos(b) + math.cos(c), math.sin(a) + math.sin(b) + math.sin(c))
+
+
+def distance_to_polyline(p, pts):
+    best = float("inf")
+    for (ax, ay), (bx, by) in zip(pts, pts[1:]):
+        dx, dy = bx - ax, by - ay
+        ll = dx * dx + dy * dy
+        u = 0.0 if ll == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / ll))
+        best = min(best, math.hypot(p[0] - ax - u * dx, p[1] - ay - u * dy))
+    return best
+
+
+def true_path_error(plant_rows, sim_rows):
+    """Largest distance of the arm's true end point (the plant's state, not the controller's
+    feedback) from the path minorctl-sim's run traces, over the steps with every drive in
+    operation enabled. Time-free, so a plant that missed SYNCs is not penalised for lagging."""
+    pts = [fk3(float(r["q1"]), float(r["q2"]), float(r["q3"])) for r in sim_rows[::5]] + \
+          [fk3(float(sim_rows[-1]["q1"]), float(sim_rows[-1]["q2"]), float(sim_rows[-1]["q3"]))]
+    worst = 0.0
+    enabled = [r for r in plant_rows if r["state1"] == r["state2"] == r["state3"] == "4"]
+    for r in enabled[::2]:
+        worst = max(worst, distance_to_polyline(fk3(float(r["q1"]), float(r["q2"]), float(r["q3"])), pts))
+    return worst, len(enabled)
+
+
+def parse_spec(spec):
+    out = {"tolerance": "2", "seed": "1", "rt": ""}
+    for part in spec.split(","):
+        k, _, v = part.partition("=")
+        out[k] = v
+    kinds = [k for k in ("drop", "duplicate", "reorder", "corrupt", "delay", "silence") if k in out]
+    if len(kinds) != 1:
+        print("impaired: SPEC needs exactly one of drop, duplicate, reorder, corrupt, delay (got %r)" % spec)
+        sys.exit(2)
+    if kinds[0] == "silence":  # silence=ID: every frame of that identifier lost, as from a broken node
+        return kinds[0], int(out["silence"], 0), int(out["tolerance"]), out["rt"], out["seed"]
+    return kinds[0], float(out[kinds[0]]), int(out["tolerance"]), out["rt"], out["seed"]
+
+
+def case_impaired(h, spec):
+    """The closed loop through a lossy, late bus (see the module's docstring)."""
+    need_tool("candump", "can-utils")
+    if not h.a.impair:
+        check(False, "hil_test.py was given --impair (the minorctl-impair binary)")
+        return
+    if not os.path.exists("/sys/class/net/" + IMPAIRED_IFACE):
+        skip("no %s: run through tools/scripts/hil-tests, which makes it" % IMPAIRED_IFACE)
+    kind, rate, tolerance, rt, seed = parse_spec(spec)
+    uml = os.environ.get("MINORCTL_VCAN_RUNNER") == "uml"
+    subprocess.run([h.a.sim, "--method", "proposed", "--csv", h.path("sim")], check=True, stdout=subprocess.DEVNULL)
+    sim = load_csv(os.path.join(h.path("sim"), "proposed.csv"))
+    if rt:
+        period = 1.0 / float(rt)
+        plant_flags = ["--period", "%.6f" % period]
+        ctrl_flags = ["--rate", rt]
+        if uml:
+            plant_flags += ["--rpdo-timeout", str(int(round(0.5 / period)))]
+            ctrl_flags += ["--rt-priority", "0", "--tpdo-timeout", "1"]
+    else:
+        period = 0.002
+        plant_flags = ["--lockstep"]
+        # A missing frame costs the lockstep controller this wait before its last values stand in.
+        ctrl_flags = ["--lockstep", "--tpdo-timeout", "0.05"]
+    h.start_plant(*plant_flags, log="plant.csv")
+    impair_err = h.path("impair.stderr")
+    start_after = 100  # start-up and enabling stay clean: what is measured is the cyclic loop
+    how = ["--silence", "0x%X" % rate] if kind == "silence" else ["--" + kind, str(rate)]
+    bridge_cmd = [h.a.impair, "--ctrl-iface", IMPAIRED_IFACE, "--plant-iface", h.iface] + how + \
+                 ["--seed", seed, "--start-after-cycles", str(start_after)]
+    print("$ " + " ".join(bridge_cmd), flush=True)
+    bridge = subprocess.Popen(bridge_cmd, stdout=subprocess.DEVNULL, stderr=open(impair_err, "w"))
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and bridge.poll() is None and "<->" not in open(impair_err).read():
+        time.sleep(0.02)
+    dump = subprocess.Popen(["candump", "-L", IMPAIRED_IFACE], stdout=open(h.path("candump.log"), "w"),
+                            stderr=subprocess.DEVNULL)
+    time.sleep(0.1)
+    cmd = [h.a.ctrl, "--iface", IMPAIRED_IFACE, "--method", "proposed", "--feedback-tolerance", str(tolerance),
+           "--csv", h.path("ctrl.csv")] + ctrl_flags
+    print("$ " + " ".join(cmd), flush=True)
+    t0 = time.monotonic()
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    wall = time.monotonic() - t0
+    rc, out, err = r.returncode, r.stdout, r.stderr
+    print("ctrl exit %d after %.1f s\nctrl stdout:\n%s\nctrl stderr:\n%s" % (rc, wall, out.rstrip(), err.rstrip()), flush=True)
+    time.sleep(1.2)  # past the drives' own RPDO timeout (0.5 s in lockstep), so their watchdog has acted
+    bridge.send_signal(signal.SIGTERM)
+    bridge.wait(timeout=20)
+    print("impair stderr:\n" + open(impair_err).read().rstrip(), flush=True)
+    prc, perr, nodes = h.stop_plant()
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+
+    m = re.search(r"SAFE STOP: (.*?);", err)
+    reason = m.group(1) if m else ""
+    if rt and uml and rc == 3 and ("overrun:" in reason or "TPDO1 timeout" in reason and kind != "drop"):
+        skip("user-mode Linux could not hold %s Hz through the run (%s)" % (rt, reason))
+    check(rc in (0, 3), "the controller ends with success (0) or a safe stop (3), nothing else (got %d)" % rc)
+    rows = load_csv(h.path("ctrl.csv")) if os.path.exists(h.path("ctrl.csv")) else []
+    plant_rows = load_csv(h.path("plant.csv"))
+    err_m, enabled_steps = true_path_error(plant_rows, sim)
+    print("info: largest distance of the true end point from the simulated path %.4f m over %d steps" % (err_m, enabled_steps))
+    if rc == 0:
+        check("supervision: every bound held" in out, "a successful run held every supervision bound")
+        check(err_m <= PATH_ERROR_BOUND_M, "a successful run stayed within %.2f m of the simulated path (%.4f m)"
+              % (PATH_ERROR_BOUND_M, err_m))
+    else:
+        check(bool(reason), "the safe stop says why")
+    for node in (1, 2, 3):
+        st, tq = nodes.get(node, (-1, -1))
+        check(st != 4 and tq == 0, "node %d ends stopped (state %d, not operation enabled; torque %d)" % (node, st, tq))
+    ended = {n: ("watchdog" if nodes.get(n, (0, 0))[0] == 7 else "controller") for n in (1, 2, 3)}
+    frames = read_candump(h.path("candump.log"))
+    acted = ""
+    mt = re.search(r"node (\d+): TPDO1 timeout \(detail 0x([0-9A-F]+)\)", reason)
+    if mt and not rt:
+        node = int(mt.group(1))
+        # The safe stop begins with quick stop 0x0002; the SYNCs it sends after it are answered too.
+        stop = [t for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and struct.unpack("<Hh", d)[0] == 0x0002]
+        t_stop = stop[0] if stop else float("inf")
+        tpdo = [t for t, i, d in frames if i == 0x180 + node and t < t_stop]
+        last = tpdo[-1] if tpdo else 0.0
+        syncs = [t for t, i, d in frames if i == 0x080 and last < t < t_stop]
+        late = len(syncs) - (tolerance + 1)
+        acted = "%d" % late
+        print("info: node %d: %d SYNCs between its last TPDO1 on the controller's bus and the safe stop; tolerance %d"
+              % (node, len(syncs), tolerance))
+        check(bool(stop), "the safe stop went out after node %d's last feedback" % node)
+        check(late <= 3, "the missing feedback was acted on within 3 cycles of the tolerance running out (%d)" % late)
+    counts = re.findall(r"(to plant|to ctrl): frames (\d+).*?(dropped|duplicated|reordered|corrupted|delayed) (\d+)",
+                        open(impair_err).read())
+    hit = {"drop": "dropped", "duplicate": "duplicated", "reorder": "reordered", "corrupt": "corrupted",
+           "delay": "delayed", "silence": "silenced"}[kind]
+    impaired = sum(int(x) for x in re.findall(hit + r" (\d+)", open(impair_err).read()))
+    check(rate == 0 or impaired > 0 or rc == 3 and len(rows) < 5, "the bridge impaired frames (%d %s)" % (impaired, hit))
+    if kind == "silence":
+        node = rate - 0x180 if 0x181 <= rate <= 0x1FF else None
+        check(rc == 3, "a silenced feedback is a safe stop")
+        if node is not None and not rt:
+            check(mt is not None and int(mt.group(1)) == node, "the stop names node %d's TPDO1 timeout" % node)
+    cycles = len(rows)
+    print("ROW | %s | %s | %s | %s | %s | %d | %.4f | %s | %s |" % (
+        "real time %s Hz" % rt if rt else "lockstep", kind, "id 0x%X" % rate if kind == "silence" else "%g %%" % (rate * 100),
+        tolerance,
+        "completed" if rc == 0 else "safe stop: " + reason, cycles, err_m,
+        ", ".join("%d %s" % (n, ended[n]) for n in (1, 2, 3)), acted or "-"), flush=True)
+
+
+def rss_kib(pid):
+    try:
+        for line in open("/proc/%d/status" % pid):
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def case_soak(h, spec):
+    """The proposed law's lockstep (or real-time) loop for a long time: the line forth and back."""
+    mode, _, minutes = spec.partition("=")
+    minutes = float(minutes or "30")
+    if mode not in ("lockstep", "rt"):
+        print("soak: MODE is lockstep or rt (got %r)" % mode)
+        sys.exit(2)
+    runner = os.environ.get("MINORCTL_VCAN_RUNNER")
+    if mode == "rt" and runner != "native":
+        skip("a real-time soak needs a kernel with vcan (runner here: %s; user-mode Linux shares one emulated "
+             "CPU between plant and controller and misses most deadlines, docs/hil.md)" % runner)
+    line_s = 3.0
+    passes = max(1, int(round(minutes * 60 / line_s)))
+    lock = ["--lockstep"] if mode == "lockstep" else []
+    h.start_plant(*lock)
+    cmd = h.ctrl_cmd(*lock, "--method", "proposed", "--passes", str(passes))
+    print("$ " + " ".join(cmd), flush=True)
+    t0 = time.monotonic()
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    samples = []  # (wall s, ctrl RSS KiB, plant RSS KiB)
+    out_chunks = []
+    reader = threading.Thread(target=lambda: out_chunks.append(ctrl.communicate()), daemon=True)
+    reader.start()
+    while reader.is_alive():
+        c, p = rss_kib(ctrl.pid), rss_kib(h.plant_proc.pid)
+        if c is not None and p is not None:
+            samples.append((time.monotonic() - t0, c, p))
+        reader.join(timeout=10)
+    wall = time.monotonic() - t0
+    out, err = out_chunks[0]
+    rc = ctrl.returncode
+    prc, perr, nodes = h.stop_plant()
+    print("ctrl exit %d after %.0f s\nctrl stdout:\n%s\nctrl stderr:\n%s" % (rc, wall, out.rstrip(), err.rstrip()), flush=True)
+    print("resident memory (KiB), every 10 s:")
+    for t, c, p in samples:
+        print("  %7.0f s  ctrl %7d  plant %7d" % (t, c, p))
+    check(rc == 0, "the %s soak of %g min completes, exit 0 (got %d)" % (mode, minutes, rc))
+    check("SAFE STOP" not in err, "no safe stop")
+    check("supervision: every bound held" in out, "every supervision bound held")
+    check(plant_counter(perr, "drive faults") == 0, "no drive fault")
+    check(plant_counter(perr, "malformed frames") == 0 and ctrl_counter(out, "malformed frames") == 0, "no malformed frame")
+    check(ctrl_counter(out, "send failures") == 0 and plant_counter(perr, "send failures") == 0, "no send failure")
+    m = re.search(r"\((?:lockstep|real time), [0-9.]+ Hz\): (\d+) cycles", out)
+    ms = re.search(r"simulated, (\d+) SYNC", perr)
+    cycles = int(m.group(1)) if m else -1
+    plant_syncs = int(ms.group(1)) if ms else -1
+    # The timing statistics count the periods between cycle starts, one fewer than the SYNCs sent.
+    check(cycles >= 0 and plant_syncs == cycles + 1, "the plant saw every SYNC the controller sent (%d cycles, %d SYNCs)"
+          % (cycles, plant_syncs))
+    if len(samples) >= 3:
+        steady = samples[len(samples) // 10:] if len(samples) >= 10 else samples[1:]
+        growth_c = max(c for _, c, _ in steady) - min(c for _, c, _ in steady)
+        growth_p = max(p for _, _, p in steady) - min(p for _, _, p in steady)
+        print("SOAK %s %g min: wall %.0f s, %d cycles, resident memory ctrl %d-%d KiB, plant %d-%d KiB (after the first "
+              "tenth: spread %d and %d KiB)" % (mode, minutes, wall, cycles, min(c for _, c, _ in samples),
+                                                max(c for _, c, _ in samples), min(p for _, _, p in samples),
+                                                max(p for _, _, p in samples), growth_c, growth_p), flush=True)
+        check(growth_c <= 512 and growth_p <= 512, "resident memory flat after the first tenth (spread <= 512 KiB)")
+
+
+def case_stall(h):
+    """The controller stopped (SIGSTOP) for 50 ms in real time at 100 Hz, then continued: the drives'
+    RPDO timeout (3 periods, 30 ms) fires during the stall; the controller never sends a torque
+    computed for a state older than a period, counts the overrun, safe-stops and exits 3; the plant
+    reports every drive in fault with EMCY 0x8250."""
+    need_tool("candump", "can-utils")
+    uml = os.environ.get("MINORCTL_VCAN_RUNNER") == "uml"
+    rate, period, stall_s = 100, 0.01, 0.05
+    h.start_plant("--period", "%.6f" % period, "--rpdo-timeout", "3")
+    dump = subprocess.Popen(["candump", "-L", h.iface], stdout=open(h.path("candump.log"), "w"),
+                            stderr=subprocess.DEVNULL)
+    bus = Bus(h.iface)
+    flags = ["--rate", str(rate), "--method", "proposed", "--max-overruns", "3"]
+    if uml:
+        flags += ["--rt-priority", "0"]  # one emulated CPU: a SCHED_FIFO controller would starve the plant
+    cmd = h.ctrl_cmd(*flags)
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    running = bus.wait_for(is_running_rpdo, 60) is not None
+    time.sleep(0.5)
+    stalled = running and ctrl.poll() is None
+    if stalled:
+        ctrl.send_signal(signal.SIGSTOP)
+        time.sleep(stall_s)
+        ctrl.send_signal(signal.SIGCONT)
+    try:
+        out, err = ctrl.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        ctrl.kill()
+        out, err = ctrl.communicate()
+    time.sleep(0.2)
+    bus.close()
+    prc, perr, nodes = h.stop_plant()
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+    print("ctrl exit %d\nctrl stdout:\n%s\nctrl stderr:\n%s" % (ctrl.returncode, out.rstrip(), err.rstrip()), flush=True)
+    if not stalled:
+        if uml and "SAFE STOP" in err:
+            skip("user-mode Linux could not hold %d Hz for half a second before the stall (the safe stop above)" % rate)
+        check(False, "the controller was running when the stall began")
+        return
+    check(ctrl.returncode == 3, "the controller exits 3 after the stall (got %d)" % ctrl.returncode)
+    check("SAFE STOP" in err, "it reports a safe stop")
+    m = re.search(r"overruns (\d+) \(late starts (\d+), stale feedback (\d+)", out)
+    check(m is not None and int(m.group(1)) >= 1, "its summary counts the overrun (%s)" % (m.group(0) if m else "no line"))
+    frames = read_candump(h.path("candump.log"))
+    syncs = [t for t, i, d in frames if i == 0x080]
+    gaps = [(b - a, b) for a, b in zip(syncs, syncs[1:])]
+    gap, t_resume = max(gaps) if gaps else (0, 0)
+    print("info: longest gap between SYNCs %.1f ms (stall %.0f ms, period %.0f ms)" % (gap * 1e3, stall_s * 1e3, period * 1e3))
+    check(gap >= stall_s * 0.8, "candump shows the stall as a gap of SYNCs of at least 40 ms")
+    # A torque computed for a stale state is one sent more than a period after the SYNC whose
+    # feedback it used (kernel time stamps of candump; 2 ms of slack for the send itself).
+    stale = []
+    last_sync = None
+    for t, i, d in frames:
+        if i == 0x080:
+            last_sync = t
+        elif 0x201 <= i <= 0x203 and len(d) == 4 and struct.unpack("<Hh", d)[1] != 0 and last_sync is not None:
+            if t - last_sync > period + 0.002:
+                stale.append((round(t - last_sync, 4), i, d.hex()))
+    check(not stale, "no RPDO1 with a torque went out more than a period after its cycle's SYNC (got %s)" % stale[:3])
+    after = [(t, i, d) for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and t >= t_resume]
+    moving = [d for _, _, d in after if struct.unpack("<Hh", d)[1] != 0]
+    print("info: %d RPDO1s with a torque after the stall, each computed from that cycle's feedback (the drives, "
+          "faulted by then, ignore them)" % len(moving))
+    check(any(struct.unpack("<Hh", d)[0] in (0x0002, 0x0000) for _, _, d in after),
+          "after the stall the controller sent quick stop / disable voltage")
+    for node in (1, 2, 3):
+        emcy = [t for t, i, d in frames if i == 0x80 + node and d[:2] == b"\x50\x82"]
+        check(bool(emcy), "node %d sent EMCY 0x8250 (RPDO timeout) during the stall" % node)
+        check(nodes.get(node, (0, 0))[0] == 7, "the plant reports node %d in fault (got %s)" % (node, nodes.get(node)))
+    check(prc == 0, "the plant keeps running and exits 0 on SIGTERM")
+
+
 def case_malformed(h):
     need_tool("cansend", "can-utils")
     bus = Bus(h.iface)
@@ -645,6 +974,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     for f in ("--plant", "--ctrl", "--sim", "--bound", "--work"):
         ap.add_argument(f, required=True)
+    ap.add_argument("--impair", default="", help="the minorctl-impair binary (case impaired)")
     ap.add_argument("case")
     ap.add_argument("arg", nargs="?", default="")
     a = ap.parse_args()
@@ -656,7 +986,8 @@ def main():
              "malformed": lambda: case_malformed(h), "error-frame": lambda: case_error_frame(h, a.arg),
              "bad-iface": lambda: case_bad_iface(h), "never-boots": lambda: case_never_boots(h),
              "tshark": lambda: case_tshark(h), "supervision": lambda: case_supervision(h),
-             "duplicate-node": lambda: case_duplicate_node(h)}
+             "duplicate-node": lambda: case_duplicate_node(h), "stall": lambda: case_stall(h),
+             "impaired": lambda: case_impaired(h, a.arg), "soak": lambda: case_soak(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)
         return 2

@@ -5,7 +5,9 @@
 // naming the node and the cause. A supervisor (on by default, --no-supervision) watches the task
 // error, the joints' position, speed, commanded torque and position steps, and how long the law
 // stays near-singular or saturated; crossing a bound is a safe stop too, naming what and which
-// joint. Exit status: 0 done with every bound held, 1 could not start (interface, a node that
+// joint. In real time a cycle that starts late or whose feedback is stale when its torque is due
+// is an overrun (counted; a stale cycle's torque is not sent), and --max-overruns in a row stop the
+// run the same way. Exit status: 0 done with every bound held, 1 could not start (interface, a node that
 // never boots, configuration), 2 bad flags, 3 safe stop during the run.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include "minorctl/bus/drive_master.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/supervision/overrun_monitor.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/node_flags.hpp"
 #include "minorctl/tools/run_log.hpp"
@@ -67,15 +70,14 @@ class Controller {
   std::uint32_t send_failures() const { return send_failures_; }
 
   // Zero torque with quick stop, then disable voltage, each twice so a single lost frame does not
-  // leave a drive enabled.
+  // leave a drive enabled, and each followed by a SYNC: the RPDO1 is synchronous, so a drive acts
+  // on it only at the next SYNC (docs/protocol.md).
   void safe_stop() {
     const Vec<double, kN> zero = Vec<double, kN>::Zero();
-    for (int i = 0; i < 2; ++i) {
-      master_.send_torques(zero, now_us(), out_, canopen::controlword::kQuickStop);
-      flush();
-    }
-    for (int i = 0; i < 2; ++i) {
-      master_.send_torques(zero, now_us(), out_, canopen::controlword::kDisableVoltage);
+    for (const std::uint16_t cw : {canopen::controlword::kQuickStop, canopen::controlword::kQuickStop,
+                                   canopen::controlword::kDisableVoltage, canopen::controlword::kDisableVoltage}) {
+      master_.send_torques(zero, now_us(), out_, cw);
+      out_.push(canopen::sync_frame());
       flush();
     }
   }
@@ -111,9 +113,13 @@ int main(int argc, char** argv) {
   std::string csv_path;
   double boot_timeout_s = 3.0;
   double tpdo_timeout_s = 0;  // 0: 10 periods in real time, 0.5 s in lockstep
+  int feedback_tolerance_cycles = -1;  // -1: 0 in lockstep, the TPDO1 timeout alone in real time
   double hold_s = 0.2;
   double ramp_s = 0.1;
   int rt_priority = 80;
+  int passes = 1;
+  int max_overruns = 3;
+  double overrun_tolerance_periods = 0.5;
   bool summary = true;
   tools::ScenarioFlags flags;
   tools::SupervisionFlags supervision_flags;
@@ -124,15 +130,29 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep, "no wall clock: each cycle waits for the drives' TPDO1s");
   flags.add_to(app, false);
   supervision_flags.add_to(app);
-  app.add_option("--csv", csv_path, "write the run (minorctl-sim's columns plus cycle timing) to FILE");
+  app.add_option("--passes", passes, "traverse the line this many times, forth and back (soaks)")
+      ->capture_default_str()->check(CLI::Range(1, 10000000));
+  app.add_option("--csv", csv_path, "write the run (minorctl-sim's columns plus cycle timing) to FILE "
+                                     "(kept in memory until the end; without it the run keeps no per-cycle log)");
   app.add_option("--boot-timeout", boot_timeout_s, "wait this long for every node's boot-up or heartbeat, s")
       ->capture_default_str()->check(CLI::Range(0.01, 600.0));
   app.add_option("--tpdo-timeout", tpdo_timeout_s, "TPDO1 timeout in s (0: 10 periods, 0.5 s in lockstep)")
       ->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  app.add_option("--feedback-tolerance", feedback_tolerance_cycles,
+                 "cycles in a row a joint's TPDO1 may be missing (its last values stand in) before the safe stop "
+                 "(default: 0 in lockstep; in real time only --tpdo-timeout)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--hold", hold_s, "hold time after the trajectory, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
   app.add_option("--ramp", ramp_s, "torque ramp to zero after the hold, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority to request (0: none)")->capture_default_str()
       ->check(CLI::Range(0, 99));
+  app.add_option("--max-overruns", max_overruns,
+                 "real time: safe stop after this many overrun cycles in a row (a start later than "
+                 "--overrun-tolerance, or feedback older than a period when the torque is due; 0: never)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  app.add_option("--overrun-tolerance", overrun_tolerance_periods,
+                 "real time: a cycle starting later than this many periods after its schedule is an overrun")
+      ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   app.add_flag("!--no-summary", summary, "do not print the summary");
   try {
     app.parse(argc, argv);
@@ -178,10 +198,24 @@ int main(int argc, char** argv) {
 
   bus::DriveMasterConfig mc;
   mc.tpdo_timeout_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
-  // 2.5 heartbeat periods; in lockstep the drives may sit waiting for a slow controller as long as
-  // the TPDO1 timeout, so the heartbeat check is no stricter than twice that.
+  if (feedback_tolerance_cycles >= 0) {
+    mc.feedback_tolerance_cycles = static_cast<std::uint32_t>(feedback_tolerance_cycles);
+  } else if (lockstep) {
+    mc.feedback_tolerance_cycles = 0;  // lockstep: every cycle's feedback is waited for, so a missing one is lost
+  }
+  // 2.5 heartbeat periods. In lockstep a drive produces no heartbeat while it waits for this
+  // cycle's RPDO1s, which is as long as the controller waits for a missing TPDO1 (up to the
+  // tolerance + 1 cycles in a row), so there the check allows one lost heartbeat plus those waits.
+  const std::uint32_t waits_us =
+      lockstep ? static_cast<std::uint32_t>(
+                     std::min<double>(4e9, 2.0 * (std::min<double>(mc.feedback_tolerance_cycles, 1e6) + 1) * tpdo_timeout_s * 1e6))
+               : 0u;
   mc.heartbeat_timeout_us = std::max(static_cast<std::uint32_t>(mc.heartbeat_ms * 2500u),
-                                     lockstep ? static_cast<std::uint32_t>(2 * tpdo_timeout_s * 1e6) : 0u);
+                                     lockstep ? static_cast<std::uint32_t>(mc.heartbeat_ms * 2000u) + waits_us : 0u);
+  // In lockstep each cycle waits at most --tpdo-timeout for its frames, and the missing ones are
+  // counted in cycles (end_collection()); a wall-clock timeout on top would turn the first miss
+  // into a fault whatever the tolerance.
+  if (lockstep) mc.tpdo_timeout_us = 0xFFFF'FFFFu;
   Master master(nodes, mc);
   Controller ctl(can, master);
 
@@ -222,17 +256,23 @@ int main(int argc, char** argv) {
   ctl.flush();
 
   const tools::RealtimeSetup rt = lockstep ? tools::RealtimeSetup{} : tools::request_realtime(rt_priority);
-  const int run_cycles = sc.sample_count() + static_cast<int>(hold_s / period_s + 0.5);
+  // The trajectory's samples over every pass (t = 0 .. passes T), then the hold.
+  const int path_samples = passes * (sc.sample_count() - 1) + 1;
+  const int run_cycles = path_samples + static_cast<int>(hold_s / period_s + 0.5);
   const int ramp_cycles = static_cast<int>(ramp_s / period_s + 0.5);
   const int max_enable_cycles = static_cast<int>(5.0 / period_s);
   std::vector<LoggedCycle> log;
-  log.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + 4));
+  if (!csv_path.empty()) log.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + 4));
+  tools::RunSummary<kN, 2> sum;  // over t = 0 .. passes T, as minorctl-sim's; the hold is in the CSV only
   tools::CycleStats stats;
   stats.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + max_enable_cycles + 8));
 
   AnyLaw<Arm> law(method, sc.arm, sc.law);
   Supervisor<double, kN> supervisor(supervision_limits);
-  StraightLineTrajectory<double, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
+  const std::int64_t period_ns = static_cast<std::int64_t>(period_s * 1e9);
+  OverrunMonitor overruns({static_cast<std::int64_t>(overrun_tolerance_periods * period_s * 1e6), max_overruns});
+  const BackAndForthTrajectory<double, 2> path(
+      StraightLineTrajectory<double, 2>(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s), passes);
   Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), q_hold = q;
   Vec<double, kN> tau = Vec<double, kN>::Zero(), hold_tau = tau;
   StepOutput<double, kN> step_out;
@@ -246,10 +286,20 @@ int main(int argc, char** argv) {
   clock.start();
   bool first = true;
   std::int64_t last_start_ns = 0;
+  bool cycle_stale = false;  // this cycle's feedback was found stale when its torque was due
 
   while (true) {
     const bool on_time = lockstep ? true : clock.wait();
     const std::int64_t start_ns = tools::monotonic_ns();
+    const std::int64_t late_us = lockstep ? 0 : clock.last_late_ns() / 1000;
+    cycle_stale = false;
+    if (!lockstep && overruns.start_cycle(late_us) && overruns.tripped()) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "overrun: %d cycles in a row late (this one started %lld us after its schedule)",
+                    overruns.longest_run(), static_cast<long long>(late_us));
+      stop_reason = buf;
+      break;  // before this cycle's SYNC: nothing more is computed on a schedule that has slipped
+    }
     stats.record(start_ns, on_time);
     const double this_period_us = first ? 0.0 : static_cast<double>(start_ns - last_start_ns) / 1e3;
     last_start_ns = start_ns;
@@ -275,10 +325,9 @@ int main(int argc, char** argv) {
       stop_reason = std::string("bus: receive failed: ") + can.error_message();
       break;
     }
-    if (!master.all_tpdo1_fresh()) {
-      if (lockstep) master.raise(bus::BusFault::kTpdoTimeout, master.first_stale_node(), 0);
-      ++stale_cycles;  // real time: last values are used; poll() faults after the timeout
-    }
+    // A missing TPDO1: its last values stand in, up to --feedback-tolerance cycles in a row (then
+    // end_collection() faults) and, in real time, up to the TPDO1 timeout (poll() faults).
+    if (master.end_collection() > 0) ++stale_cycles;
     master.poll(now_us(), true, ctl.out());
     if (master.faulted()) break;
     if (!master.joint_state(q, dq)) {
@@ -325,6 +374,7 @@ int main(int argc, char** argv) {
       lc.row.task_err_m = task_err_m;
       lc.row.status = st;
       lc.period_us = this_period_us;
+      if (run_index < path_samples) sum.add(lc.row);
       if (log.size() < log.capacity()) log.push_back(lc);
       if (++run_index >= run_cycles) {
         phase = Phase::kRamp;
@@ -338,7 +388,22 @@ int main(int argc, char** argv) {
       tau.setZero();
       override_cw = canopen::controlword::kShutdown;  // power stage off, brakes on
     }
-    saturated_mask |= master.send_torques(tau, now_us(), ctl.out(), override_cw);
+    // A torque computed from a joint state older than one period (the host stalled inside this
+    // cycle) is not sent: the drives keep the last command until their RPDO timeout.
+    const bool stale = !lockstep && (phase == Phase::kEnabling || phase == Phase::kRunning) &&
+                       tools::monotonic_ns() - start_ns > period_ns;
+    if (stale) {
+      cycle_stale = true;
+      overruns.on_stale_feedback();
+      if (overruns.tripped()) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "overrun: %d cycles in a row late (this one's feedback stale when its torque was due)",
+                      overruns.longest_run());
+        stop_reason = buf;
+        break;
+      }
+    }
+    if (!stale) saturated_mask |= master.send_torques(tau, now_us(), ctl.out(), override_cw);
     ctl.flush();
     if (!log.empty() && phase != Phase::kEnabling) log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
     if (master.faulted()) break;
@@ -347,6 +412,8 @@ int main(int argc, char** argv) {
     ++cycle;
   }
 
+  // A cycle cut short by a fault is counted too when it overran (the host stalled inside it).
+  if (!lockstep && !first && !cycle_stale && tools::monotonic_ns() - last_start_ns > period_ns) overruns.on_stale_feedback();
   const bool faulted = master.faulted() || !stop_reason.empty();
   if (faulted) {
     ctl.safe_stop();
@@ -370,20 +437,22 @@ int main(int argc, char** argv) {
       std::fclose(f);
     }
   }
-  tools::RunSummary<kN, 2> sum;
-  // The summary covers the trajectory (t = 0..T), as minorctl-sim's does; the hold after it is in the CSV only.
-  for (std::size_t i = 0; i < log.size() && i < static_cast<std::size_t>(sc.sample_count()); ++i) sum.add(log[i].row);
   sum.stopped = faulted;
   const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
   if (summary) {
     std::printf("%s", tools::summary_table<kN, 2>({{to_string(method), sum}}).c_str());
     std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "
-                "deadline misses %zu, stale cycles %llu%s%s\n",
+                "deadline misses %zu, stale cycles %llu, overruns %llu (late starts %llu, stale feedback %llu, "
+                "longest run %d, worst lateness %lld us)%s%s\n",
                 lockstep ? "lockstep" : "real time", rate_hz, ts.cycles, ts.mean_period_us, ts.p50_jitter_us, ts.p99_jitter_us,
                 ts.max_jitter_us, ts.deadline_misses, static_cast<unsigned long long>(stale_cycles),
-                rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
-    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, send failures %u\n",
-                master.malformed_frames(), master.foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures());
+                static_cast<unsigned long long>(overruns.overruns()), static_cast<unsigned long long>(overruns.late_starts()),
+                static_cast<unsigned long long>(overruns.stale_feedback()), overruns.longest_run(),
+                static_cast<long long>(overruns.worst_late_us()), rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
+    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, send failures %u, "
+                "missed feedback %llu\n",
+                master.malformed_frames(), master.foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures(),
+                static_cast<unsigned long long>(master.missed_feedback_cycles()));
     std::printf("%s", tools::supervision_summary(supervisor, supervision_flags.enabled, faulted, period_s).c_str());
     if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
   }

@@ -221,7 +221,10 @@ int main(int argc, char** argv) {
       if (is_sync) {
         ++syncs;
         if (lockstep) {
-          if (awaiting_rpdo) p.integrate();  // a SYNC before all RPDO1s: integrate with what came
+          if (awaiting_rpdo) {  // a SYNC before all RPDO1s: apply what came, integrate
+            for (auto& d : p.drives) d.latch(p.out);
+            p.integrate();
+          }
           p.send_tpdo1s();
           awaiting_rpdo = true;
           sync_us = rx_us;
@@ -282,8 +285,9 @@ int main(int argc, char** argv) {
                "drive faults %u, send failures %u\n",
                p.t_s, static_cast<unsigned long long>(syncs), malformed, unexpected, faults, p.send_failures);
   for (const auto& d : p.drives) {
-    std::fprintf(stderr, "minorctl-plant: node %u: state %d, torque %d permille, faults %u\n", d.node(),
-                 static_cast<int>(d.state()), d.applied_torque_permille(), d.faults());
+    std::fprintf(stderr, "minorctl-plant: node %u: state %d, torque %d permille, faults %u, last fault EMCY 0x%04X%s\n",
+                 d.node(), static_cast<int>(d.state()), d.applied_torque_permille(), d.faults(), d.last_fault_code(),
+                 d.last_fault_code() == canopen::emcy_code::kRpdoTimeout ? " (RPDO timeout)" : "");
   }
   if (p.log) std::fclose(p.log);
   return exit_status;

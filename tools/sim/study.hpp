@@ -15,23 +15,17 @@
 #include <thread>
 #include <vector>
 
+#include "minorctl/core/splitmix64.hpp"
 #include "minorctl/tools/quantile.hpp"
 #include "run.hpp"
 
 namespace minorctl::sim {
 
-// SplitMix64: a portable generator whose stream is the same on every platform (the standard
-// distributions are not), one stream per task.
+// One SplitMix64 stream per task (the same on every platform, as the standard distributions are not).
 class TaskRandom {
  public:
-  TaskRandom(std::uint64_t seed, std::uint64_t task) : state_(seed * 0x9E3779B97F4A7C15ull + task * 0xD1B54A32D192ED03ull) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  TaskRandom(std::uint64_t seed, std::uint64_t task) : random_(seed * 0x9E3779B97F4A7C15ull + task * 0xD1B54A32D192ED03ull) {}
+  double uniform(double lo, double hi) { return lo + (hi - lo) * random_.uniform01(); }
   // A unit vector uniform on the circle (D = 2) or the sphere (D = 3): a normalised Gaussian.
   template <int D>
   Vec<double, D> direction() {
@@ -48,7 +42,7 @@ class TaskRandom {
     const double u = uniform(0x1.0p-53, 1.0), w = uniform(0.0, 2.0 * M_PI);
     return std::sqrt(-2.0 * std::log(u)) * std::cos(w);
   }
-  std::uint64_t state_;
+  SplitMix64 random_;
 };
 
 struct StudyConfig {

@@ -74,6 +74,10 @@ struct DriveMasterConfig {
   // two drives answer to its id. A late frame only moves one from a cycle to the next (0, then 2),
   // which this count does not see, whatever the order the frames arrive in.
   std::uint8_t duplicate_feedback_frames = 3;
+  // A node whose TPDO1 is missing from more than this many consecutive cycles (end_collection())
+  // is lost (kTpdoTimeout, detail: the cycles missed); until then its last values stand. The
+  // default leaves it to tpdo_timeout_us.
+  std::uint32_t feedback_tolerance_cycles = 0xFFFF'FFFFu;
   canopen::EnablerConfig enabler{};
 };
 
@@ -108,6 +112,8 @@ class DriveMaster {
     std::int16_t torque_actual_permille = 0;
     canopen::Cia402Enabler enabler{};
     std::uint32_t torque_saturations = 0;
+    std::uint32_t missed_in_row = 0;  // consecutive cycles without a TPDO1 (end_collection())
+    std::uint32_t missed_cycles = 0;  // all cycles without a TPDO1
   };
 
   DriveMaster(const Nodes& nodes, const DriveMasterConfig& cfg) : nodes_(nodes), cfg_(cfg) {
@@ -299,6 +305,30 @@ class DriveMaster {
     }
     return 0;
   }
+  // Call once per cycle when its collection of TPDO1s ends (before the joint state is used): a
+  // node without one since begin_cycle() has missed one more cycle in a row, and beyond the
+  // configured tolerance it is lost. Returns how many nodes missed this cycle.
+  std::size_t end_collection() {
+    std::size_t missing = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      if (n.tpdo1_fresh) {
+        n.missed_in_row = 0;
+        continue;
+      }
+      ++missing;
+      ++n.missed_cycles;
+      if (++n.missed_in_row > cfg_.feedback_tolerance_cycles) raise(BusFault::kTpdoTimeout, n.id, n.missed_in_row);
+    }
+    return missing;
+  }
+  // Cycles without a TPDO1, summed over the nodes.
+  std::uint64_t missed_feedback_cycles() const {
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < size(); ++i) sum += node_[i].missed_cycles;
+    return sum;
+  }
+
   // Starts the timeout clock of TPDO1 for every node (call at the first cyclic SYNC).
   void arm_tpdo_timeout(std::uint32_t now_us) {
     for (std::size_t i = 0; i < size(); ++i) {

@@ -97,6 +97,7 @@ class SimulatedDrive {
     pending_valid_ = false;
     drive_.on_controlword(pending_.controlword);
     (void)od_.set(canopen::object::kControlword, 0, pending_.controlword);
+    last_sdo_controlword_ = pending_.controlword;  // else the next SDO of any object passes for a 0x6040 write
     (void)od_.set(canopen::object::kTargetTorque, 0, static_cast<std::uint16_t>(pending_.target_torque_permille));
     applied_permille_ = pending_.target_torque_permille;
     status_changed(out);
@@ -134,6 +135,7 @@ class SimulatedDrive {
   void fault(std::uint16_t emcy_code, std::uint8_t error_register, Outbox<>& out) {
     drive_.fault();
     drive_.fault_reaction_complete();
+    last_fault_code_ = emcy_code;
     applied_permille_ = 0;
     pending_valid_ = false;
     can::Frame f;
@@ -160,6 +162,8 @@ class SimulatedDrive {
   std::uint32_t malformed_frames() const { return malformed_; }
   std::uint32_t unexpected_frames() const { return unexpected_; }
   std::uint32_t faults() const { return faults_; }
+  // The EMCY code of the latest fault (0: none yet), so that a plant can say why a drive stopped.
+  std::uint16_t last_fault_code() const { return last_fault_code_; }
   const Od& objects() const { return od_; }
 
  private:
@@ -265,6 +269,7 @@ class SimulatedDrive {
   std::uint32_t malformed_ = 0;
   std::uint32_t unexpected_ = 0;
   std::uint32_t faults_ = 0;
+  std::uint16_t last_fault_code_ = 0;
 };
 
 }  // namespace minorctl::bus

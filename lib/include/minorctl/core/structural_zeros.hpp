@@ -13,6 +13,7 @@
 
 #include "minorctl/core/arm_model.hpp"
 #include "minorctl/core/minors.hpp"
+#include "minorctl/core/splitmix64.hpp"
 
 namespace minorctl {
 
@@ -33,15 +34,8 @@ Vec<double, MinorMask<Arm::kJoints, Arm::kTaskDim>::kCount> largest_minor_ratios
   constexpr int M = Arm::kTaskDim;
   using S = Subsets<N, M>;
   Vec<double, S::kCount> largest = Vec<double, S::kCount>::Zero();
-  std::uint64_t state = opt.seed;
-  auto uniform = [&state]() {  // splitmix64: deterministic, no <random> needed on a board
-    state += 0x9e3779b97f4a7c15ull;
-    std::uint64_t z = state;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-  };
+  SplitMix64 random(opt.seed);  // deterministic on every platform, no <random> needed on a board
+  auto uniform = [&random]() { return random.uniform01(); };
   typename Arm::Data data;
   for (int pose = 0; pose < opt.poses; ++pose) {
     typename Arm::JointVector q;

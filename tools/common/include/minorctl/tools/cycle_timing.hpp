@@ -59,17 +59,22 @@ class PeriodicClock {
     advance();
   }
   // Sleeps until the next period boundary. Returns false if the boundary had already passed
-  // (a deadline miss); the schedule is kept, not reset, so misses are counted honestly.
+  // (a deadline miss); the schedule is kept, not reset, so misses are counted honestly, and after
+  // a stall the missed boundaries come back as a burst of late cycles.
   bool wait() {
     const std::int64_t now = monotonic_ns();
     const std::int64_t due = std::int64_t{next_.tv_sec} * 1'000'000'000 + next_.tv_nsec;
     const bool on_time = now <= due;
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_, nullptr) == EINTR) {
     }
+    late_ns_ = monotonic_ns() - due;  // after the sleep: a stall during it makes this cycle late too
     advance();
     return on_time;
   }
   std::int64_t period_ns() const { return period_ns_; }
+  // How late the last wait() returned after its boundary: the wake-up latency, or more when the
+  // boundary had passed or the process was stopped while it slept.
+  std::int64_t last_late_ns() const { return late_ns_; }
 
  private:
   void advance() {
@@ -81,6 +86,7 @@ class PeriodicClock {
   }
   std::int64_t period_ns_;
   timespec next_{};
+  std::int64_t late_ns_ = 0;
 };
 
 struct TimingSummary {

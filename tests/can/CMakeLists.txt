@@ -1,0 +1,2 @@
+# Generic CAN helpers (lib/include/minorctl/can): one test binary per header.
+minorctl_add_test(can_impairment_test LABEL unit SOURCES impairment_test.cpp)
