@@ -716,7 +716,9 @@ def case_soak(h, spec):
     passes = max(1, int(round(minutes * 60 / line_s)))
     lock = ["--lockstep"] if mode == "lockstep" else []
     h.start_plant(*lock)
-    cmd = h.ctrl_cmd(*lock, "--method", "proposed", "--passes", str(passes))
+    # The paper's law integrates the task velocity open loop (Eq. 6), so its task error adds up over
+    # passes (0.011 m per line); a soak runs it with the closed-loop task correction.
+    cmd = h.ctrl_cmd(*lock, "--method", "proposed", "--passes", str(passes), "--clik", "10")
     print("$ " + " ".join(cmd), flush=True)
     t0 = time.monotonic()
     ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
