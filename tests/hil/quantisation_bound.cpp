@@ -32,6 +32,7 @@
 
 #include "minorctl/canopen/units.hpp"
 #include "minorctl/minorctl.hpp"
+#include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
 
 namespace {
@@ -200,15 +201,7 @@ int main(int argc, char** argv) {
   app.add_option("--runs-random", runs_random, "switching and uniform runs each")->capture_default_str()->check(CLI::Range(0, 1000));
   app.add_option("--rated-torque", rated_torque_Nm, "rated torque of the drives, N m")->capture_default_str();
   flags.add_to(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "hil-quantisation-bound: error: %s\n", e.what());
-    return 2;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "hil-quantisation-bound")) return *status;
   Method method;
   PlanarScenario<double, kN> sc = paper_scenario<double>();
   std::string error;

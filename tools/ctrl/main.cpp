@@ -20,6 +20,7 @@
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/supervision/overrun_monitor.hpp"
+#include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/node_flags.hpp"
 #include "minorctl/tools/run_log.hpp"
@@ -154,15 +155,7 @@ int main(int argc, char** argv) {
                  "real time: a cycle starting later than this many periods after its schedule is an overrun")
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   app.add_flag("!--no-summary", summary, "do not print the summary");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "minorctl-ctrl: error: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-ctrl")) return *status;
   Method method;
   if (!parse_method(method_name, method)) {
     std::fprintf(stderr, "minorctl-ctrl: error: --method: unknown method '%s' (proposed|khatib|hollerbach-suh|rdc)\n",

@@ -22,6 +22,7 @@
 
 #include "minorctl/can/impairment.hpp"
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 
 namespace {
@@ -93,15 +94,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--run-for", run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "minorctl-impair: error: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-impair")) return *status;
   if (!can::valid(cfg)) {
     std::fprintf(stderr, "minorctl-impair: error: the rates must add up to at most 1\n");
     return 2;

@@ -11,6 +11,6 @@ if(NOT nlohmann_json_FOUND OR NOT urdfdom_FOUND)
   return()
 endif()
 add_executable(minorctl-model main.cpp urdf_chain.cpp)
-target_link_libraries(minorctl-model PRIVATE minorctl::core minorctl_policy CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(minorctl-model PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11 nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model)
 install(TARGETS minorctl-model)

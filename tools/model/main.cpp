@@ -23,6 +23,7 @@
 #include "minorctl/core/structural_zeros.hpp"
 #include "minorctl/models/iiwa14.hpp"
 #include "minorctl/models/panda.hpp"
+#include "minorctl/tools/command_line.hpp"
 #include "model_header.hpp"
 #include "model_report.hpp"
 #include "urdf_chain.hpp"
@@ -220,14 +221,7 @@ int main(int argc, char** argv) {
       "A URDF chain has 4 to 8 revolute or continuous joints; fixed joints are folded into the next joint's\n"
       "origin or the tool frame; prismatic joints are not supported. Gravity: 9.81 m/s^2 along -z of the base.\n"
       "Exit status: 0 done, 2 bad flags, values or input.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    return fail(std::string(e.what()) + " (see --help)");
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-model")) return *status;
 
   const bool header = !flags.header.empty();
   if (int(header) + int(flags.eval) + int(flags.minors) != 1) {

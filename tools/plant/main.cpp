@@ -16,6 +16,7 @@
 #include "minorctl/core/rk4.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/node_flags.hpp"
 
@@ -133,15 +134,7 @@ int main(int argc, char** argv) {
   app.add_option("--run-for", run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   app.add_option("--log", log_path, "CSV of the plant state, one row per integration step");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "minorctl-plant: error: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
   canopen::NodeList<8> nodes;
   std::string error;
   if (!tools::build_node_list(node_ids, kN, nodes, error)) {

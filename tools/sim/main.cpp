@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "minorctl/tools/command_line.hpp"
 #include "study.hpp"
 
 
@@ -52,15 +53,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
   app.add_option("--speed-kappas", request.speed_kappas, "study: kappa of the speed-scaled form, comma separated")
       ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "minorctl-sim: error: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-sim")) return *status;
 
   std::vector<Method> methods;
   if (method_name == "all") {
