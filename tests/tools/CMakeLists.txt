@@ -15,6 +15,9 @@ if(TARGET minorctl-sim)
   add_test(NAME SimCliContract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:minorctl-sim>)
   set_tests_properties(SimCliContract PROPERTIES LABELS sim)
 endif()
+# The host programs' shared code (tools/common): the fixed-memory cycle statistics.
+minorctl_add_test(tools_cycle_timing_test LABEL unit SOURCES cycle_timing_test.cpp)
+target_link_libraries(tools_cycle_timing_test PRIVATE minorctl_tools_common)
 add_test(NAME CoreUsableFromAnotherProject COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(CoreUsableFromAnotherProject PROPERTIES LABELS unit)
 # minorctl-model: the URDF route (generated headers equal the shipped models, --eval, bad input).

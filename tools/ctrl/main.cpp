@@ -257,8 +257,7 @@ int main(int argc, char** argv) {
   std::vector<LoggedCycle> log;
   if (!csv_path.empty()) log.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + 4));
   tools::RunSummary<kN, 2> sum;  // over t = 0 .. passes T, as minorctl-sim's; the hold is in the CSV only
-  tools::CycleStats stats;
-  stats.reserve(static_cast<std::size_t>(run_cycles + ramp_cycles + max_enable_cycles + 8));
+  tools::CycleStats stats(static_cast<std::int64_t>(period_s * 1e9));
 
   AnyLaw<Arm> law(method, sc.arm, sc.law);
   Supervisor<double, kN> supervisor(supervision_limits);
@@ -431,7 +430,7 @@ int main(int argc, char** argv) {
     }
   }
   sum.stopped = faulted;
-  const tools::TimingSummary ts = stats.summarize(static_cast<std::int64_t>(period_s * 1e9));
+  const tools::TimingSummary ts = stats.summarize();
   if (summary) {
     std::printf("%s", tools::summary_table<kN, 2>({{to_string(method), sum}}).c_str());
     std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "

@@ -2,7 +2,7 @@
 // The real-time side of a periodic loop on Linux: an absolute-time period (clock_nanosleep with
 // TIMER_ABSTIME on CLOCK_MONOTONIC, so a late cycle does not shift the ones after it), optional
 // SCHED_FIFO and mlockall, and the statistics of the achieved period (jitter percentiles,
-// deadline misses) kept in a buffer sized before the loop starts.
+// deadline misses) in fixed memory, so a soak of hours stays flat.
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "minorctl/tools/quantile.hpp"
 
 namespace minorctl::tools {
 
@@ -98,37 +97,76 @@ struct TimingSummary {
   std::size_t deadline_misses = 0;
 };
 
-// Records the start time of each cycle; reserve() before the loop so record() never allocates.
+// The statistics of the achieved period in fixed memory, however long the run: each period's
+// jitter |period - nominal| goes into a histogram (1 us bins up to 10 ms, then 100 us bins up to
+// 1 s, then one overflow bin), so the percentiles are exact to the bin width and the maximum is
+// exact. Nothing is allocated after construction.
 class CycleStats {
  public:
-  void reserve(std::size_t cycles) { starts_ns_.reserve(cycles + 1); }
+  static constexpr int kFineBins = 10'000;    // 1 us each: 0 .. 10 ms
+  static constexpr int kCoarseBins = 9'900;   // 100 us each: 10 ms .. 1 s
+  explicit CycleStats(std::int64_t nominal_ns) : nominal_ns_(nominal_ns), bins_(kFineBins + kCoarseBins + 1, 0) {}
+
   void record(std::int64_t start_ns, bool on_time) {
-    if (starts_ns_.size() < starts_ns_.capacity()) starts_ns_.push_back(start_ns);
     if (!on_time) ++misses_;
+    if (have_last_) {
+      const std::int64_t period = start_ns - last_ns_;
+      sum_period_ns_ += static_cast<double>(period);
+      const std::int64_t jitter_ns = period > nominal_ns_ ? period - nominal_ns_ : nominal_ns_ - period;
+      max_jitter_ns_ = std::max(max_jitter_ns_, jitter_ns);
+      ++bins_[static_cast<std::size_t>(bin_of(jitter_ns))];
+      ++periods_;
+    }
+    last_ns_ = start_ns;
+    have_last_ = true;
   }
-  TimingSummary summarize(std::int64_t nominal_ns) const {
+  TimingSummary summarize() const {
     TimingSummary s;
     s.deadline_misses = misses_;
-    if (starts_ns_.size() < 2) return s;
-    std::vector<double> jitter;
-    double sum = 0;
-    for (std::size_t i = 1; i < starts_ns_.size(); ++i) {
-      const double p = static_cast<double>(starts_ns_[i] - starts_ns_[i - 1]);
-      sum += p;
-      jitter.push_back(std::abs(p - static_cast<double>(nominal_ns)) / 1e3);
-    }
-    s.cycles = jitter.size();
-    s.mean_period_us = sum / static_cast<double>(jitter.size()) / 1e3;
-    std::sort(jitter.begin(), jitter.end());
-    s.p50_jitter_us = quantile_of_sorted(jitter, 0.50);
-    s.p99_jitter_us = quantile_of_sorted(jitter, 0.99);
-    s.max_jitter_us = jitter.back();
+    s.cycles = periods_;
+    if (periods_ == 0) return s;
+    s.mean_period_us = sum_period_ns_ / static_cast<double>(periods_) / 1e3;
+    s.p50_jitter_us = quantile_us(0.50);
+    s.p99_jitter_us = quantile_us(0.99);
+    s.max_jitter_us = static_cast<double>(max_jitter_ns_) / 1e3;
     return s;
   }
   std::size_t misses() const { return misses_; }
 
+  // The bin of a jitter, and the upper edge of a bin in us (the overflow bin: the maximum).
+  static int bin_of(std::int64_t jitter_ns) {
+    const std::int64_t us = jitter_ns / 1000;
+    if (us < kFineBins) return static_cast<int>(us);
+    const std::int64_t coarse = (us - kFineBins) / 100;
+    return coarse < kCoarseBins ? kFineBins + static_cast<int>(coarse) : kFineBins + kCoarseBins;
+  }
+  double bin_upper_us(int bin) const {
+    if (bin < kFineBins) return bin + 1.0;
+    if (bin < kFineBins + kCoarseBins) return kFineBins + (bin - kFineBins + 1) * 100.0;
+    return static_cast<double>(max_jitter_ns_) / 1e3;
+  }
+
  private:
-  std::vector<std::int64_t> starts_ns_;
+  // Nearest rank, as tools::quantile_of_sorted (the value at rank round(q (n - 1)) from 0), read
+  // off as its bin's upper edge: never below the value, at most a bin width above it, and never
+  // above the exact maximum.
+  double quantile_us(double q) const {
+    const std::uint64_t rank = static_cast<std::uint64_t>(std::llround(q * static_cast<double>(periods_ - 1))) + 1;
+    std::uint64_t seen = 0;
+    for (std::size_t b = 0; b < bins_.size(); ++b) {
+      seen += bins_[b];
+      if (seen >= rank) return std::min(bin_upper_us(static_cast<int>(b)), static_cast<double>(max_jitter_ns_) / 1e3);
+    }
+    return static_cast<double>(max_jitter_ns_) / 1e3;
+  }
+
+  std::int64_t nominal_ns_;
+  std::vector<std::uint32_t> bins_;
+  std::uint64_t periods_ = 0;
+  double sum_period_ns_ = 0;
+  std::int64_t max_jitter_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  bool have_last_ = false;
   std::size_t misses_ = 0;
 };
 
