@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include "fuzz_input.hpp"
 #include "minorctl/canopen/canopen.hpp"
 
 namespace {
@@ -15,22 +16,8 @@ namespace {
 using namespace minorctl::canopen;
 using minorctl::can::Frame;
 
-void check(bool ok) {
-  if (!ok) __builtin_trap();
-}
-
-struct Reader {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint8_t u8() {
-    if (n == 0) return 0;
-    --n;
-    return *p++;
-  }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() | (u8() << 8)); }
-  std::uint32_t u32() { return static_cast<std::uint32_t>(u16()) | (static_cast<std::uint32_t>(u16()) << 16); }
-  std::uint64_t u64() { return static_cast<std::uint64_t>(u32()) | (static_cast<std::uint64_t>(u32()) << 32); }
-};
+using minorctl::fuzz::check;
+using minorctl::fuzz::Reader;
 
 // A decoder must either succeed or leave its output exactly as it was; a success must re-encode.
 template <typename Msg, typename Dec, typename Enc>

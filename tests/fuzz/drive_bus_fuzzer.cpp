@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "fuzz_input.hpp"
 #include "minorctl/bus/drive_master.hpp"
 #include "minorctl/bus/simulated_drive.hpp"
 
@@ -48,21 +49,8 @@ using namespace minorctl;
 using canopen::DriveState;
 using can::Frame;
 
-void check(bool ok) {
-  if (!ok) __builtin_trap();
-}
-
-struct Reader {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint8_t u8() {
-    if (n == 0) return 0;
-    --n;
-    return *p++;
-  }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() | (u8() << 8)); }
-  std::uint32_t u32() { return static_cast<std::uint32_t>(u16()) | (static_cast<std::uint32_t>(u16()) << 16); }
-};
+using minorctl::fuzz::check;
+using minorctl::fuzz::Reader;
 
 constexpr std::size_t kMaxMasterNodes = 4;
 constexpr std::size_t kMaxDrives = 3;

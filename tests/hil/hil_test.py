@@ -678,8 +678,6 @@ def case_impaired(h, spec):
               % (node, len(syncs), tolerance))
         check(bool(stop), "the safe stop went out after node %d's last feedback" % node)
         check(late <= 3, "the missing feedback was acted on within 3 cycles of the tolerance running out (%d)" % late)
-    counts = re.findall(r"(to plant|to ctrl): frames (\d+).*?(dropped|duplicated|reordered|corrupted|delayed) (\d+)",
-                        open(impair_err).read())
     hit = {"drop": "dropped", "duplicate": "duplicated", "reorder": "reordered", "corrupt": "corrupted",
            "delay": "delayed", "silence": "silenced"}[kind]
     impaired = sum(int(x) for x in re.findall(hit + r" (\d+)", open(impair_err).read()))
