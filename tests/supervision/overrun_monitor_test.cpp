@@ -51,6 +51,8 @@ TEST(OverrunMonitor, TripsOnlyOnConsecutiveOverrunsAndLatches) {
 TEST(OverrunMonitor, ALateAndStaleCycleCountsOnceInTheRun) {
   OverrunMonitor m({1000, 2});
   cycle(m, 5000, true);
+  m.on_stale_feedback();  // the same cycle reported twice: once
+  EXPECT_EQ(m.stale_feedback(), 1u);
   EXPECT_EQ(m.longest_run(), 1);
   EXPECT_FALSE(m.tripped());
   cycle(m, 0, true);

@@ -278,13 +278,11 @@ int main(int argc, char** argv) {
   clock.start();
   bool first = true;
   std::int64_t last_start_ns = 0;
-  bool cycle_stale = false;  // this cycle's feedback was found stale when its torque was due
 
   while (true) {
     const bool on_time = lockstep ? true : clock.wait();
     const std::int64_t start_ns = tools::monotonic_ns();
     const std::int64_t late_us = lockstep ? 0 : clock.last_late_ns() / 1000;
-    cycle_stale = false;
     if (!lockstep && overruns.start_cycle(late_us) && overruns.tripped()) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "overrun: %d cycles in a row late (this one started %lld us after its schedule)",
@@ -385,7 +383,6 @@ int main(int argc, char** argv) {
     const bool stale = !lockstep && (phase == Phase::kEnabling || phase == Phase::kRunning) &&
                        tools::monotonic_ns() - start_ns > period_ns;
     if (stale) {
-      cycle_stale = true;
       overruns.on_stale_feedback();
       if (overruns.tripped()) {
         char buf[160];
@@ -405,7 +402,7 @@ int main(int argc, char** argv) {
   }
 
   // A cycle cut short by a fault is counted too when it overran (the host stalled inside it).
-  if (!lockstep && !first && !cycle_stale && tools::monotonic_ns() - last_start_ns > period_ns) overruns.on_stale_feedback();
+  if (!lockstep && !first && tools::monotonic_ns() - last_start_ns > period_ns) overruns.on_stale_feedback();
   const bool faulted = master.faulted() || !stop_reason.empty();
   if (faulted) {
     ctl.safe_stop();

@@ -29,6 +29,7 @@ class OverrunMonitor {
   bool start_cycle(std::int64_t late_us) {
     if (late_us > worst_late_us_) worst_late_us_ = late_us;
     if (!this_cycle_) run_ = 0;  // the cycle before ended without an overrun: the run is over
+    stale_this_cycle_ = false;
     this_cycle_ = late_us > limits_.tolerance_us;
     if (this_cycle_) {
       ++late_;
@@ -39,7 +40,10 @@ class OverrunMonitor {
 
   // The cycle's feedback was older than a period when its torque was due (that torque is not sent):
   // an overrun too, counted once per cycle in the run.
+  // Counted once per cycle, however often it is reported.
   void on_stale_feedback() {
+    if (stale_this_cycle_) return;
+    stale_this_cycle_ = true;
     ++stale_;
     if (!this_cycle_) {
       this_cycle_ = true;
@@ -64,6 +68,7 @@ class OverrunMonitor {
   std::int32_t longest_run_ = 0;
   std::int64_t worst_late_us_ = 0;
   bool this_cycle_ = false;
+  bool stale_this_cycle_ = false;
   bool tripped_ = false;
 
   void count_in_run() {
