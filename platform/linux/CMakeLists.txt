@@ -1,5 +1,5 @@
 # minorctl::socketcan: the Linux SocketCAN transport (a CAN_RAW socket behind minorctl::can::Transport).
-add_library(minorctl_socketcan STATIC src/socketcan.cpp)
+add_library(minorctl_socketcan STATIC src/socketcan.cpp src/socketcan_set.cpp)
 add_library(minorctl::socketcan ALIAS minorctl_socketcan)
 set_target_properties(minorctl_socketcan PROPERTIES EXPORT_NAME socketcan)
 target_include_directories(minorctl_socketcan PUBLIC

@@ -12,9 +12,11 @@
 // never boots, configuration), 2 bad flags, 3 safe stop during the run.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "minorctl/bus/controller_sequence.hpp"
@@ -24,6 +26,8 @@
 #include "minorctl/core/hold_torque.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/platform/socketcan_set.hpp"
+#include "minorctl/tools/bus_traffic.hpp"
 #include "minorctl/supervision/overrun_monitor.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -47,60 +51,102 @@ struct LoggedCycle {
   double compute_us = 0;
 };
 
-// The sequence on a SocketCAN interface: receives into it, sends what it queued.
+// The sequence on its SocketCAN interfaces (one per bus): receives from all of them, sends what it
+// queued for each on its own, and counts each bus's traffic once the cycles run.
 template <typename Sequence>
 class Controller {
  public:
-  Controller(platform::SocketCan& can, Sequence& seq) : can_(can), seq_(seq) {}
+  Controller(platform::SocketCanSet& can, Sequence& seq) : can_(can), seq_(seq), traffic_(can.size()) {}
 
-  // Receives for at most timeout_us; feeds the sequence. False on an I/O error of the interface.
+  // Receives for at most timeout_us; feeds the sequence. False on an I/O error of an interface.
   bool pump(std::int32_t timeout_us) {
     can::Received rx;
-    const can::IoStatus st = can_.receive(rx, timeout_us);
+    std::size_t b = 0;
+    const can::IoStatus st = can_.receive(rx, b, timeout_us);
     if (st == can::IoStatus::kTimeout) return true;
     if (st != can::IoStatus::kOk) {
       io_error_ = true;
+      failed_bus_ = b;
       return false;
     }
     if (rx.event != can::BusEvent::kNone) {
       ++bus_events_;
-      seq_.on_bus_event(rx.event);
+      seq_.on_bus_event(b, rx.event);
     } else {
-      seq_.on_frame(rx.frame, now_us());
+      if (counting_) traffic_[b].received(rx.frame);
+      seq_.on_frame(b, rx.frame, now_us());
+      if (collecting_ && !complete_[b] && seq_.bus(b).feedback_complete()) {
+        complete_[b] = true;
+        traffic_[b].feedback_complete_after(tools::monotonic_ns() - cycle_start_ns_);
+      }
     }
     flush();
     return true;
   }
-  void flush() { send_failures_ += static_cast<std::uint32_t>(seq_.out().flush(can_)); }
+  void flush() {
+    for (std::size_t b = 0; b < can_.size(); ++b) {
+      if (counting_) {
+        for (std::size_t i = 0; i < seq_.out(b).size(); ++i) traffic_[b].sent(seq_.out(b)[i]);
+      }
+      send_failures_ += static_cast<std::uint32_t>(seq_.out(b).flush(can_[b]));
+    }
+  }
+  // The cycle's collection of feedback, per bus.
+  void begin_collection(std::int64_t start_ns) {
+    counting_ = true;
+    collecting_ = true;
+    cycle_start_ns_ = start_ns;
+    for (std::size_t b = 0; b < can_.size(); ++b) {
+      complete_[b] = seq_.bus(b).feedback_complete();
+      if (complete_[b]) traffic_[b].feedback_complete_after(0);
+    }
+  }
+  void end_collection() {
+    collecting_ = false;
+    for (std::size_t b = 0; b < can_.size(); ++b) {
+      if (!complete_[b]) traffic_[b].feedback_incomplete();
+    }
+  }
   // The sequence's safe stop, each step on the wire before the next.
   void safe_stop() {
     while (!seq_.safe_stop(now_us())) flush();
     flush();
   }
   bool io_error() const { return io_error_; }
+  std::size_t failed_bus() const { return failed_bus_; }
   std::uint32_t bus_events() const { return bus_events_; }
   std::uint32_t send_failures() const { return send_failures_; }
+  const tools::BusTraffic& traffic(std::size_t b) const { return traffic_[b]; }
 
  private:
-  platform::SocketCan& can_;
+  platform::SocketCanSet& can_;
   Sequence& seq_;
+  std::vector<tools::BusTraffic> traffic_;
+  std::array<bool, bus::kMaxBuses> complete_{};
+  std::int64_t cycle_start_ns_ = 0;
+  bool counting_ = false, collecting_ = false;
   bool io_error_ = false;
+  std::size_t failed_bus_ = 0;
   std::uint32_t bus_events_ = 0;
   std::uint32_t send_failures_ = 0;
 };
 
-std::string describe(const bus::DriveFault& f) {
-  char buf[200];
+// The fault, naming the node and, where there are several buses, the bus and its interface.
+std::string describe(const bus::DriveFault& f, const std::vector<std::string>& ifaces) {
+  char where[64] = "";
+  if (ifaces.size() > 1 && f.bus < ifaces.size()) std::snprintf(where, sizeof where, " on bus %u (%s)", f.bus, ifaces[f.bus].c_str());
+  char buf[260];
   if (f.node != 0) {
-    std::snprintf(buf, sizeof buf, "node %u: %s (detail 0x%08X)", f.node, f.what, f.detail);
+    std::snprintf(buf, sizeof buf, "node %u%s: %s (detail 0x%08X)", f.node, where, f.what, f.detail);
   } else {
-    std::snprintf(buf, sizeof buf, "bus: %s", f.what);
+    std::snprintf(buf, sizeof buf, "bus%s: %s", where, f.what);
   }
   return buf;
 }
 
 struct RunContext {
-  std::string iface;
+  std::vector<std::string> ifaces;
+  double bitrate = 1e6;
   Method method = Method::kProposed;
   double rate_hz = 500;
   bool lockstep = false;
@@ -129,35 +175,35 @@ const char* safe_stop_words(bus::Protocol p) {
   return "stop";
 }
 
-// What bring-up found, per protocol.
-void print_bring_up(const canopen::Cia402Bus<double>& b) {
+// What bring-up found, per protocol; `on` names the interface.
+void print_bring_up(const canopen::Cia402Bus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& s = b.node(i).scaling;
-    std::fprintf(stderr, "minorctl-ctrl: node %u: rated torque %.3f N m, %u increments per %u revolutions\n", b.node(i).id,
+    std::fprintf(stderr, "minorctl-ctrl: node %u%s: rated torque %.3f N m, %u increments per %u revolutions\n", b.node(i).id, on,
                  s.rated_torque_mNm / 1000.0, s.encoder_increments, s.motor_revolutions);
   }
 }
-void print_bring_up(const odrive::ODriveBus<double>& b) {
+void print_bring_up(const odrive::ODriveBus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& j = b.joint(i).cfg;
-    std::fprintf(stderr, "minorctl-ctrl: odrive node %u: gear ratio %g, sign %+d, motor torque limit %.3f N m\n", j.node,
+    std::fprintf(stderr, "minorctl-ctrl: odrive node %u%s: gear ratio %g, sign %+d, motor torque limit %.3f N m\n", j.node, on,
                  j.gearing.ratio, j.gearing.sign, j.motor_torque_limit_Nm);
   }
 }
-void print_bring_up(const mit::MitBus<double>& b) {
+void print_bring_up(const mit::MitBus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& j = b.joint(i).cfg;
-    std::fprintf(stderr, "minorctl-ctrl: mit motor %u: p %.2f rad, v %.1f rad/s, t %.2f N m, gear ratio %g, sign %+d\n", j.motor_id,
+    std::fprintf(stderr, "minorctl-ctrl: mit motor %u%s: p %.2f rad, v %.1f rad/s, t %.2f N m, gear ratio %g, sign %+d\n", j.motor_id, on,
                  static_cast<double>(j.ranges.p_max_rad), static_cast<double>(j.ranges.v_max_radps),
                  static_cast<double>(j.ranges.t_max_Nm), static_cast<double>(j.gear_ratio), j.sign);
   }
 }
 
-// The whole run over one drive bus of any protocol: bring-up, the cycles, the end, the summary.
+// The whole run over the drive buses of any protocol: bring-up, the cycles, the end, the summary.
 template <typename Bus>
-int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
-  using Sequence = bus::ControllerSequence<Bus, Vec<double, kN>>;
-  const std::string& iface = c.iface;
+int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunContext& c) {
+  using Sequence = bus::ControllerSequence<Bus, Vec<double, kN>, bus::kMaxBuses>;
+  const std::vector<std::string>& ifaces = c.ifaces;
   const Method method = c.method;
   const double rate_hz = c.rate_hz;
   const bool lockstep = c.lockstep;
@@ -180,7 +226,7 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
   seq_cfg.run_cycles = path_samples + static_cast<int>(hold_s / period_s + 0.5);
   seq_cfg.ramp_cycles = static_cast<int>(ramp_s / period_s + 0.5);
   seq_cfg.disable_cycles = 3;
-  Sequence seq(master, seq_cfg);
+  Sequence seq(group, seq_cfg);
   Controller<Sequence> ctl(can, seq);
 
   // Bring-up: boot-up or heartbeat of every node, SDO configuration, NMT start.
@@ -191,7 +237,8 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
   }
   ctl.flush();
   if (ctl.io_error()) {
-    std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n", iface.c_str(), can.error_message());
+    std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n", ifaces[ctl.failed_bus()].c_str(),
+                 can[ctl.failed_bus()].error_message());
     return 1;
   }
   if (seq.phase() == bus::Phase::kFailedToStart) {
@@ -200,14 +247,17 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
       // CiA 402 nodes boot (a boot-up message); ODrive axes and MIT motors only answer.
       const bool cia = Bus::kProtocol == bus::Protocol::kCia402;
       std::fprintf(stderr, "minorctl-ctrl: error: node %u never %s (no %s on %s within %.1f s)\n", f.node, cia ? "booted" : "answered",
-                   cia ? "boot-up or heartbeat" : (Bus::kProtocol == bus::Protocol::kODrive ? "heartbeat" : "reply"), iface.c_str(),
+                   cia ? "boot-up or heartbeat" : (Bus::kProtocol == bus::Protocol::kODrive ? "heartbeat" : "reply"), ifaces[f.bus].c_str(),
                    boot_timeout_s);
     } else {
-      std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n", describe(f).c_str());
+      std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n", describe(f, ifaces).c_str());
     }
     return 1;
   }
-  print_bring_up(master);
+  for (std::size_t b = 0; b < seq.group().buses(); ++b) {
+    const std::string on = ifaces.size() > 1 ? " on " + ifaces[b] : "";
+    print_bring_up(seq.bus(b), on.c_str());
+  }
 
   const tools::RealtimeSetup rt = lockstep ? tools::RealtimeSetup{} : tools::request_realtime(c.rt_priority);
   std::vector<LoggedCycle> log;
@@ -231,6 +281,7 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
   clock.start();
   bool first = true;
   std::int64_t last_start_ns = 0;
+  std::uint64_t cycles = 0;
 
   while (seq.cycling()) {
     const bool on_time = lockstep ? true : clock.wait();
@@ -248,7 +299,9 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
     last_start_ns = start_ns;
     first = false;
     seq.begin_cycle(now_us());
+    ++cycles;
     ctl.flush();
+    ctl.begin_collection(start_ns);
     // Collect this cycle's feedback: lockstep waits (up to the timeout), real time until half the period.
     const std::int64_t collect_until =
         start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9) : static_cast<std::int64_t>(period_s * 0.5e9));
@@ -257,16 +310,18 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
       if (left_us <= 0) break;
       if (!ctl.pump(static_cast<std::int32_t>(std::min<std::int64_t>(left_us, 100'000)))) break;
     }
+    ctl.end_collection();
     const std::int64_t compute_start_ns = tools::monotonic_ns();
     if (ctl.io_error()) {
-      stop_reason = std::string("bus: receive failed: ") + can.error_message();
+      stop_reason = "bus " + std::to_string(ctl.failed_bus()) + " (" + ifaces[ctl.failed_bus()] +
+                    "): receive failed: " + can[ctl.failed_bus()].error_message();
       break;
     }
     // A missing TPDO1: its last values stand in, up to --feedback-tolerance cycles in a row and,
     // in real time, up to the TPDO1 timeout; beyond either the bus faults.
-    const std::uint64_t missed_before = master.missed_feedback_cycles();
+    const std::uint64_t missed_before = seq.group().missed_feedback_cycles();
     const bus::Duty duty = seq.end_collection(now_us(), q, dq);
-    if (master.missed_feedback_cycles() > missed_before) ++stale_cycles;
+    if (seq.group().missed_feedback_cycles() > missed_before) ++stale_cycles;
     if (duty == bus::Duty::kStop) break;
 
     if (duty == bus::Duty::kHold) {
@@ -330,7 +385,7 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
   const bool faulted = seq.faulted() || !stop_reason.empty();
   if (faulted) {
     ctl.safe_stop();
-    if (stop_reason.empty()) stop_reason = describe(seq.fault());
+    if (stop_reason.empty()) stop_reason = describe(seq.fault(), ifaces);
     std::fprintf(stderr, "minorctl-ctrl: SAFE STOP: %s; zero torque, %s sent\n", stop_reason.c_str(), safe_stop_words(Bus::kProtocol));
   }
   ctl.flush();
@@ -359,8 +414,11 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
                 static_cast<long long>(overruns.worst_late_us()), rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
     std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, "
                 "send failures %u, missed feedback %llu, protocol %s\n",
-                master.malformed_frames(), master.foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures(),
-                static_cast<unsigned long long>(master.missed_feedback_cycles()), bus::to_string(Bus::kProtocol));
+                seq.group().malformed_frames(), seq.group().foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures(),
+                static_cast<unsigned long long>(seq.group().missed_feedback_cycles()), bus::to_string(Bus::kProtocol));
+    for (std::size_t b = 0; b < seq.group().buses(); ++b) {
+      std::printf("%s", ctl.traffic(b).line(b, ifaces[b], cycles, rate_hz, c.bitrate).c_str());
+    }
     std::printf("%s", tools::supervision_summary(supervisor, c.supervision_enabled, faulted, period_s).c_str());
     if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
   }
@@ -370,7 +428,6 @@ int run(Bus& master, platform::SocketCan& can, const RunContext& c) {
 
 int main(int argc, char** argv) {
   CLI::App app{"minorctl-ctrl: the controller, over CiA 402 (CST), ODrive CAN Simple or MIT-mode drives on SocketCAN", "minorctl-ctrl"};
-  std::string iface = "vcan0";
   std::string method_name = "proposed";
   double rate_hz = 500;
   bool lockstep = false;
@@ -389,8 +446,10 @@ int main(int argc, char** argv) {
   tools::SupervisionFlags supervision_flags;
   tools::DriveFlags drive_flags;
   double motor_torque_limit_Nm = 1000;
-  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
+  double bitrate = 1e6;
   drive_flags.add_to(app);
+  app.add_option("--bitrate", bitrate, "the buses' bit rate in bit/s, for the load in the summary (the interface's own is set with ip link)")
+      ->capture_default_str()->check(CLI::Range(1e4, 1e7));
   app.add_option("--motor-torque-limit", motor_torque_limit_Nm, "odrive: Set_Input_Torque is clamped to +-this, motor side, N m")
       ->capture_default_str()->check(CLI::Range(1e-6, 1e9));
   app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
@@ -441,14 +500,24 @@ int main(int argc, char** argv) {
   const double period_s = sc.law.period_s;
   if (tpdo_timeout_s <= 0) tpdo_timeout_s = lockstep ? 0.5 : 10 * period_s;
 
-  platform::SocketCan can = platform::SocketCan::open(iface);
-  if (!can.is_open()) {
-    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", can.error_message());
-    return 1;
+  // One socket per bus, each filtered to its own nodes' frames.
+  const std::vector<std::string>& ifaces = drive_flags.ifaces;
+  const std::size_t n_buses = ifaces.size();
+  std::vector<platform::SocketCan> sockets;
+  for (const std::string& name : ifaces) {
+    sockets.push_back(platform::SocketCan::open(name));
+    if (!sockets.back().is_open()) {
+      std::fprintf(stderr, "minorctl-ctrl: error: %s\n", sockets.back().error_message());
+      return 1;
+    }
   }
+  std::vector<platform::SocketCan*> socket_ptrs;
+  for (auto& sk : sockets) socket_ptrs.push_back(&sk);
+  platform::SocketCanSet can{std::span<platform::SocketCan* const>(socket_ptrs)};
 
   RunContext ctx;
-  ctx.iface = iface;
+  ctx.ifaces = ifaces;
+  ctx.bitrate = bitrate;
   ctx.method = method;
   ctx.rate_hz = rate_hz;
   ctx.lockstep = lockstep;
@@ -465,56 +534,68 @@ int main(int argc, char** argv) {
   ctx.supervision_enabled = supervision_flags.enabled;
   ctx.sc = sc;
   ctx.supervision_limits = supervision_limits;
-  const std::vector<int>& node_ids = drive_flags.node_ids;
-  platform::CanIdFilter filter;
-  auto apply_filter = [&]() {
-    if (can.set_filter(filter) == platform::SocketCanError::kNone) return true;
-    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", can.error_message());
+  auto apply_filter = [&](std::size_t b, const platform::CanIdFilter& filter) {
+    if (sockets[b].set_filter(filter) == platform::SocketCanError::kNone) return true;
+    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", sockets[b].error_message());
     return false;
+  };
+  // The buses of one protocol, bus b serving drive_flags.joints_on(b); run() gets them as a group.
+  auto run_group = [&](auto& buses) {
+    using Bus = typename std::remove_reference_t<decltype(buses)>::value_type;
+    std::vector<Bus*> ptrs;
+    for (auto& b : buses) ptrs.push_back(&b);
+    const bus::BusGroup<Bus> group(std::span<Bus* const>(ptrs), drive_flags.map);
+    if (!group.valid()) {
+      std::fprintf(stderr, "minorctl-ctrl: error: the buses do not match --buses\n");
+      return 1;
+    }
+    return run(group, can, ctx);
   };
 
   if (drive_flags.protocol == bus::Protocol::kODrive) {
-    odrive::ODriveBusConfig<double> oc;
-    for (std::size_t i = 0; i < kN; ++i) {
-      (void)oc.add(odrive::JointConfig<double>{static_cast<std::uint8_t>(node_ids[i]),
-                                               odrive::Gearing<double>{drive_flags.ratio(i), drive_flags.sign(i)}, motor_torque_limit_Nm});
-      (void)filter.add_masked(static_cast<std::uint32_t>(node_ids[i]) << 5, 0x7E0);  // every command of the node
+    std::vector<odrive::ODriveBus<double>> buses;
+    buses.reserve(n_buses);
+    for (std::size_t b = 0; b < n_buses; ++b) {
+      odrive::ODriveBusConfig<double> oc;
+      platform::CanIdFilter filter;
+      for (std::size_t j : drive_flags.joints_on(b)) {
+        const int node = drive_flags.node_ids[j];
+        (void)oc.add(odrive::JointConfig<double>{static_cast<std::uint8_t>(node),
+                                                 odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)}, motor_torque_limit_Nm});
+        (void)filter.add_masked(static_cast<std::uint32_t>(node) << 5, 0x7E0);  // every command of the node
+      }
+      oc.max_feedback_age_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
+      oc.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
+      // Lockstep: one estimate per cycle, sent by the plant after its step; real time: the axes
+      // are expected to send one per control period (the duplicate-node rule counts against it).
+      oc.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>(period_s * 1e6);
+      if (!apply_filter(b, filter)) return 1;
+      buses.emplace_back(oc);
     }
-    oc.max_feedback_age_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
-    oc.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
-    // Lockstep: one estimate per cycle, sent by the plant after its step; real time: the axes
-    // are expected to send one per control period (the duplicate-node rule counts against it).
-    oc.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>(period_s * 1e6);
-    if (!apply_filter()) return 1;
-    odrive::ODriveBus<double> b(oc);
-    return run(b, can, ctx);
+    return run_group(buses);
   }
   if (drive_flags.protocol == bus::Protocol::kMit) {
-    std::vector<mit::JointConfig> joints;
-    for (std::size_t i = 0; i < kN; ++i) {
-      mit::JointConfig j;
-      j.motor_id = static_cast<std::uint8_t>(node_ids[i]);
-      j.ranges = drive_flags.ranges;
-      j.gear_ratio = static_cast<float>(drive_flags.ratio(i));
-      j.sign = drive_flags.sign(i);
-      joints.push_back(j);
+    std::vector<mit::MitBus<double>> buses;
+    buses.reserve(n_buses);
+    for (std::size_t b = 0; b < n_buses; ++b) {
+      std::vector<mit::JointConfig> joints;
+      for (std::size_t j : drive_flags.joints_on(b)) {
+        mit::JointConfig jc;
+        jc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
+        jc.ranges = drive_flags.ranges;
+        jc.gear_ratio = static_cast<float>(drive_flags.ratio(j));
+        jc.sign = drive_flags.sign(j);
+        joints.push_back(jc);
+      }
+      mit::MitBusConfig mcfg;
+      mcfg.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
+      platform::CanIdFilter filter;
+      (void)filter.add(mcfg.master_id);  // every reply comes to the master id, the motor id in byte 0
+      if (!apply_filter(b, filter)) return 1;
+      buses.emplace_back(std::span<const mit::JointConfig>(joints), mcfg);
     }
-    mit::MitBusConfig mcfg;
-    mcfg.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
-    (void)filter.add(mcfg.master_id);  // every reply comes to the master id, the motor id in byte 0
-    if (!apply_filter()) return 1;
-    mit::MitBus<double> b(joints, mcfg);
-    return run(b, can, ctx);
+    return run_group(buses);
   }
-  canopen::Cia402Bus<double>::Nodes nodes;
-  if (!tools::build_node_list(node_ids, kN, nodes, error)) {
-    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
-    return 2;
-  }
-  std::vector<std::uint8_t> node_bytes;
-  for (int id : node_ids) node_bytes.push_back(static_cast<std::uint8_t>(id));
-  for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u}) filter.add_nodes(fc, node_bytes);
-  if (!apply_filter()) return 1;
   canopen::Cia402BusConfig mc;
   mc.tpdo_timeout_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
   if (feedback_tolerance_cycles >= 0) {
@@ -535,6 +616,21 @@ int main(int argc, char** argv) {
   // counted in cycles (end_collection()); a wall-clock timeout on top would turn the first miss
   // into a fault whatever the tolerance.
   if (lockstep) mc.tpdo_timeout_us = 0xFFFF'FFFFu;
-  canopen::Cia402Bus<double> b(nodes, mc);
-  return run(b, can, ctx);
+  std::vector<canopen::Cia402Bus<double>> buses;
+  buses.reserve(n_buses);
+  for (std::size_t b = 0; b < n_buses; ++b) {
+    canopen::Cia402Bus<double>::Nodes nodes;
+    const std::vector<int> ids = drive_flags.nodes_on(b);
+    if (!tools::build_node_list(ids, ids.size(), nodes, error)) {
+      std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
+      return 2;
+    }
+    std::vector<std::uint8_t> node_bytes;
+    for (int id : ids) node_bytes.push_back(static_cast<std::uint8_t>(id));
+    platform::CanIdFilter filter;
+    for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u}) filter.add_nodes(fc, node_bytes);
+    if (!apply_filter(b, filter)) return 1;
+    buses.emplace_back(nodes, mc);
+  }
+  return run_group(buses);
 }

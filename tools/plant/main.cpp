@@ -1,11 +1,13 @@
 // minorctl-plant: plays one drive per joint (CiA 402, ODrive CAN Simple or MIT mode: --protocol)
-// and the arm on a SocketCAN interface, so that minorctl-ctrl runs against it in closed loop
-// (hardware in the loop on vcan). The drives follow docs/protocol.md; the arm is integrated with
+// and the arm on SocketCAN interfaces (one per bus: --iface, --buses), so that minorctl-ctrl runs
+// against it in closed loop (hardware in the loop on vcan). The drives follow docs/protocol.md; the arm is integrated with
 // the same model and RK4 as minorctl-sim (plant::ArmPlant).
 //   --lockstep : simulated time advances one period per cycle. CiA 402: TPDO1 with the state at
 //                t_k at a SYNC, then wait for every operational node's RPDO1 (wall-clock
-//                timeout), then integrate. ODrive, MIT: once every joint holds a command,
-//                integrate, then every joint's feedback ("Lockstep without SYNC").
+//                timeout), then integrate; with several buses, once every bus had its SYNC and
+//                every RPDO1 (a bus's next SYNC waits for that). ODrive, MIT: once every joint
+//                on every bus holds a command, integrate, then every joint's feedback
+//                ("Lockstep without SYNC").
 //   real time  : the arm is integrated on the wall clock every period; a CiA 402 RPDO1 takes
 //                effect at the next SYNC, as drives do; ODrive and MIT drives act on arrival.
 // Exit status: 0 stopped by SIGINT/SIGTERM or --run-for, 1 CAN error (or a diverged arm for
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "minorctl/bus/bus_group.hpp"
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/canopen/simulated_drives.hpp"
 #include "minorctl/mit/simulated_motors.hpp"
@@ -23,6 +26,7 @@
 #include "minorctl/plant/arm_plant.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/platform/socketcan_set.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/drive_flags.hpp"
@@ -44,28 +48,82 @@ int state_code(const canopen::SimulatedDrive& d) { return static_cast<int>(d.sta
 int state_code(const odrive::SimulatedAxis& a) { return a.axis_state(); }
 int state_code(const mit::SimulatedMotor& m) { return static_cast<int>(m.mode()); }
 
-// The arm and the drives of one protocol on the interface.
+// The arm and the drives of one protocol on every bus: bus b's drives serve map's joints of b.
 template <typename Drives>
 struct Plant {
-  Plant(const Arm& arm, const JointState<Arm>& initial) : arm_plant(arm, initial) {}
+  Plant(const Arm& arm, const JointState<Arm>& initial, const bus::BusJointMap<>& joint_map, platform::SocketCanSet& set)
+      : arm_plant(arm, initial), map(joint_map), can(set), sides(joint_map.buses()) {}
+
+  struct Side {
+    Drives drives;
+    bus::BusOutbox out;
+    bool awaiting = false;        // lockstep, CiA 402: this cycle's SYNC answered, its RPDO1s due
+    bool deferred_sync = false;   // lockstep, CiA 402: the next cycle's SYNC came first; answered after the step
+    std::uint32_t sync_us = 0;
+  };
 
   plant::ArmPlant<Arm> arm_plant;
-  Drives drives;
-  bus::BusOutbox out;
-  platform::SocketCan* can = nullptr;
+  bus::BusJointMap<> map;
+  platform::SocketCanSet& can;
+  std::vector<Side> sides;
+  std::vector<std::string> ifaces;
   std::FILE* log = nullptr;
   double t_s = 0;
   double period_s = 0.002;
   std::uint32_t send_failures = 0;
 
-  void flush() { send_failures += static_cast<std::uint32_t>(out.flush(*can)); }
+  void flush() {
+    for (std::size_t b = 0; b < sides.size(); ++b) send_failures += static_cast<std::uint32_t>(sides[b].out.flush(can[b]));
+  }
   const Vec<double, kN>& q() const { return arm_plant.state().q_rad; }
   const Vec<double, kN>& dq() const { return arm_plant.state().dq_radps; }
+  // Bus b's joints of the arm's state.
+  void state_on(std::size_t b, Vec<double, kN>& qb, Vec<double, kN>& dqb) const {
+    qb.setZero();
+    dqb.setZero();
+    map.gather(b, q(), qb);
+    map.gather(b, dq(), dqb);
+  }
+  // Bus b's drives report the arm's state (lockstep: the replies of this step).
+  void send_feedback(std::size_t b) {
+    Vec<double, kN> qb, dqb;
+    state_on(b, qb, dqb);
+    sides[b].drives.send_feedback(qb, dqb, sides[b].out);
+  }
+  template <typename F>
+  void with_state(std::size_t b, F f) {
+    Vec<double, kN> qb, dqb;
+    state_on(b, qb, dqb);
+    f(sides[b], qb, dqb);
+  }
+  bool all_commanded() const {
+    for (const Side& s : sides) {
+      if (!s.drives.all_commanded()) return false;
+    }
+    return true;
+  }
+  std::uint32_t malformed_frames() const { return sum([](const Drives& d) { return d.malformed_frames(); }); }
+  std::uint32_t unexpected_frames() const { return sum([](const Drives& d) { return d.unexpected_frames(); }); }
+  template <typename C>
+  std::uint32_t sum(C c) const {
+    std::uint32_t n = 0;
+    for (const Side& s : sides) n += c(s.drives);
+    return n;
+  }
+  // The drive of joint j.
+  const auto& drive(std::size_t j) const { return sides[map.bus_of(j)].drives[map.local(j)]; }
+
   // One period with the torque the drives apply; false when the arm diverged (it stays where it was).
   bool integrate() {
     Vec<double, kN> tau = Vec<double, kN>::Zero();
-    drives.torques_Nm(q(), dq(), tau);
-    const unsigned braked = drives.braked_mask();
+    unsigned braked = 0;
+    for (std::size_t b = 0; b < sides.size(); ++b) {
+      Vec<double, kN> qb, dqb, tb = Vec<double, kN>::Zero();
+      state_on(b, qb, dqb);
+      sides[b].drives.torques_Nm(qb, dqb, tb);
+      map.scatter(b, tb, tau);
+      braked |= map.arm_mask(b, sides[b].drives.braked_mask());
+    }
     const bool ok = arm_plant.step(tau, braked, period_s);
     t_s += period_s;
     if (log) {
@@ -73,7 +131,7 @@ struct Plant {
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", q()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", dq()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", tau[j]);
-      for (std::size_t i = 0; i < drives.size(); ++i) std::fprintf(log, ",%d", state_code(drives[i]));
+      for (std::size_t j = 0; j < kN; ++j) std::fprintf(log, ",%d", state_code(drive(j)));
       std::fprintf(log, ",%u\n", braked);
     }
     return ok;
@@ -81,88 +139,118 @@ struct Plant {
 };
 
 struct PlantOptions {
-  std::string iface;
   bool lockstep = false;
   double period_s = 0.002;
   double run_for_s = 0;
 };
 
+// Waits for the next frame on any bus: up to 1 ms, in real time no later than the next step.
+can::IoStatus receive(platform::SocketCanSet& can, can::Received& rx, std::size_t& b, bool lockstep, std::int64_t next_step_ns) {
+  std::int32_t wait_us = 1000;
+  if (!lockstep) {
+    const std::int64_t left_ns = next_step_ns - tools::monotonic_ns();
+    wait_us = static_cast<std::int32_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
+  }
+  return can.receive(rx, b, wait_us);
+}
+
 // CiA 402: SYNC-driven (docs/protocol.md). Lockstep: at a SYNC the drives latch and send TPDO1 with
-// the state at t_k; once every operational drive's RPDO1 came (or a wall-clock timeout from the
-// SYNC), the arm advances one period. Real time: the arm advances on the wall clock; an RPDO1
-// takes effect at the next SYNC, as drives do.
-int run_cia402(Plant<canopen::SimulatedDrives<>>& p, platform::SocketCan& can, const PlantOptions& o) {
+// the state at t_k; once every bus had its SYNC and every operational drive's RPDO1 came (or a
+// wall-clock timeout from a SYNC), the arm advances one period. A bus's next SYNC that comes
+// before the other buses' RPDO1s (the sockets are read in turn) is answered after that step. Real
+// time: the arm advances on the wall clock; an RPDO1 takes effect at the next SYNC, as drives do.
+int run_cia402(Plant<canopen::SimulatedDrives<>>& p, const PlantOptions& o) {
+  using Side = Plant<canopen::SimulatedDrives<>>::Side;
   const bool lockstep = o.lockstep;
   const std::uint32_t start_us = now_us();
-  p.drives.boot(start_us, p.out);
+  for (auto& s : p.sides) s.drives.boot(start_us, s.out);
   p.flush();
   tools::PeriodicClock clock(static_cast<std::int64_t>(o.period_s * 1e9));
   std::int64_t next_step_ns = tools::monotonic_ns() + clock.period_ns();
-  bool awaiting_rpdo = false;  // lockstep: a SYNC was answered, the RPDO1s are due
-  std::uint32_t sync_us = 0;
   std::uint64_t syncs = 0;
   int exit_status = 0;
   auto integrate = [&]() {
     // A diverged arm cannot be reported: every drive faults, the arm stays where it was.
-    if (!p.integrate()) p.drives.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, p.out);
+    if (!p.integrate()) {
+      for (auto& s : p.sides) s.drives.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, s.out);
+    }
+  };
+  auto answer_sync = [&](std::size_t b, std::uint32_t at_us) {
+    p.send_feedback(b);
+    p.sides[b].awaiting = true;
+    p.sides[b].sync_us = at_us;
+  };
+  // Lockstep: every bus's RPDO1s take effect, the arm steps, the held-back SYNCs are answered.
+  auto step_all = [&](std::uint32_t at_us) {
+    for (auto& s : p.sides) s.drives.latch(s.out);
+    integrate();
+    for (auto& s : p.sides) s.awaiting = false;
+    for (std::size_t b = 0; b < p.sides.size(); ++b) {
+      if (!p.sides[b].deferred_sync) continue;
+      p.sides[b].deferred_sync = false;
+      answer_sync(b, at_us);
+    }
+  };
+  auto every_bus_commanded = [&]() {
+    for (const Side& s : p.sides) {
+      if (!s.awaiting || !s.drives.all_commanded()) return false;
+    }
+    return true;
   };
   while (!g_stop) {
     const std::uint32_t t_us = now_us();
     if (o.run_for_s > 0 && static_cast<double>(t_us - start_us) > o.run_for_s * 1e6) break;
-    std::int32_t wait_us = 1000;
-    if (!lockstep) {
-      const std::int64_t left_ns = next_step_ns - tools::monotonic_ns();
-      wait_us = static_cast<std::int32_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
-    }
     can::Received rx;
-    const can::IoStatus st = can.receive(rx, wait_us);
+    std::size_t b = 0;
+    const can::IoStatus st = receive(p.can, rx, b, lockstep, next_step_ns);
     if (st == can::IoStatus::kOk && rx.event == can::BusEvent::kNone) {
       const std::uint32_t rx_us = now_us();
-      if (p.drives.on_frame(rx.frame, rx_us, p.out)) {
+      Side& side = p.sides[b];
+      if (side.drives.on_frame(rx.frame, rx_us, side.out)) {
         ++syncs;
-        if (lockstep) {
-          if (awaiting_rpdo) {  // a SYNC before all RPDO1s: apply what came, integrate
-            p.drives.latch(p.out);
-            integrate();
-          }
-          p.drives.send_feedback(p.q(), p.dq(), p.out);
-          awaiting_rpdo = true;
-          sync_us = rx_us;
+        if (!lockstep) {
+          side.drives.latch(side.out);  // synchronous RPDOs take effect at SYNC
+          p.send_feedback(b);
+        } else if (!side.awaiting) {
+          answer_sync(b, rx_us);
+        } else if (!side.drives.all_commanded()) {
+          step_all(rx_us);  // a SYNC before all RPDO1s of this bus: apply what came, integrate
+          if (!side.awaiting) answer_sync(b, rx_us);
         } else {
-          p.drives.latch(p.out);  // synchronous RPDOs take effect at SYNC
-          p.drives.send_feedback(p.q(), p.dq(), p.out);
+          side.deferred_sync = true;  // this bus is done, another one is not yet
         }
       }
-      if (lockstep && awaiting_rpdo) {
-        if (p.drives.all_commanded()) {
-          p.drives.latch(p.out);
-          integrate();
-          awaiting_rpdo = false;
-        }
-      }
+      if (lockstep && every_bus_commanded()) step_all(rx_us);
     } else if (st == can::IoStatus::kOk) {
       // A bus event (error frame): drives on a real bus would see it too; nothing to do here.
     } else if (st != can::IoStatus::kTimeout) {
-      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", o.iface.c_str(), can.error_message());
+      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(), p.can[b].error_message());
       exit_status = 1;
       break;
     }
     const std::uint32_t tick_us = now_us();
-    if (lockstep && awaiting_rpdo && static_cast<std::uint32_t>(tick_us - sync_us) >= p.drives[0].config().rpdo_timeout_us) {
-      // The RPDO timeout runs from the SYNC; tick() below faults the drives whose RPDO1 did not come.
-      for (auto& d : p.drives) {
-        if (d.state() == canopen::DriveState::kOperationEnabled && !d.has_pending_rpdo()) {
-          d.fault(canopen::emcy_code::kRpdoTimeout, canopen::error_register::kCommunication, p.out);
-        }
+    if (lockstep) {
+      bool timed_out = false;
+      for (const Side& s : p.sides) {
+        timed_out = timed_out || (s.awaiting && static_cast<std::uint32_t>(tick_us - s.sync_us) >= s.drives[0].config().rpdo_timeout_us);
       }
-      p.drives.latch(p.out);
-      integrate();
-      awaiting_rpdo = false;
+      if (timed_out) {
+        // The RPDO timeout runs from the SYNC; the drives whose RPDO1 did not come fault.
+        for (auto& s : p.sides) {
+          if (!s.awaiting) continue;
+          for (auto& d : s.drives) {
+            if (d.state() == canopen::DriveState::kOperationEnabled && !d.has_pending_rpdo()) {
+              d.fault(canopen::emcy_code::kRpdoTimeout, canopen::error_register::kCommunication, s.out);
+            }
+          }
+        }
+        step_all(tick_us);
+      }
     }
-    for (auto& d : p.drives) {
+    for (auto& s : p.sides) {
       // In lockstep the drive's own RPDO timeout would fire during the wait above; it is handled there.
-      if (!lockstep) d.tick(tick_us, p.out);
-      else if (!awaiting_rpdo) d.tick(tick_us, p.out);
+      if (lockstep && s.awaiting) continue;
+      for (auto& d : s.drives) d.tick(tick_us, s.out);
     }
     if (!lockstep && tools::monotonic_ns() >= next_step_ns) {
       integrate();
@@ -170,28 +258,37 @@ int run_cia402(Plant<canopen::SimulatedDrives<>>& p, platform::SocketCan& can, c
     }
     p.flush();
   }
+  std::uint32_t faults = 0;
+  for (const auto& s : p.sides) faults += s.drives.faults();
   std::fprintf(stderr,
                "minorctl-plant: stopped after %.3f s simulated, %llu SYNC; malformed frames %u, unexpected frames %u, "
                "drive faults %u, send failures %u\n",
-               p.t_s, static_cast<unsigned long long>(syncs), p.drives.malformed_frames(), p.drives.unexpected_frames(),
-               p.drives.faults(), p.send_failures);
-  for (const auto& d : p.drives) {
-    std::fprintf(stderr, "minorctl-plant: node %u: state %d, torque %d permille, faults %u, last fault EMCY 0x%04X%s\n",
-                 d.node(), static_cast<int>(d.state()), d.applied_torque_permille(), d.faults(), d.last_fault_code(),
-                 d.last_fault_code() == canopen::emcy_code::kRpdoTimeout ? " (RPDO timeout)" : "");
+               p.t_s, static_cast<unsigned long long>(syncs), p.malformed_frames(), p.unexpected_frames(), faults, p.send_failures);
+  for (std::size_t b = 0; b < p.sides.size(); ++b) {
+    const std::string on = p.sides.size() > 1 ? " on " + p.ifaces[b] : "";
+    for (const auto& d : p.sides[b].drives) {
+      std::fprintf(stderr, "minorctl-plant: node %u%s: state %d, torque %d permille, faults %u, last fault EMCY 0x%04X%s\n",
+                   d.node(), on.c_str(), static_cast<int>(d.state()), d.applied_torque_permille(), d.faults(),
+                   d.last_fault_code(), d.last_fault_code() == canopen::emcy_code::kRpdoTimeout ? " (RPDO timeout)" : "");
+    }
   }
   return exit_status;
 }
 
 // ODrive and MIT mode: no SYNC (docs/protocol.md, "Lockstep without SYNC"). Lockstep: once every
-// drive in its torque state holds a command, the arm advances one period and every drive sends
-// its feedback. Real time: the arm advances on the wall clock and the drives report it on their
-// own (ODrive: estimates on its timer; MIT: a reply to every command).
+// drive in its torque state on every bus holds a command, the arm advances one period and every
+// drive sends its feedback. Real time: the arm advances on the wall clock and the drives report
+// it on their own (ODrive: estimates on its timer; MIT: a reply to every command).
 template <typename Drives>
-int run_commanded(Plant<Drives>& p, platform::SocketCan& can, const PlantOptions& o) {
+int run_commanded(Plant<Drives>& p, const PlantOptions& o) {
+  using Side = typename Plant<Drives>::Side;
   const std::uint32_t start_us = now_us();
-  p.drives.set_state(p.q(), p.dq());
-  p.drives.boot(start_us, p.out);
+  for (std::size_t b = 0; b < p.sides.size(); ++b) {
+    p.with_state(b, [&](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) {
+      s.drives.set_state(qb, dqb);
+      s.drives.boot(start_us, s.out);
+    });
+  }
   p.flush();
   tools::PeriodicClock clock(static_cast<std::int64_t>(o.period_s * 1e9));
   std::int64_t next_step_ns = tools::monotonic_ns() + clock.period_ns();
@@ -207,42 +304,50 @@ int run_commanded(Plant<Drives>& p, platform::SocketCan& can, const PlantOptions
   while (!g_stop && exit_status == 0) {
     const std::uint32_t t_us = now_us();
     if (o.run_for_s > 0 && static_cast<double>(t_us - start_us) > o.run_for_s * 1e6) break;
-    std::int32_t wait_us = 1000;
-    if (!o.lockstep) {
-      const std::int64_t left_ns = next_step_ns - tools::monotonic_ns();
-      wait_us = static_cast<std::int32_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
-    }
     can::Received rx;
-    const can::IoStatus st = can.receive(rx, wait_us);
+    std::size_t b = 0;
+    const can::IoStatus st = receive(p.can, rx, b, o.lockstep, next_step_ns);
     if (st == can::IoStatus::kOk && rx.event == can::BusEvent::kNone) {
-      p.drives.on_frame(rx.frame, now_us(), p.out);
+      p.sides[b].drives.on_frame(rx.frame, now_us(), p.sides[b].out);
       if (o.lockstep) {
-        p.drives.answer_at_rest(p.q(), p.dq(), p.out);
-        p.drives.send_first_feedback(p.q(), p.dq(), p.out);
-        if (p.drives.all_commanded() && integrate()) p.drives.send_feedback(p.q(), p.dq(), p.out);
+        p.with_state(b, [&](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) {
+          s.drives.answer_at_rest(qb, dqb, s.out);
+          s.drives.send_first_feedback(qb, dqb, s.out);
+        });
+        if (p.all_commanded() && integrate()) {
+          for (std::size_t k = 0; k < p.sides.size(); ++k) p.send_feedback(k);
+        }
       }
     } else if (st != can::IoStatus::kOk && st != can::IoStatus::kTimeout) {
-      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", o.iface.c_str(), can.error_message());
+      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(), p.can[b].error_message());
       exit_status = 1;
       break;
     }
     if (!o.lockstep && tools::monotonic_ns() >= next_step_ns) {
-      if (integrate()) p.drives.set_state(p.q(), p.dq());
+      if (integrate()) {
+        for (std::size_t k = 0; k < p.sides.size(); ++k) {
+          p.with_state(k, [](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) { s.drives.set_state(qb, dqb); });
+        }
+      }
       next_step_ns += clock.period_ns();
     }
-    p.drives.tick(now_us(), p.out);
+    for (auto& s : p.sides) s.drives.tick(now_us(), s.out);
     p.flush();
   }
   std::fprintf(stderr,
                "minorctl-plant: stopped after %.3f s simulated, %llu steps; malformed frames %u, unexpected frames %u, "
                "send failures %u\n",
-               p.t_s, static_cast<unsigned long long>(steps), p.drives.malformed_frames(), p.drives.unexpected_frames(),
-               p.send_failures);
-  for (std::size_t i = 0; i < p.drives.size(); ++i) {
-    Vec<double, kN> tau = Vec<double, kN>::Zero();
-    p.drives.torques_Nm(p.q(), p.dq(), tau);
-    std::fprintf(stderr, "minorctl-plant: joint %zu: state %d, torque %.3f N m\n", i + 1, state_code(p.drives[i]),
-                 tau[static_cast<int>(i)]);
+               p.t_s, static_cast<unsigned long long>(steps), p.malformed_frames(), p.unexpected_frames(), p.send_failures);
+  Vec<double, kN> tau = Vec<double, kN>::Zero();
+  for (std::size_t b = 0; b < p.sides.size(); ++b) {
+    Vec<double, kN> qb, dqb, tb = Vec<double, kN>::Zero();
+    p.state_on(b, qb, dqb);
+    p.sides[b].drives.torques_Nm(qb, dqb, tb);
+    p.map.scatter(b, tb, tau);
+  }
+  for (std::size_t j = 0; j < kN; ++j) {
+    std::fprintf(stderr, "minorctl-plant: joint %zu: state %d, torque %.3f N m\n", j + 1, state_code(p.drive(j)),
+                 tau[static_cast<int>(j)]);
   }
   return exit_status;
 }
@@ -252,7 +357,6 @@ int run_commanded(Plant<Drives>& p, platform::SocketCan& can, const PlantOptions
 int main(int argc, char** argv) {
   CLI::App app{"minorctl-plant: simulated drives (CiA 402, ODrive CAN Simple or MIT mode) and the arm on a CAN interface",
                "minorctl-plant"};
-  std::string iface = "vcan0";
   bool lockstep = false;
   double period_s = 0.002;
   double gravity = 9.81;
@@ -265,7 +369,6 @@ int main(int argc, char** argv) {
   double run_for_s = 0;
   std::string log_path;
   tools::DriveFlags drive_flags;
-  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
   drive_flags.add_to(app);
   app.add_flag("--lockstep", lockstep, "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
                                        "every joint holds a command)");
@@ -301,12 +404,17 @@ int main(int argc, char** argv) {
     }
   }
 
-  platform::SocketCanOptions opts;
-  platform::SocketCan can = platform::SocketCan::open(iface, opts);
-  if (!can.is_open()) {
-    std::fprintf(stderr, "minorctl-plant: error: %s\n", can.error_message());
-    return 1;
+  std::vector<platform::SocketCan> sockets;
+  for (const std::string& name : drive_flags.ifaces) {
+    sockets.push_back(platform::SocketCan::open(name, platform::SocketCanOptions{}));
+    if (!sockets.back().is_open()) {
+      std::fprintf(stderr, "minorctl-plant: error: %s\n", sockets.back().error_message());
+      return 1;
+    }
   }
+  std::vector<platform::SocketCan*> socket_ptrs;
+  for (auto& sk : sockets) socket_ptrs.push_back(&sk);
+  platform::SocketCanSet can{std::span<platform::SocketCan* const>(socket_ptrs)};
   const Arm arm = Arm::uniform_rods(1.0, 10.0, gravity);
   const double deg = M_PI / 180.0;
   JointState<Arm> initial{};
@@ -323,61 +431,65 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const PlantOptions o{iface, lockstep, period_s, run_for_s};
+  const PlantOptions o{lockstep, period_s, run_for_s};
   // The drives' own watchdog: in lockstep on the wall clock (as long as a cycle may wait), else periods.
   const std::uint32_t watchdog_us = lockstep ? static_cast<std::uint32_t>(lockstep_timeout_s * 1e6)
                                              : static_cast<std::uint32_t>(rpdo_timeout_periods * period_s * 1e6);
-  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(),
-               iface.c_str(), lockstep ? "lockstep" : "real time", period_s);
-  int status = 0;
-  if (drive_flags.protocol == bus::Protocol::kODrive) {
-    Plant<odrive::SimulatedAxes<>> p(arm, initial);
-    p.can = &can;
+  std::string on;
+  for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
+  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(), on.c_str(),
+               lockstep ? "lockstep" : "real time", period_s);
+  auto setup = [&](auto& p) {
+    p.ifaces = drive_flags.ifaces;
     p.period_s = period_s;
     p.log = log;
-    for (std::size_t i = 0; i < kN; ++i) {
+  };
+  int status = 0;
+  if (drive_flags.protocol == bus::Protocol::kODrive) {
+    Plant<odrive::SimulatedAxes<>> p(arm, initial, drive_flags.map, can);
+    setup(p);
+    for (std::size_t j = 0; j < kN; ++j) {
       odrive::SimulatedAxisConfig ac;
-      ac.node = static_cast<std::uint8_t>(drive_flags.node_ids[i]);
+      ac.node = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
       ac.heartbeat_period_us = static_cast<std::uint32_t>(heartbeat_s * 1e6);
       ac.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>((estimate_period_s > 0 ? estimate_period_s : period_s) * 1e6);
       ac.watchdog_timeout_us = watchdog_us;
-      (void)p.drives.add(ac, odrive::Gearing<double>{drive_flags.ratio(i), drive_flags.sign(i)});
+      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(ac, odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)});
     }
-    status = run_commanded(p, can, o);
+    status = run_commanded(p, o);
   } else if (drive_flags.protocol == bus::Protocol::kMit) {
-    Plant<mit::SimulatedMotors<>> p(arm, initial);
-    p.can = &can;
-    p.period_s = period_s;
-    p.log = log;
-    for (std::size_t i = 0; i < kN; ++i) {
+    Plant<mit::SimulatedMotors<>> p(arm, initial, drive_flags.map, can);
+    setup(p);
+    for (std::size_t j = 0; j < kN; ++j) {
       mit::SimulatedMotorConfig mc;
-      mc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[i]);
+      mc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
       mc.ranges = drive_flags.ranges;
       mc.lockstep = lockstep;
       mc.command_timeout_us = watchdog_us;
-      (void)p.drives.add(mc, mit::MotorGearing{static_cast<float>(drive_flags.ratio(i)), drive_flags.sign(i)});
+      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(mc, mit::MotorGearing{static_cast<float>(drive_flags.ratio(j)), drive_flags.sign(j)});
     }
-    status = run_commanded(p, can, o);
+    status = run_commanded(p, o);
   } else {
-    canopen::NodeList<bus::kMaxJointsPerBus> nodes;
-    if (!tools::build_node_list(drive_flags.node_ids, kN, nodes, error)) {
-      std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
-      return 2;
+    Plant<canopen::SimulatedDrives<>> p(arm, initial, drive_flags.map, can);
+    setup(p);
+    for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) {
+      canopen::NodeList<bus::kMaxJointsPerBus> nodes;
+      const std::vector<int> ids = drive_flags.nodes_on(b);
+      if (!tools::build_node_list(ids, ids.size(), nodes, error)) {
+        std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
+        return 2;
+      }
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        canopen::SimulatedDriveConfig dc;
+        dc.node = nodes[i];
+        dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_torque_Nm * 1000.0 + 0.5);
+        dc.heartbeat_ms = static_cast<std::uint16_t>(heartbeat_s * 1000.0 + 0.5);
+        // In lockstep the RPDO timeout is on the wall clock, measured from the SYNC that asked.
+        dc.rpdo_timeout_us = watchdog_us;
+        (void)p.sides[b].drives.add(dc);
+      }
     }
-    Plant<canopen::SimulatedDrives<>> p(arm, initial);
-    p.can = &can;
-    p.period_s = period_s;
-    p.log = log;
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      canopen::SimulatedDriveConfig dc;
-      dc.node = nodes[i];
-      dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_torque_Nm * 1000.0 + 0.5);
-      dc.heartbeat_ms = static_cast<std::uint16_t>(heartbeat_s * 1000.0 + 0.5);
-      // In lockstep the RPDO timeout is on the wall clock, measured from the SYNC that asked.
-      dc.rpdo_timeout_us = watchdog_us;
-      (void)p.drives.add(dc);
-    }
-    status = run_cia402(p, can, o);
+    status = run_cia402(p, o);
   }
   if (log) std::fclose(log);
   return status;

@@ -6,7 +6,7 @@
 //   then hold) -> ramp (the last torque to zero) -> disable (zero torque, power stage off) -> release
 // and, from any point after start(), the safe stop (zero torque and the protocol's stop, then
 // release). Stepped by frames and time like the bus under it: no clock, no transport, no heap. The
-// caller sends what lands in out() after every call and, per cycle:
+// caller sends what lands in out(b) on bus b after every call and, per cycle:
 //   begin_cycle(now); feed frames until feedback_complete() or its own deadline;
 //   switch (end_collection(now, q, dq)): kHold / kRun -> compute the torque -> command(tau, now)
 //   (or withhold() when the torque came too late to be sent); kSequence -> command() with anything;
@@ -14,10 +14,13 @@
 // A failed bring-up (kFailedToStart) needs no safe stop: no drive was enabled.
 // The caller computes the torque (the law, its supervisor, the hold of core/hold_torque.hpp) so
 // the sequence needs no model; it keeps the order, the counts and the torques it makes itself.
+// Over several buses (bus::BusGroup, MaxBuses > 1) every bus steps together: one cycle serves
+// every bus, and a fault on any bus is a safe stop of all of them.
 #include <cstdint>
 #include <type_traits>
 #include <utility>
 
+#include "minorctl/bus/bus_group.hpp"
 #include "minorctl/bus/drive_bus.hpp"
 
 namespace minorctl::bus {
@@ -67,17 +70,24 @@ enum class Duty : std::uint8_t {
   kStop,      // a fault (fault()): safe_stop()
 };
 
-template <typename Bus, typename Vector>
+template <typename Bus, typename Vector, std::size_t MaxBuses = 1>
   requires DriveBus<Bus, Vector>
 class ControllerSequence {
   using Scalar = std::remove_cvref_t<decltype(std::declval<Vector&>()[0])>;
 
  public:
-  ControllerSequence(Bus& bus, const SequenceConfig& cfg) : bus_(bus), cfg_(cfg) {}
+  using Group = BusGroup<Bus, MaxBuses>;
 
-  Bus& bus() { return bus_; }
-  const Bus& bus() const { return bus_; }
-  BusOutbox& out() { return out_; }
+  // One bus serving every joint.
+  ControllerSequence(Bus& bus, const SequenceConfig& cfg) : bus_(bus), cfg_(cfg) {}
+  // Several buses; an invalid group fails at start() with a controller fault.
+  ControllerSequence(const Group& group, const SequenceConfig& cfg) : bus_(group), cfg_(cfg) {}
+
+  Group& group() { return bus_; }
+  const Group& group() const { return bus_; }
+  Bus& bus(std::size_t b = 0) { return bus_.bus(b); }
+  const Bus& bus(std::size_t b = 0) const { return bus_.bus(b); }
+  BusOutbox& out(std::size_t b = 0) { return out_[b]; }
   Phase phase() const { return phase_; }
   bool faulted() const { return bus_.faulted(); }
   DriveFault fault() const { return bus_.drive_fault(); }
@@ -95,8 +105,10 @@ class ControllerSequence {
     start_us_ = now_us;
     bus_.start(now_us, out_);
   }
-  void on_frame(const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(rx, now_us, out_); }
-  void on_bus_event(can::BusEvent e) { bus_.on_bus_event(e); }
+  void on_frame(const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(0, rx, now_us, out_); }
+  void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(b, rx, now_us, out_); }
+  void on_bus_event(can::BusEvent e) { bus_.on_bus_event(0, e); }
+  void on_bus_event(std::size_t b, can::BusEvent e) { bus_.on_bus_event(b, e); }
   // Time-driven bring-up: call between frames until the phase is kEnabling or kFailedToStart.
   Phase poll(std::uint32_t now_us) {
     if (phase_ != Phase::kBringUp) return phase_;
@@ -108,9 +120,10 @@ class ControllerSequence {
     } else if (b == BringUp::kFailed) {
       phase_ = Phase::kFailedToStart;
     } else if (static_cast<std::uint32_t>(now_us - start_us_) > cfg_.boot_timeout_us) {
-      const std::uint8_t silent = bus_.first_silent_node();
-      bus_.raise(DriveFault{silent != 0 ? FaultKind::kNoAnswer : FaultKind::kConfiguration, Bus::kProtocol, silent, 0, 0,
-                            static_cast<std::uint32_t>(now_us - start_us_),
+      std::size_t silent_bus = 0;
+      const std::uint8_t silent = bus_.first_silent_node(silent_bus);
+      bus_.raise(DriveFault{silent != 0 ? FaultKind::kNoAnswer : FaultKind::kConfiguration, Bus::kProtocol, silent,
+                            static_cast<std::uint8_t>(silent_bus), 0, static_cast<std::uint32_t>(now_us - start_us_),
                             silent != 0 ? "no answer within the boot timeout" : "configuration not finished within the boot timeout"});
       phase_ = Phase::kFailedToStart;
     }
@@ -204,9 +217,9 @@ class ControllerSequence {
   Duty fail() { return Duty::kStop; }
   Phase next_after_run() const { return cfg_.ramp_cycles > 0 ? Phase::kRamp : Phase::kDisable; }
 
-  Bus& bus_;
+  Group bus_;
   SequenceConfig cfg_;
-  BusOutbox out_{};
+  typename Group::Outboxes out_{};
   Phase phase_ = Phase::kIdle;
   std::uint32_t start_us_ = 0;
   int enable_cycles_ = 0, run_index_ = 0, ramp_index_ = 0, disable_index_ = 0;

@@ -97,45 +97,41 @@ struct TimingSummary {
   std::size_t deadline_misses = 0;
 };
 
-// The statistics of the achieved period in fixed memory, however long the run: each period's
-// jitter |period - nominal| goes into a histogram (1 us bins up to 10 ms, then 100 us bins up to
-// 1 s, then one overflow bin), so the percentiles are exact to the bin width and the maximum is
-// exact. Nothing is allocated after construction.
-class CycleStats {
+// Durations in fixed memory, however long the run: 1 us bins up to 10 ms, then 100 us bins up to
+// 1 s, then one overflow bin, so the percentiles are exact to the bin width and the maximum is
+// exact. Nothing is allocated after construction. The cycle's jitter (CycleStats) and each bus's
+// feedback latency (BusTraffic) are kept in one.
+class DurationHistogram {
  public:
   static constexpr int kFineBins = 10'000;    // 1 us each: 0 .. 10 ms
   static constexpr int kCoarseBins = 9'900;   // 100 us each: 10 ms .. 1 s
-  explicit CycleStats(std::int64_t nominal_ns) : nominal_ns_(nominal_ns), bins_(kFineBins + kCoarseBins + 1, 0) {}
+  DurationHistogram() : bins_(kFineBins + kCoarseBins + 1, 0) {}
 
-  void record(std::int64_t start_ns, bool on_time) {
-    if (!on_time) ++misses_;
-    if (have_last_) {
-      const std::int64_t period = start_ns - last_ns_;
-      sum_period_ns_ += static_cast<double>(period);
-      const std::int64_t jitter_ns = period > nominal_ns_ ? period - nominal_ns_ : nominal_ns_ - period;
-      max_jitter_ns_ = std::max(max_jitter_ns_, jitter_ns);
-      ++bins_[static_cast<std::size_t>(bin_of(jitter_ns))];
-      ++periods_;
+  void record(std::int64_t ns) {
+    if (ns < 0) ns = 0;
+    max_ns_ = std::max(max_ns_, ns);
+    ++bins_[static_cast<std::size_t>(bin_of(ns))];
+    ++count_;
+  }
+  std::uint64_t count() const { return count_; }
+  double max_us() const { return static_cast<double>(max_ns_) / 1e3; }
+  // Nearest rank, as tools::quantile_of_sorted (the value at rank round(q (n - 1)) from 0), read
+  // off as its bin's upper edge: never below the value, at most a bin width above it, and never
+  // above the exact maximum. 0 when empty.
+  double quantile_us(double q) const {
+    if (count_ == 0) return 0;
+    const std::uint64_t rank = static_cast<std::uint64_t>(std::llround(q * static_cast<double>(count_ - 1))) + 1;
+    std::uint64_t seen = 0;
+    for (std::size_t b = 0; b < bins_.size(); ++b) {
+      seen += bins_[b];
+      if (seen >= rank) return std::min(bin_upper_us(static_cast<int>(b)), max_us());
     }
-    last_ns_ = start_ns;
-    have_last_ = true;
+    return max_us();
   }
-  TimingSummary summarize() const {
-    TimingSummary s;
-    s.deadline_misses = misses_;
-    s.cycles = periods_;
-    if (periods_ == 0) return s;
-    s.mean_period_us = sum_period_ns_ / static_cast<double>(periods_) / 1e3;
-    s.p50_jitter_us = quantile_us(0.50);
-    s.p99_jitter_us = quantile_us(0.99);
-    s.max_jitter_us = static_cast<double>(max_jitter_ns_) / 1e3;
-    return s;
-  }
-  std::size_t misses() const { return misses_; }
 
-  // The bin of a jitter, and the upper edge of a bin in us (the overflow bin: the maximum).
-  static int bin_of(std::int64_t jitter_ns) {
-    const std::int64_t us = jitter_ns / 1000;
+  // The bin of a duration, and the upper edge of a bin in us (the overflow bin: the maximum).
+  static int bin_of(std::int64_t ns) {
+    const std::int64_t us = ns / 1000;
     if (us < kFineBins) return static_cast<int>(us);
     const std::int64_t coarse = (us - kFineBins) / 100;
     return coarse < kCoarseBins ? kFineBins + static_cast<int>(coarse) : kFineBins + kCoarseBins;
@@ -143,28 +139,48 @@ class CycleStats {
   double bin_upper_us(int bin) const {
     if (bin < kFineBins) return bin + 1.0;
     if (bin < kFineBins + kCoarseBins) return kFineBins + (bin - kFineBins + 1) * 100.0;
-    return static_cast<double>(max_jitter_ns_) / 1e3;
+    return max_us();
   }
 
  private:
-  // Nearest rank, as tools::quantile_of_sorted (the value at rank round(q (n - 1)) from 0), read
-  // off as its bin's upper edge: never below the value, at most a bin width above it, and never
-  // above the exact maximum.
-  double quantile_us(double q) const {
-    const std::uint64_t rank = static_cast<std::uint64_t>(std::llround(q * static_cast<double>(periods_ - 1))) + 1;
-    std::uint64_t seen = 0;
-    for (std::size_t b = 0; b < bins_.size(); ++b) {
-      seen += bins_[b];
-      if (seen >= rank) return std::min(bin_upper_us(static_cast<int>(b)), static_cast<double>(max_jitter_ns_) / 1e3);
-    }
-    return static_cast<double>(max_jitter_ns_) / 1e3;
-  }
-
-  std::int64_t nominal_ns_;
   std::vector<std::uint32_t> bins_;
-  std::uint64_t periods_ = 0;
+  std::uint64_t count_ = 0;
+  std::int64_t max_ns_ = 0;
+};
+
+// The statistics of the achieved period: each period's jitter |period - nominal| in a
+// DurationHistogram, the mean period and the deadline misses.
+class CycleStats {
+ public:
+  explicit CycleStats(std::int64_t nominal_ns) : nominal_ns_(nominal_ns) {}
+
+  void record(std::int64_t start_ns, bool on_time) {
+    if (!on_time) ++misses_;
+    if (have_last_) {
+      const std::int64_t period = start_ns - last_ns_;
+      sum_period_ns_ += static_cast<double>(period);
+      jitter_.record(period > nominal_ns_ ? period - nominal_ns_ : nominal_ns_ - period);
+    }
+    last_ns_ = start_ns;
+    have_last_ = true;
+  }
+  TimingSummary summarize() const {
+    TimingSummary s;
+    s.deadline_misses = misses_;
+    s.cycles = jitter_.count();
+    if (s.cycles == 0) return s;
+    s.mean_period_us = sum_period_ns_ / static_cast<double>(s.cycles) / 1e3;
+    s.p50_jitter_us = jitter_.quantile_us(0.50);
+    s.p99_jitter_us = jitter_.quantile_us(0.99);
+    s.max_jitter_us = jitter_.max_us();
+    return s;
+  }
+  std::size_t misses() const { return misses_; }
+
+ private:
+  std::int64_t nominal_ns_;
+  DurationHistogram jitter_;
   double sum_period_ns_ = 0;
-  std::int64_t max_jitter_ns_ = 0;
   std::int64_t last_ns_ = 0;
   bool have_last_ = false;
   std::size_t misses_ = 0;
