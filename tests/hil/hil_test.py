@@ -29,6 +29,11 @@ Cases (docs/hil.md explains each and what it checks):
                      plant-killed (safe stop naming the joint), ctrl-killed (the drives' own
                      watchdog: ODrive IDLE with WATCHDOG_TIMER_EXPIRED, MIT limp), never-answers
                      (a clear error, exit 1) or malformed (counted and ignored, the run completes)
+  twobus P:WHAT      two buses (the bus and SECOND_IFACE, vcan5), joints 1-2 on the first and 3 on
+                     the second, P = cia402, odrive or mit (MIT reuses motor id 1 on the second bus):
+                     WHAT is lockstep (every column of the run equals the one-bus run, bit for
+                     bit; each bus carries only its own joints' frames; the summary has a line per
+                     bus) or plant-killed (the safe stop names the bus and reaches both buses)
 
 Exit status: 0 passed, 1 failed, 77 skipped (no vcan, no AF_CAN, a missing tool; the reason is
 printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), else
@@ -176,7 +181,7 @@ class Hil:
         return os.path.join(self.work, name)
 
     def start_plant(self, *flags, log=None):
-        cmd = [self.a.plant, "--iface", self.iface] + list(flags)
+        cmd = [self.a.plant] + self.iface_flags(flags) + list(flags)
         if log:
             cmd += ["--log", self.path(log)]
         self.plant_err = self.path("plant.stderr")
@@ -206,8 +211,12 @@ class Hil:
         print("plant stderr:\n" + err.rstrip(), flush=True)
         return rc, err, nodes
 
+    def iface_flags(self, flags):
+        """--iface the bus, unless the flags name their own interfaces (repeated --iface options add buses)."""
+        return [] if "--iface" in flags else ["--iface", self.iface]
+
     def ctrl_cmd(self, *flags):
-        return [self.a.ctrl, "--iface", self.iface] + list(flags)
+        return [self.a.ctrl] + self.iface_flags(flags) + list(flags)
 
     def run_ctrl(self, *flags, timeout_s=240):
         cmd = self.ctrl_cmd(*flags)
@@ -1109,6 +1118,101 @@ def case_protocol(h, spec):
     cases[what]()
 
 
+# ---------------------------------------------------------------------------------------------
+SECOND_IFACE = "vcan5"
+# Joints 1 and 2 on the first bus, joint 3 on the second; the node ids each bus knows.
+TWO_BUS = {"cia402": ["--buses", "0,0,1"], "odrive": ["--buses", "0,0,1"], "mit": ["--buses", "0,0,1", "--nodes", "1,2,1"]}
+TWO_BUS_NODES = {"cia402": ((1, 2), (3,)), "odrive": ((1, 2), (3,)), "mit": ((1, 2), (1,))}
+
+
+def node_of_frame(proto, can_id, data):
+    """The node a frame of the cyclic traffic belongs to; None for a frame of the whole bus (SYNC, NMT)."""
+    if proto == "cia402":
+        return can_id & 0x7F if can_id & 0x7F and can_id not in (0x080,) else None
+    if proto == "odrive":
+        return can_id >> 5
+    return data[0] if can_id == 0x000 and data else can_id  # MIT: replies carry the id in byte 0
+
+
+def need_second_bus():
+    if not os.path.exists("/sys/class/net/" + SECOND_IFACE):
+        print("FAIL: no %s for the second bus; run through tools/scripts/hil-tests" % SECOND_IFACE)
+        sys.exit(1)
+
+
+def case_twobus_lockstep(h, proto):
+    need_second_bus()
+    flags = PROTOCOL_FLAGS[proto]
+    h.start_plant("--lockstep", *flags)
+    rc1, out1, _, wall1 = h.run_ctrl("--lockstep", "--csv", h.path("one.csv"), *flags)
+    h.stop_plant()
+    two = ["--iface", h.iface + "," + SECOND_IFACE] + TWO_BUS[proto]
+    buses = [Bus(h.iface), Bus(SECOND_IFACE)]
+    h.start_plant("--lockstep", *flags, *two)
+    rc2, out2, err2, wall2 = h.run_ctrl("--lockstep", "--csv", h.path("two.csv"), *flags, *two)
+    prc, perr, _ = h.stop_plant()
+    for b in buses:
+        b.close()
+    check(rc1 == 0 and rc2 == 0, "one-bus and two-bus runs exit 0 (got %d, %d)" % (rc1, rc2))
+    check(prc == 0, "the two-bus plant exits 0 on SIGTERM")
+    if rc1 != 0 or rc2 != 0:
+        return
+    one = load_csv(h.path("one.csv"))
+    two_rows = load_csv(h.path("two.csv"))
+    cols = [c for c in one[0].keys() if c not in ("period_us", "compute_us")]
+    same = len(one) == len(two_rows) and all(r[c] == q[c] for r, q in zip(one, two_rows) for c in cols)
+    check(same, "%s: the two-bus run equals the one-bus run in every column but the timing (%d rows)" % (proto, len(two_rows)))
+    for b, (name, nodes) in enumerate(zip((h.iface, SECOND_IFACE), TWO_BUS_NODES[proto])):
+        line = re.search(r"bus %d \(%s\): frames out (\d+), in (\d+) \(([\d.]+) per cycle\), load .* ([\d.]+) %% nominal" % (b, name), out2)
+        check(line is not None, "the summary has a line for bus %d (%s)" % (b, name))
+        seen = {node_of_frame(proto, i, d) for _, i, d in buses[b].snapshot()} - {None}
+        check(seen <= set(nodes) and seen, "bus %d (%s) carried frames of its own nodes %s only (saw %s)" % (b, name, nodes, sorted(seen)))
+    print("info: %s lockstep wall time one bus %.1f s, two buses %.1f s" % (proto, wall1, wall2))
+
+
+def case_twobus_plant_killed(h, proto):
+    need_second_bus()
+    flags = PROTOCOL_FLAGS[proto] + ["--iface", h.iface + "," + SECOND_IFACE] + TWO_BUS[proto]
+    buses = [Bus(h.iface), Bus(SECOND_IFACE)]
+    h.start_plant("--lockstep", *flags)
+    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed", *flags)
+    print("$ " + " ".join(cmd), flush=True)
+    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    started = (lambda i, d: is_running_rpdo(i, d)) if proto == "cia402" else protocol_run_started(proto)
+    check(buses[0].wait_for(started, 60) is not None, "the controller reached cyclic operation")
+    time.sleep(0.5)
+    t_kill = time.monotonic()
+    h.plant_proc.kill()
+    h.plant_proc.wait()
+    out, err = ctrl_output(ctrl, 30)
+    time.sleep(0.1)
+    for b in buses:
+        b.close()
+    print("ctrl exit %d\nctrl stdout:\n%s\nctrl stderr:\n%s" % (ctrl.returncode, out.rstrip(), err.rstrip()))
+    check(ctrl.returncode == 3, "the controller exits 3 (got %d)" % ctrl.returncode)
+    m = re.search(r"SAFE STOP: node (\d+) on bus (\d) \((vcan\d+)\): ", err)
+    check(m is not None, "the message names the node, its bus and the interface (%s)" % err.strip().splitlines()[-1:])
+    # The stop reached both buses: each bus saw its protocol's stop after the kill.
+    for b, name in enumerate((h.iface, SECOND_IFACE)):
+        after = [(i, d) for t, i, d in buses[b].snapshot() if t > t_kill]
+        if proto == "cia402":
+            stop = [1 for i, d in after if 0x201 <= i <= 0x27F and len(d) == 4 and struct.unpack("<Hh", d) in ((0x0002, 0), (0x0000, 0))]
+        elif proto == "odrive":
+            stop = [1 for i, d in after if i & 0x1F == 0x02]  # Estop
+        else:
+            stop = [1 for i, d in after if d == b"\xff" * 7 + b"\xfd"]  # exit motor mode
+        check(bool(stop), "bus %d (%s) got the safe stop after the kill" % (b, name))
+
+
+def case_twobus(h, spec):
+    proto, _, what = spec.partition(":")
+    cases = {"lockstep": case_twobus_lockstep, "plant-killed": case_twobus_plant_killed}
+    if proto not in PROTOCOL_FLAGS or what not in cases:
+        check(False, "twobus case: unknown '%s' (cia402|odrive|mit : lockstep|plant-killed)" % spec)
+        return
+    cases[what](h, proto)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     for f in ("--plant", "--ctrl", "--sim", "--bound", "--work"):
@@ -1127,7 +1231,7 @@ def main():
              "tshark": lambda: case_tshark(h), "supervision": lambda: case_supervision(h),
              "duplicate-node": lambda: case_duplicate_node(h), "stall": lambda: case_stall(h),
              "impaired": lambda: case_impaired(h, a.arg), "soak": lambda: case_soak(h, a.arg),
-             "protocol": lambda: case_protocol(h, a.arg)}
+             "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)
         return 2

@@ -20,9 +20,12 @@
 #include <ctime>
 #include <initializer_list>
 #include <string>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include "minorctl/platform/socketcan.hpp"
+#include "minorctl/platform/socketcan_set.hpp"
 
 namespace {
 
@@ -34,6 +37,7 @@ using minorctl::platform::CanIdFilter;
 using minorctl::platform::SocketCan;
 using minorctl::platform::SocketCanError;
 using minorctl::platform::SocketCanOptions;
+using minorctl::platform::SocketCanSet;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::int32_t kWaitUs = 2'000'000;  // generous: user-mode Linux is slow, never hit when all is well
@@ -444,6 +448,93 @@ TEST(SocketCanHil, DownInterfaceIsAnErrorThatNamesIt) {
   EXPECT_EQ(bus.error(), SocketCanError::kInterfaceDown) << bus.error_message();
   EXPECT_NE(std::strstr(bus.error_message(), down), nullptr) << bus.error_message();
   EXPECT_NE(std::strstr(bus.error_message(), "down"), nullptr) << bus.error_message();
+}
+
+// --- SocketCanSet: several interfaces as one stream (the second bus is vcan5, which hil-tests brings up) ---
+constexpr const char* kSecondIface = "vcan5";
+
+#define SKIP_WITHOUT_SECOND_VCAN()                                                                     \
+  do {                                                                                                 \
+    SKIP_WITHOUT_VCAN();                                                                               \
+    if (if_nametoindex(kSecondIface) == 0) GTEST_SKIP() << "no " << kSecondIface << ": run through tools/scripts/hil-tests"; \
+  } while (0)
+
+struct TwoBuses {
+  TwoBuses()
+      : tx{SocketCan::open(test_iface()), SocketCan::open(kSecondIface)},
+        rx{SocketCan::open(test_iface()), SocketCan::open(kSecondIface)} {
+    for (auto* s : {&tx[0], &tx[1], &rx[0], &rx[1]}) EXPECT_TRUE(s->is_open()) << s->error_message();
+    drain(rx[0]);
+    drain(rx[1]);
+  }
+  SocketCanSet set() {
+    ptrs = {&rx[0], &rx[1]};
+    return SocketCanSet(std::span<SocketCan* const>(ptrs.data(), ptrs.size()));
+  }
+  std::array<SocketCan, 2> tx, rx;
+  std::array<SocketCan*, 2> ptrs{};
+};
+
+TEST(SocketCanSetHil, ReceivesFromEveryInterfaceAndSaysWhich) {
+  SKIP_WITHOUT_SECOND_VCAN();
+  TwoBuses b;
+  SocketCanSet set = b.set();
+  ASSERT_TRUE(set.valid());
+  ASSERT_EQ(b.tx[1].send(make_frame(0x203, {3})), IoStatus::kOk);
+  ASSERT_EQ(b.tx[0].send(make_frame(0x201, {1})), IoStatus::kOk);
+  std::array<std::uint32_t, 2> got_id{};
+  for (int k = 0; k < 2; ++k) {
+    Received got;
+    std::size_t which = 9;
+    ASSERT_EQ(set.receive(got, which, kWaitUs), IoStatus::kOk);
+    ASSERT_LT(which, 2u);
+    got_id[which] = got.frame.id;
+  }
+  EXPECT_EQ(got_id[0], 0x201u);  // the frame sent on the first interface came from the first socket
+  EXPECT_EQ(got_id[1], 0x203u);
+}
+
+TEST(SocketCanSetHil, ServesTheInterfacesInTurnSoABusyBusCannotStarveAQuietOne) {
+  SKIP_WITHOUT_SECOND_VCAN();
+  TwoBuses b;
+  SocketCanSet set = b.set();
+  for (std::uint8_t k = 0; k < 6; ++k) ASSERT_EQ(b.tx[0].send(make_frame(0x201, {k})), IoStatus::kOk);
+  for (std::uint8_t k = 0; k < 2; ++k) ASSERT_EQ(b.tx[1].send(make_frame(0x203, {k})), IoStatus::kOk);
+  // Wait until all eight are queued, then read them: the two of the quiet bus come within the first four.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<std::size_t> order;
+  Received got;
+  std::size_t which = 0;
+  while (order.size() < 8 && set.receive(got, which, kWaitUs) == IoStatus::kOk) order.push_back(which);
+  ASSERT_EQ(order.size(), 8u);
+  EXPECT_EQ(std::count(order.begin(), order.begin() + 4, std::size_t{1}), 2) << "the quiet bus waited behind the busy one";
+}
+
+TEST(SocketCanSetHil, TimesOutAfterTheTimeoutOnEveryInterface) {
+  SKIP_WITHOUT_SECOND_VCAN();
+  TwoBuses b;
+  for (auto& r : b.rx) ASSERT_EQ(r.set_filter(CanIdFilter{}), SocketCanError::kNone);  // nothing else may wake it
+  SocketCanSet set = b.set();
+  Received got;
+  std::size_t which = 0;
+  const auto t0 = Clock::now();
+  EXPECT_EQ(set.receive(got, which, 200'000), IoStatus::kTimeout);
+  const auto waited_us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
+  EXPECT_GE(waited_us, 100'000);
+  EXPECT_LT(waited_us, 30'000'000) << "a timeout must end the wait";
+  EXPECT_EQ(set.receive(got, which, 0), IoStatus::kTimeout);
+}
+
+TEST(SocketCanSetHil, AClosedOrMissingSocketMakesTheSetInvalid) {
+  SocketCan closed;
+  std::array<SocketCan*, 1> one{&closed};
+  SocketCanSet set(std::span<SocketCan* const>(one.data(), one.size()));
+  EXPECT_FALSE(set.valid());
+  Received got;
+  std::size_t which = 0;
+  EXPECT_EQ(set.receive(got, which, 1000), IoStatus::kNotOpen);
+  SocketCanSet empty{std::span<SocketCan* const>()};
+  EXPECT_FALSE(empty.valid());
 }
 
 }  // namespace

@@ -34,3 +34,8 @@ if(TARGET minorctl-decode AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME DecodeCliContract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/decode_cli_test.sh $<TARGET_FILE:minorctl-decode>)
   set_tests_properties(DecodeCliContract PROPERTIES LABELS unit)
 endif()
+# The drive flags minorctl-ctrl and minorctl-plant share (interfaces, buses, nodes), and the per-bus traffic of the summary.
+minorctl_add_test(tools_drive_flags_test LABEL unit SOURCES drive_flags_test.cpp)
+target_link_libraries(tools_drive_flags_test PRIVATE minorctl_tools_common)
+minorctl_add_test(tools_bus_traffic_test LABEL unit SOURCES bus_traffic_test.cpp)
+target_link_libraries(tools_bus_traffic_test PRIVATE minorctl_tools_common)
