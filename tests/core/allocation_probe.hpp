@@ -10,7 +10,6 @@
 //     build is RelWithDebInfo (NDEBUG), where eigen_assert is compiled out, so eigen_assert is
 //     defined here to record the failure instead.
 // Both macros must be seen by every Eigen include of the translation unit, hence "first".
-// (The same probe as no_allocation_test.cpp's, which can include this header instead of its copy.)
 #if defined(EIGEN_CORE_H) || defined(EIGEN_CORE_MODULE_H)
 #error "allocation_probe.hpp must be included before any Eigen header"
 #endif
