@@ -412,7 +412,7 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
                 static_cast<unsigned long long>(overruns.overruns()), static_cast<unsigned long long>(overruns.late_starts()),
                 static_cast<unsigned long long>(overruns.stale_feedback()), overruns.longest_run(),
                 static_cast<long long>(overruns.worst_late_us()), rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
-    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (node mask) 0x%X, "
+    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (joint mask) 0x%X, "
                 "send failures %u, missed feedback %llu, protocol %s\n",
                 seq.group().malformed_frames(), seq.group().foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures(),
                 static_cast<unsigned long long>(seq.group().missed_feedback_cycles()), bus::to_string(Bus::kProtocol));
