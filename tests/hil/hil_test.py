@@ -403,6 +403,9 @@ def case_supervision(h):
     controller stops before that torque goes out, names the bound and the joint, and exits 3."""
     h.start_plant("--lockstep")
     rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "hollerbach-suh", "--csv", h.path("ctrl.csv"))
+    # The safe stop's last frames may still wait in the plant's socket when the controller exits (a
+    # loaded machine): give the plant time to act on them before it is stopped.
+    time.sleep(0.5)
     prc, perr, nodes = h.stop_plant()
     check(rc == 3, "minorctl-ctrl exits 3 when a bound is crossed (got %d)" % rc)
     m = re.search(r"SAFE STOP: supervision: (.*?): joint (\d), (\S+) against the bound (\S+), at t = (\S+) s", err)
