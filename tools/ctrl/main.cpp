@@ -28,6 +28,7 @@
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
 #include "minorctl/tools/bus_traffic.hpp"
+#include "minorctl/tools/can_buses.hpp"
 #include "minorctl/supervision/overrun_monitor.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -503,17 +504,12 @@ int main(int argc, char** argv) {
   // One socket per bus, each filtered to its own nodes' frames.
   const std::vector<std::string>& ifaces = drive_flags.ifaces;
   const std::size_t n_buses = ifaces.size();
-  std::vector<platform::SocketCan> sockets;
-  for (const std::string& name : ifaces) {
-    sockets.push_back(platform::SocketCan::open(name));
-    if (!sockets.back().is_open()) {
-      std::fprintf(stderr, "minorctl-ctrl: error: %s\n", sockets.back().error_message());
-      return 1;
-    }
+  tools::CanBuses sockets;
+  if (!sockets.open(ifaces, error)) {
+    std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
+    return 1;
   }
-  std::vector<platform::SocketCan*> socket_ptrs;
-  for (auto& sk : sockets) socket_ptrs.push_back(&sk);
-  platform::SocketCanSet can{std::span<platform::SocketCan* const>(socket_ptrs)};
+  platform::SocketCanSet& can = sockets.set();
 
   RunContext ctx;
   ctx.ifaces = ifaces;

@@ -27,6 +27,7 @@
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
+#include "minorctl/tools/can_buses.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/drive_flags.hpp"
@@ -404,17 +405,12 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::vector<platform::SocketCan> sockets;
-  for (const std::string& name : drive_flags.ifaces) {
-    sockets.push_back(platform::SocketCan::open(name, platform::SocketCanOptions{}));
-    if (!sockets.back().is_open()) {
-      std::fprintf(stderr, "minorctl-plant: error: %s\n", sockets.back().error_message());
-      return 1;
-    }
+  tools::CanBuses sockets;
+  if (!sockets.open(drive_flags.ifaces, error)) {
+    std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
+    return 1;
   }
-  std::vector<platform::SocketCan*> socket_ptrs;
-  for (auto& sk : sockets) socket_ptrs.push_back(&sk);
-  platform::SocketCanSet can{std::span<platform::SocketCan* const>(socket_ptrs)};
+  platform::SocketCanSet& can = sockets.set();
   const Arm arm = Arm::uniform_rods(1.0, 10.0, gravity);
   const double deg = M_PI / 180.0;
   JointState<Arm> initial{};
