@@ -301,8 +301,8 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     first = false;
     seq.begin_cycle(now_us());
     ++cycles;
+    ctl.begin_collection(start_ns);  // first: the traffic of the run counts from this cycle's SYNC on
     ctl.flush();
-    ctl.begin_collection(start_ns);
     // Collect this cycle's feedback: lockstep waits (up to the timeout), real time until half the period.
     const std::int64_t collect_until =
         start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9) : static_cast<std::int64_t>(period_s * 0.5e9));
