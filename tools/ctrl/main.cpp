@@ -1,4 +1,5 @@
-// minorctl-ctrl: the controller, over CiA 402, ODrive CAN Simple or MIT-mode drives (--protocol).
+// minorctl-ctrl: the controller, over CiA 402, ODrive CAN Simple or MIT-mode drives (--protocol),
+// on one CAN bus or several (--iface vcan0,vcan1 --buses 0,0,1: one cycle serves every bus).
 // bus::ControllerSequence runs it: bring-up (CiA 402: boot-up, SDO configuration, NMT start),
 // enabling while the controller holds the arm, then the chosen law at the control rate (feedback
 // in, law, torques out), hold, a ramp of the torque to zero, disable. Any fault gives the
