@@ -1,5 +1,7 @@
 # Hardware-in-the-loop tests (label hil): minorctl-ctrl against minorctl-plant in closed loop over
-# a vcan interface. Run them through tools/scripts/hil-tests (inside tools/scripts/with-vcan); with
+# a vcan interface. Built with ASan (run-tests sanitize) they run only on a kernel with vcan: ASan's
+# shadow memory does not fit a user-mode Linux process's address space, so there every instrumented
+# program aborts at start. Run them through tools/scripts/hil-tests (inside tools/scripts/with-vcan); with
 # no vcan or no AF_CAN they report SKIPPED with the reason (exit 77). docs/hil.md explains them.
 if(NOT (TARGET minorctl-plant AND TARGET minorctl-ctrl AND TARGET minorctl-sim AND TARGET minorctl-impair))
   return()
