@@ -1,13 +1,14 @@
 #pragma once
 // One arm's runs of minorctl-sim: every method over the arm's scenario, the CSVs and the summary.
-// A template, instantiated once per arm in its own translation unit (run_<arm>.cpp), so that the
-// arms compile in parallel and in bounded memory.
+// A template, instantiated once per arm type in its own translation unit (run_planar3.cpp,
+// run_serial7_m3.cpp, run_serial7_m6.cpp), so that they compile in parallel and in bounded memory.
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "minorctl/minorctl.hpp"
+#include "minorctl/models/scenarios.hpp"
 #include "minorctl/tools/run_log.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
 
@@ -145,16 +146,24 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
 
 struct StudyRequest;  // study.hpp: --study and its flags
 
-// The per-arm entry points (run_<arm>.cpp); task_pose selects M = 6 on the spatial arms.
+// The entry points, one per arm type. The Panda and the iiwa 14 are both SerialArm<7, M>: one
+// translation unit per task dimension (M = 3 position, M = 6 pose) instantiates the laws once for
+// both, `arm` choosing the scenario ("panda" or "iiwa14").
 int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
                 bool summary);
-int run_panda(bool task_pose, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-              const std::string& csv_dir, bool summary);
-int run_iiwa14(bool task_pose, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-               const std::string& csv_dir, bool summary);
-// minorctl-sim --study on each arm (study.hpp).
+int run_serial7_m3(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+                   const std::string& csv_dir, bool summary);
+int run_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+                   const std::string& csv_dir, bool summary);
+// minorctl-sim --study on each arm type (study.hpp).
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
-int study_panda(bool task_pose, const tools::ScenarioFlags& flags, const StudyRequest& request);
-int study_iiwa14(bool task_pose, const tools::ScenarioFlags& flags, const StudyRequest& request);
+int study_serial7_m3(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
+int study_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
+
+// The default scenario of a 7-joint arm by name: the Panda's unless `arm` is "iiwa14".
+template <int M>
+Scenario<SerialArm<7, M, double>> serial7_scenario(const std::string& arm) {
+  return arm == "iiwa14" ? models::iiwa14_scenario<M>() : models::panda_scenario<M>();
+}
 
 }  // namespace minorctl::sim
