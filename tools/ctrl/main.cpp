@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "minorctl/bus/controller_sequence.hpp"
+#include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"
 #include "minorctl/mit/mit_bus.hpp"
 #include "minorctl/odrive/odrive_bus.hpp"
-#include "minorctl/core/hold_torque.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
@@ -267,15 +267,13 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   tools::RunSummary<kN, 2> sum;  // over t = 0 .. passes T, as minorctl-sim's; the hold is in the CSV only
   tools::CycleStats stats(static_cast<std::int64_t>(period_s * 1e9));
 
-  AnyLaw<Arm> law(method, sc.arm, sc.law);
-  Supervisor<double, kN> supervisor(c.supervision_limits);
   const std::int64_t period_ns = static_cast<std::int64_t>(period_s * 1e9);
   OverrunMonitor overruns({static_cast<std::int64_t>(overrun_tolerance_periods * period_s * 1e6), max_overruns});
-  const BackAndForthTrajectory<double, 2> path(
-      StraightLineTrajectory<double, 2>(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s), passes);
+  using Path = BackAndForthTrajectory<double, 2>;
+  const Path path(StraightLineTrajectory<double, 2>(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s), passes);
+  bus::CycleTorque<Arm, Path> cycle_torque(sc.arm, method, sc.law, path, period_s, c.supervision_limits, c.supervision_enabled);
+  const Supervisor<double, kN>& supervisor = cycle_torque.supervisor();
   Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), tau = Vec<double, kN>::Zero();
-  StepOutput<double, kN> step_out;
-  StepInput<double, kN, 2> step_in;
   std::uint32_t saturated_mask = 0;
   std::uint64_t stale_cycles = 0;
   std::string stop_reason;
@@ -326,39 +324,23 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     if (seq.group().missed_feedback_cycles() > missed_before) ++stale_cycles;
     if (duty == bus::Duty::kStop) break;
 
-    if (duty == bus::Duty::kHold) {
-      tau = hold_torque(sc.arm, q, dq, seq.hold_position_rad(), sc.law.joint);
-    } else if (duty == bus::Duty::kRun) {
-      const int run_index = seq.run_index();
-      const double t_s = run_index * period_s;
-      step_in.q_rad = q;
-      step_in.dq_radps = dq;
-      step_in.target = path.at(t_s);
-      const StepStatus st = law.step(step_in, step_out);
-      if (is_fault(st)) {
-        stop_reason = std::string("law: ") + to_string(method) + " returned " + to_string(st);
-        break;
-      }
-      const double task_err_m = (step_in.target.position_m - sc.arm.forward_kinematics(q)).norm();
-      // The time since the last cycle: one period in lockstep, the clock's in real time (a late
-      // cycle's larger position change is not a jump).
-      const double elapsed_s = (lockstep || this_period_us <= 0) ? period_s : this_period_us * 1e-6;
-      if (!supervisor.check(q, dq, task_err_m, step_out, elapsed_s) && c.supervision_enabled) {
-        stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), t_s);
-        break;  // before this cycle's torque goes out: the safe stop sends zero instead
-      }
-      tau = step_out.torque_Nm;
+    // The time since the last cycle: one period in lockstep, the clock's in real time.
+    const double elapsed_s = (lockstep || this_period_us <= 0) ? period_s : this_period_us * 1e-6;
+    const bus::CycleVerdict verdict =
+        cycle_torque.compute(duty, seq.run_index(), seq.hold_position_rad(), q, dq, elapsed_s, tau);
+    if (verdict == bus::CycleVerdict::kLawFault) {
+      stop_reason = std::string("law: ") + to_string(method) + " returned " + to_string(cycle_torque.law_status());
+      break;
+    }
+    if (verdict == bus::CycleVerdict::kBoundCrossed) {
+      stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
+      break;  // before this cycle's torque goes out: the safe stop sends zero instead
+    }
+    if (duty == bus::Duty::kRun) {
       LoggedCycle lc;
-      lc.row.t_s = t_s;
-      lc.row.q_rad = q;
-      lc.row.dq_radps = dq;
-      lc.row.tau_Nm = tau;
-      lc.row.minors = minors(sc.arm.jacobian(q));
-      lc.row.measure = minor_measure<double, tools::RunRow<kN, 2>::kMinors>(lc.row.minors);
-      lc.row.task_err_m = task_err_m;
-      lc.row.status = st;
+      lc.row = cycle_torque.row();
       lc.period_us = this_period_us;
-      if (run_index < path_samples) sum.add(lc.row);
+      if (seq.run_index() < path_samples) sum.add(lc.row);
       if (log.size() < log.capacity()) log.push_back(lc);
     }
     // A torque computed from a joint state older than one period (the host stalled inside this

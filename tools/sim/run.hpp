@@ -34,23 +34,8 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
   if (csv) std::fprintf(csv, "%s\n", tools::csv_header<N, M>().c_str());
   typename Arm::Data d;
   simulate(sc, method, [&](const Sample<Arm>& s) {
-    tools::RunRow<N, M> row;
-    row.t_s = s.t_s;
-    row.q_rad = s.state.q_rad;
-    row.dq_radps = s.state.dq_radps;
-    row.tau_Nm = s.output.torque_Nm;
-    sc.arm.compute_frames(d, s.state.q_rad);
-    sc.arm.compute_kinematics(d, s.state.dq_radps);
-    row.minors = minors(d.J, sc.arm.minor_mask());
-    row.measure = minor_measure<double, tools::RunRow<N, M>::kMinors, N, M>(row.minors, sc.arm.minor_mask());
-    const auto e = sc.arm.task_error(d, s.input.target.position_m);
-    row.task_err_m = e.template head<(M == 2 ? 2 : 3)>().norm();
-    if constexpr (M == 6) row.orient_err_rad = e.template tail<3>().norm();
-    if constexpr (M != 2) {
-      for (int j = 0; j < N; ++j) row.joint_m[j] = d.p[j];
-      row.tool_m = d.p_tool;
-    }
-    row.status = s.output.status;
+    const tools::RunRow<N, M> row = make_row(sc.arm, d, s.t_s, s.state.q_rad, s.state.dq_radps, s.output.torque_Nm,
+                                             s.input.target.position_m, s.output.status);
     res.summary.add(row);
     res.min_q_rad = res.min_q_rad.cwiseMin(row.q_rad);
     res.max_q_rad = res.max_q_rad.cwiseMax(row.q_rad);

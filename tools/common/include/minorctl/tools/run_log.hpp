@@ -1,8 +1,8 @@
 #pragma once
-// What the host programs record of a closed-loop run: one CSV row per sample and the summary
-// statistics (peak and RMS torque norm, minors, task error). Shared by minorctl-sim and
-// minorctl-ctrl so both write the same columns. N joints, M task coordinates (2: the planar
-// arm; 3: a spatial arm's tool position; 6: its pose).
+// What the host programs write of a closed-loop run (core/run_summary.hpp holds the rows and the
+// statistics, which the firmware keeps too): the CSV columns and the summary table. Shared by
+// minorctl-sim and minorctl-ctrl so both write the same columns. N joints, M task coordinates
+// (2: the planar arm; 3: a spatial arm's tool position; 6: its pose).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -10,30 +10,12 @@
 #include <vector>
 
 #include "minorctl/core/combinatorics.hpp"
-#include "minorctl/core/minor_mask.hpp"
-#include "minorctl/core/minors.hpp"
-#include "minorctl/core/step_types.hpp"
+#include "minorctl/core/run_summary.hpp"
 
 namespace minorctl::tools {
 
-// One sample of a run, in SI units.
-template <int N, int M = 2>
-struct RunRow {
-  static constexpr int kMinors = binomial(N, M);
-  static constexpr bool kSpatial = M != 2;
-  double t_s = 0;
-  Vec<double, N> q_rad = Vec<double, N>::Zero();
-  Vec<double, N> dq_radps = Vec<double, N>::Zero();
-  Vec<double, N> tau_Nm = Vec<double, N>::Zero();
-  Vec<double, kMinors> minors = Vec<double, kMinors>::Zero();  // masked ones 0
-  double measure = 0;        // H of Eq. (7) over the kept minors
-  double task_err_m = 0;     // |p_d - p|
-  double orient_err_rad = 0; // |log(R_d R^T)| (pose task only)
-  // Spatial arms: the joint origins and the tool point, base frame (for the plots).
-  std::array<Vec<double, 3>, N> joint_m{};
-  Vec<double, 3> tool_m = Vec<double, 3>::Zero();
-  StepStatus status = StepStatus::kOk;
-};
+using minorctl::RunRow;
+using minorctl::RunSummary;
 
 // "12", "123456": the 1-based joints of minor c.
 template <int N, int M>
@@ -92,58 +74,6 @@ std::string csv_row(const RunRow<N, M>& r) {
   line += to_string(r.status);
   return line;
 }
-
-template <int N, int M = 2>
-struct RunSummary {
-  static constexpr int kMinors = binomial(N, M);
-  MinorMask<N, M> mask = MinorMask<N, M>::all();  // the minors watched (a masked one is 0 throughout)
-  int samples = 0;
-  double peak_tau_norm_Nm = 0;
-  double sum_tau_norm2 = 0;
-  Vec<double, kMinors> smallest_abs_minor = Vec<double, kMinors>::Constant(INFINITY);
-  Vec<double, kMinors> first_minor = Vec<double, kMinors>::Zero();
-  bool minor_sign_changed = false;
-  double final_task_err_m = 0;
-  double max_task_err_m = 0;
-  double max_orient_err_rad = 0;
-  Vec<double, N> peak_abs_tau_Nm = Vec<double, N>::Zero();
-  StepStatus worst_status = StepStatus::kOk;
-  // The run was cut short by a safe stop (a fault or a crossed bound): the status column says
-  // "stopped" whatever the law reported, since the run did not succeed.
-  bool stopped = false;
-
-  void add(const RunRow<N, M>& r) {
-    const double n = r.tau_Nm.norm();
-    peak_tau_norm_Nm = std::fmax(peak_tau_norm_Nm, n);
-    sum_tau_norm2 += n * n;
-    peak_abs_tau_Nm = peak_abs_tau_Nm.cwiseMax(r.tau_Nm.cwiseAbs());
-    if (samples == 0) first_minor = r.minors;
-    for (int c = 0; c < kMinors; ++c) {
-      if (!mask.kept[c]) continue;
-      smallest_abs_minor[c] = std::fmin(smallest_abs_minor[c], std::fabs(r.minors[c]));
-      // A sign change: strictly opposite signs, or a minor that reached exactly zero.
-      if (r.minors[c] * first_minor[c] <= 0) minor_sign_changed = true;
-    }
-    final_task_err_m = r.task_err_m;
-    max_task_err_m = std::fmax(max_task_err_m, r.task_err_m);
-    max_orient_err_rad = std::fmax(max_orient_err_rad, r.orient_err_rad);
-    worst_status = worst(worst_status, r.status);
-    ++samples;
-  }
-  double rms_tau_norm_Nm() const { return samples > 0 ? std::sqrt(sum_tau_norm2 / samples) : 0.0; }
-  // The smallest |minor| reached over the kept minors, and which (-1 if none is kept).
-  int smallest_kept_minor(double& value) const {
-    int best = -1;
-    value = INFINITY;
-    for (int c = 0; c < kMinors; ++c) {
-      if (mask.kept[c] && smallest_abs_minor[c] < value) {
-        value = smallest_abs_minor[c];
-        best = c;
-      }
-    }
-    return best;
-  }
-};
 
 // The summary table: one line per method. Up to 7 kept minors get a column each; with more, one
 // column gives the smallest kept minor reached and which it was.

@@ -1,28 +1,21 @@
 #pragma once
-// The supervision flags of minorctl-ctrl (GNU style, CLI11) and the summary line they report.
-// Defaults suit the paper's arm (1 m, 10 kg rods): 0.05 m of task error, 10 rad/s and 1000 N m per
-// joint, no position range; the proposed law's run stays well inside them (peak |dq_j| 1.6 rad/s,
-// peak |tau_j| 407 N m, largest task error 0.013 m, docs/hil.md).
+// The supervision flags of minorctl-ctrl (GNU style, CLI11) and the summary line they report. The
+// bounds and their defaults are supervision/supervision_bounds.hpp's, which the firmware uses too.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "minorctl/supervision/supervision_bounds.hpp"
 #include "minorctl/supervision/supervisor.hpp"
 
 namespace minorctl::tools {
 
-struct SupervisionFlags {
+struct SupervisionFlags : SupervisionBounds {
   bool enabled = true;
-  double task_error_max_m = 0.05;
-  double joint_torque_max_Nm = 1000;
-  double joint_velocity_max_radps = 10;
   std::vector<double> joint_min_deg;  // empty: no range
   std::vector<double> joint_max_deg;
-  double position_rate_max_radps = 0;  // 0: twice the velocity limit
-  double near_singular_max_s = 0.5;
-  double saturated_max_s = 0.1;
 
   void add_to(CLI::App& app) {
     app.add_flag("!--no-supervision", enabled, "do not watch the bounds below (the run is not checked)");
@@ -66,11 +59,10 @@ struct SupervisionFlags {
       return true;
     };
     if (!range(joint_min_deg, "--joint-min") || !range(joint_max_deg, "--joint-max")) return false;
+    limits = SupervisionBounds::limits<N>(period_s);
     constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
     for (int j = 0; j < N; ++j) {
       auto& lim = limits.joints[static_cast<std::size_t>(j)];
-      lim.torque_max_Nm = joint_torque_max_Nm;
-      lim.dq_max_radps = joint_velocity_max_radps;
       if (!joint_min_deg.empty()) lim.q_min_rad = joint_min_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
       if (!joint_max_deg.empty()) lim.q_max_rad = joint_max_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
       if (!(lim.q_min_rad < lim.q_max_rad)) {
@@ -78,10 +70,6 @@ struct SupervisionFlags {
         return false;
       }
     }
-    limits.task_error_max_m = task_error_max_m;
-    limits.position_rate_max_radps = position_rate_max_radps > 0 ? position_rate_max_radps : 2 * joint_velocity_max_radps;
-    limits.near_singular_max_cycles = static_cast<std::int32_t>(near_singular_max_s / period_s + 0.5);
-    limits.saturated_max_cycles = static_cast<std::int32_t>(saturated_max_s / period_s + 0.5);
     return true;
   }
 };
