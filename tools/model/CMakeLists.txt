@@ -13,4 +13,8 @@ endif()
 add_executable(minorctl-model main.cpp urdf_chain.cpp)
 target_link_libraries(minorctl-model PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11 nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model)
+# Line tables only and -O1, as minorctl-sim: the dispatch over N = 4..8 instantiates the spatial
+# model five times, the second heaviest compile of the tree at -O2 -g, for a tool whose runs take
+# milliseconds. The arithmetic is the same IEEE arithmetic at any -O level (no -ffast-math).
+target_compile_options(minorctl-model PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
 install(TARGETS minorctl-model)
