@@ -62,3 +62,19 @@ foreach(proto cia402 odrive mit)
 endforeach()
 hil_case(HilTwoBuses_cia402_PlantKilledSafeStopsBothBuses twobus cia402:plant-killed)
 hil_case(HilTwoBuses_mit_PlantKilledSafeStopsBothBuses twobus mit:plant-killed)
+# The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a
+# build with toolchains/cortex-r5f.cmake under QEMU's ZCU102, its CAN0 bridged to the bus, against
+# minorctl-plant. Registered only when that build is named (labels hil and target).
+set(MINORCTL_R5F_BUILD_DIR "" CACHE PATH "A build of toolchains/cortex-r5f.cmake: adds the firmware HIL tests")
+if(MINORCTL_R5F_BUILD_DIR)
+  set(_image ${MINORCTL_R5F_BUILD_DIR}/platform/zynqmp/minorctl-can-master-r5f.elf)
+  foreach(what lockstep plant-killed)
+    set(_name HilFirmware_CanMaster_lockstep_MatchesCtrl)
+    if(what STREQUAL plant-killed)
+      set(_name HilFirmware_CanMaster_PlantKilledSafeStops)
+    endif()
+    add_test(NAME ${_name} COMMAND ${hil_driver} --firmware ${_image} firmware ${what})
+    set_tests_properties(${_name} PROPERTIES LABELS "hil;target" SKIP_RETURN_CODE 77 RESOURCE_LOCK minorctl_hil_bus
+      TIMEOUT 1500)
+  endforeach()
+endif()

@@ -35,6 +35,12 @@ Cases (docs/hil.md explains each and what it checks):
                      bit; each bus carries only its own joints' frames; the summary has a line per
                      bus) or plant-killed (the safe stop names the bus and reaches both buses)
 
+  firmware WHAT      the Cortex-R5F CAN master (--firmware IMAGE, run by --zynqmp-run under QEMU's ZCU102
+                     with CAN0 bridged to the bus) against minorctl-plant --lockstep: WHAT is
+                     lockstep (the run matches minorctl-ctrl's lockstep run within the quantisation
+                     bound: every plant step, peak |tau|, the path error; its candump decodes cleanly
+                     in tshark) or plant-killed (the firmware safe-stops, exit 6, naming a node)
+
 Exit status: 0 passed, 1 failed, 77 skipped (no vcan, no AF_CAN, a missing tool; the reason is
 printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), else
 $MINORCTL_TEST_IFACE (default vcan0).
@@ -988,23 +994,10 @@ def case_never_boots(h):
     check(wall < 1.5 + 3.0, "within the boot timeout 1.5 s (+3 s to start the process): %.2f s" % wall)
 
 
-def case_tshark(h):
-    need_tool("candump", "can-utils")
-    need_tool("tshark", "tshark")
-    dump = subprocess.Popen(["candump", "-l", h.iface], cwd=h.work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(0.3)
-    h.start_plant("--lockstep")
-    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", "--duration", "0.2")
-    h.stop_plant()
-    time.sleep(0.2)
-    dump.send_signal(signal.SIGINT)
-    dump.wait(timeout=10)
-    check(rc == 0, "the recorded run exits 0")
-    logs = glob.glob(os.path.join(h.work, "candump-*.log"))
-    if not check(len(logs) == 1, "candump -l wrote one log file"):
-        return
-    nframes = sum(1 for l in open(logs[0]) if l.strip())
-    r = subprocess.run(["tshark", "-r", logs[0], "-d", "can.subdissector,canopen", "-T", "fields", "-E", "separator=|",
+def check_tshark_canopen(log):
+    """A candump -l recording decodes in tshark's CANopen dissector: every frame, nothing malformed."""
+    nframes = sum(1 for l in open(log) if l.strip())
+    r = subprocess.run(["tshark", "-r", log, "-d", "can.subdissector,canopen", "-T", "fields", "-E", "separator=|",
                         "-e", "frame.number", "-e", "can.id", "-e", "_ws.col.Info", "-e", "_ws.malformed",
                         "-e", "_ws.expert.severity"], capture_output=True, text=True, timeout=120)
     check(r.returncode == 0, "tshark reads the recording (exit %d; %s)" % (r.returncode, r.stderr.strip()[-300:]))
@@ -1020,6 +1013,24 @@ def case_tshark(h):
                  "Default-SDO (tx): Initiate upload response"]:
         n = sum(1 for i in infos if i.startswith(kind))
         check(n > 0, "tshark names %d frame(s) '%s'" % (n, kind))
+
+
+def case_tshark(h):
+    need_tool("candump", "can-utils")
+    need_tool("tshark", "tshark")
+    dump = subprocess.Popen(["candump", "-l", h.iface], cwd=h.work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.3)
+    h.start_plant("--lockstep")
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", "--duration", "0.2")
+    h.stop_plant()
+    time.sleep(0.2)
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+    check(rc == 0, "the recorded run exits 0")
+    logs = glob.glob(os.path.join(h.work, "candump-*.log"))
+    if not check(len(logs) == 1, "candump -l wrote one log file"):
+        return
+    check_tshark_canopen(logs[0])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1216,11 +1227,161 @@ def case_twobus(h, spec):
     cases[what](h, proto)
 
 
+# ---------------------------------------------------------------------------------------------
+# The firmware as the CAN master: the Cortex-R5F image under QEMU, CAN0 bridged to the bus.
+def firmware_cmd(h):
+    if not h.a.firmware or not os.path.exists(h.a.firmware):
+        skip("no firmware image (--firmware; tools/scripts/firmware-hil builds it)")
+    need_tool("qemu-system-aarch64", "qemu-system-arm")
+    return [h.a.zynqmp_run, "--timeout", "600", "--can-bridge", h.iface, h.a.firmware]
+
+
+def firmware_values(out):
+    """The exact values the image prints: name -> float (from the IEEE bits where given)."""
+    values = {}
+    for name, dec, bits in re.findall(r"^(\S+) = (\S+)(?: (0x[0-9a-f]+))?$", out, re.M):
+        values[name] = struct.unpack("<d", int(bits, 16).to_bytes(8, "little"))[0] if bits and len(bits) == 18 else float(dec)
+    return values
+
+
+def ctrl_summary_row(out):
+    """minorctl-ctrl's summary table row of the proposed law: peak, rms, three minors, flip, final, max."""
+    m = re.search(r"^proposed +(\S+) +(\S+) +(\S+) +(\S+) +(\S+) +(yes|no) +(\S+) m +(\S+) m +(\S+)$", out, re.M)
+    return m
+
+
+def case_firmware_lockstep(h):
+    cmd = firmware_cmd(h)
+    a = h.a
+    # The reference: minorctl-ctrl's lockstep run, and the quantisation bound of the loop.
+    subprocess.run([a.bound, "--method", "proposed", "--out", h.path("bound.csv"), "--model", h.path("model.csv"),
+                    "--protocol", "cia402", "--model-hold", "2"], check=True)
+    h.start_plant("--lockstep", log="ctrl-plant.csv")
+    rc, out, err, wall_ctrl = h.run_ctrl("--lockstep", "--method", "proposed")
+    h.stop_plant()
+    check(rc == 0, "the reference minorctl-ctrl --lockstep run exits 0 (got %d)" % rc)
+    row = ctrl_summary_row(out)
+    check(row is not None, "minorctl-ctrl printed its summary row")
+    # The firmware's run, recorded.
+    need_tool("candump", "can-utils")
+    dump = subprocess.Popen(["candump", "-l", h.iface], cwd=h.work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.3)
+    h.start_plant("--lockstep", log="fw-plant.csv")
+    print("$ " + " ".join(cmd), flush=True)
+    t0 = time.monotonic()
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    wall_fw = time.monotonic() - t0
+    with open(h.path("firmware.out"), "w") as f:  # tools/scripts/firmware-hil prints its summary
+        f.write(r.stdout)
+    prc, perr, nodes = h.stop_plant()
+    time.sleep(0.2)
+    dump.send_signal(signal.SIGINT)
+    dump.wait(timeout=10)
+    print("firmware exit %d after %.1f s\nfirmware output:\n%s\nqemu stderr:\n%s" % (r.returncode, wall_fw, r.stdout.rstrip(),
+                                                                                     r.stderr.rstrip()), flush=True)
+    check(r.returncode == 0, "the firmware exits 0 (got %d)" % r.returncode)
+    check("SAFE STOP" not in r.stdout, "no safe stop")
+    check("supervision: every bound held" in r.stdout, "the firmware's supervisor: every bound held")
+    check(plant_counter(perr, "drive faults") == 0 and plant_counter(perr, "malformed frames") == 0,
+          "the plant saw no drive fault and no malformed frame")
+    check(re.search(r"^bus: malformed frames 0, foreign frames 0, bus events 0,", r.stdout, re.M) is not None,
+          "the firmware saw no malformed or foreign frame and no bus event")
+    v = firmware_values(r.stdout)
+    if r.returncode != 0 or row is None:
+        return
+    # Step by step: the plant's two logs (the same arm, driven by the two controllers).
+    bound = load_csv(h.path("bound.csv"))
+    ref = load_csv(h.path("ctrl-plant.csv"))
+    fw = load_csv(h.path("fw-plant.csv"))
+    check(len(fw) == len(ref), "the plant stepped as often under the firmware as under minorctl-ctrl (%d, %d)"
+          % (len(fw), len(ref)))
+    # Each run is within B_i = 2 x (running envelope) of the model, as the lockstep case checks for
+    # minorctl-ctrl, so the two are within 2 B_i of each other. The plant's rows start with the
+    # enabling's steps, the bound's at t = 0: row i is taken against the envelope up to bound row i,
+    # which (running maximum) is at least the envelope up to its own sample.
+    env = {k: 0.0 for k in JOINT_COLS}
+    worst, identical, compared = 0.0, 0, 0
+    for i in range(min(len(fw), len(ref))):
+        bi = min(i, len(bound) - 1)
+        for k in JOINT_COLS:
+            env[k] = max(env[k], float(bound[bi]["e_" + k]))
+        same = True
+        for k in JOINT_COLS:
+            d = abs(float(fw[i][k]) - float(ref[i][k]))
+            same = same and d == 0
+            if env[k] > 0:
+                worst = max(worst, d / (4 * env[k]))
+            elif d > 0:
+                worst = max(worst, float("inf"))
+        identical += same
+        compared += 1
+    print("info: %d of %d plant steps identical under the firmware and minorctl-ctrl; worst |fw-ctrl| / 2B = %.3g"
+          % (identical, compared, worst))
+    check(worst <= 1.0, "every plant step under the firmware is within 2 B of minorctl-ctrl's")
+    # The summary: peak |tau| and the path error, within what the bound allows them to move.
+    e_tau = max(math.sqrt(sum(float(b["e_tau%d" % j]) ** 2 for j in (1, 2, 3))) for b in bound)
+    e_x = max(3 * float(b["e_q1"]) + 2 * float(b["e_q2"]) + float(b["e_q3"]) for b in bound)  # |dx| <= sum r_j |dq_j|
+    peak_c, max_c, final_c = float(row.group(1)), float(row.group(8)), float(row.group(7))
+    peak_f = v.get("summary.peak_tau_norm_Nm", float("nan"))
+    max_f = v.get("summary.max_task_err_m", float("nan"))
+    final_f = v.get("summary.final_task_err_m", float("nan"))
+    print("info: peak |tau| firmware %.6f, ctrl %.1f (bound 4 x %.3g); max path error firmware %.6f m, ctrl %.4f m "
+          "(bound 4 x %.3g m)" % (peak_f, peak_c, e_tau, max_f, max_c, e_x))
+    # ctrl's table rounds to 0.1 N m and 0.1 mm: that rounding is allowed on top.
+    check(abs(peak_f - peak_c) <= 4 * e_tau + 0.05, "peak |tau| matches minorctl-ctrl's within the bound")
+    check(abs(max_f - max_c) <= 4 * e_x + 5e-5 and abs(final_f - final_c) <= 4 * e_x + 5e-5,
+          "the path error (largest and final) matches minorctl-ctrl's within the bound")
+    check(int(v.get("summary.samples", -1)) == 1501, "the firmware ran all 1501 samples")
+    print("info: wall time minorctl-ctrl %.1f s, firmware under QEMU %.1f s" % (wall_ctrl, wall_fw))
+    logs = glob.glob(os.path.join(h.work, "candump-*.log"))
+    if check(len(logs) == 1, "candump -l wrote one log file of the firmware's run"):
+        need_tool("tshark", "tshark")
+        check_tshark_canopen(logs[0])
+
+
+def case_firmware_plant_killed(h):
+    cmd = firmware_cmd(h)
+    bus = Bus(h.iface)
+    h.start_plant("--lockstep")
+    print("$ " + " ".join(cmd), flush=True)
+    fw = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t_run = bus.wait_for(is_running_rpdo, 300)
+    check(t_run is not None, "the firmware reached cyclic operation")
+    time.sleep(0.5)
+    h.plant_proc.kill()
+    h.plant_proc.wait()
+    out, err = ctrl_output(fw, 120)
+    time.sleep(0.1)
+    bus.close()
+    print("firmware exit %d\nfirmware output:\n%s\nqemu stderr:\n%s" % (fw.returncode, out.rstrip(), err.rstrip()))
+    check(fw.returncode == 6, "the firmware exits 6, safe stop (got %d)" % fw.returncode)
+    check(re.search(r"SAFE STOP: node (\d+): (TPDO1 timeout|heartbeat lost)", out) is not None,
+          "the message names a node and 'TPDO1 timeout' or 'heartbeat lost'")
+    frames = bus.snapshot()
+    last_tpdo = max((t for t, i, d in frames if 0x181 <= i <= 0x183), default=None)
+    stops = [(t, i, d) for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and t > (last_tpdo or 0)
+             and struct.unpack("<Hh", d)[0] in (0x0002, 0x0000)]
+    check(bool(stops), "after the last TPDO1 the firmware sent quick stop / disable voltage RPDO1s")
+    check(all(struct.unpack("<Hh", d)[1] == 0 for _, _, d in stops), "with zero torque")
+    check("supervision: every bound held" not in out, "no success reported")
+
+
+def case_firmware(h, what):
+    cases = {"lockstep": lambda: case_firmware_lockstep(h), "plant-killed": lambda: case_firmware_plant_killed(h)}
+    if what not in cases:
+        print("unknown firmware case " + what)
+        sys.exit(2)
+    cases[what]()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     for f in ("--plant", "--ctrl", "--sim", "--bound", "--work"):
         ap.add_argument(f, required=True)
     ap.add_argument("--impair", default="", help="the minorctl-impair binary (case impaired)")
+    ap.add_argument("--firmware", default="", help="the Cortex-R5F CAN master image (case firmware)")
+    ap.add_argument("--zynqmp-run", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools",
+                                                         "scripts", "zynqmp-run"), help="tools/scripts/zynqmp-run")
     ap.add_argument("case")
     ap.add_argument("arg", nargs="?", default="")
     a = ap.parse_args()
@@ -1234,7 +1395,8 @@ def main():
              "tshark": lambda: case_tshark(h), "supervision": lambda: case_supervision(h),
              "duplicate-node": lambda: case_duplicate_node(h), "stall": lambda: case_stall(h),
              "impaired": lambda: case_impaired(h, a.arg), "soak": lambda: case_soak(h, a.arg),
-             "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg)}
+             "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg),
+             "firmware": lambda: case_firmware(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)
         return 2

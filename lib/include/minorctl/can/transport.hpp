@@ -17,6 +17,17 @@ enum class IoStatus : std::uint8_t {
   kIoError,      // any other driver or OS error
 };
 
+constexpr const char* to_string(IoStatus s) {
+  switch (s) {
+    case IoStatus::kOk: return "ok";
+    case IoStatus::kTimeout: return "timeout";
+    case IoStatus::kBufferFull: return "transmit queue full";
+    case IoStatus::kNotOpen: return "interface not open (missing, down, or bus-off)";
+    case IoStatus::kIoError: return "I/O error";
+  }
+  return "unknown";
+}
+
 // What a controller reports besides data frames (SocketCAN error frames, a bxCAN ESR change).
 enum class BusEvent : std::uint8_t {
   kNone = 0,
@@ -31,6 +42,23 @@ enum class BusEvent : std::uint8_t {
   kNoAck,
   kOther,
 };
+
+constexpr const char* to_string(BusEvent e) {
+  switch (e) {
+    case BusEvent::kNone: return "none";
+    case BusEvent::kErrorWarning: return "error warning";
+    case BusEvent::kErrorPassive: return "error passive";
+    case BusEvent::kBusOff: return "bus-off";
+    case BusEvent::kRestarted: return "restarted";
+    case BusEvent::kControllerProblem: return "controller problem";
+    case BusEvent::kLostArbitration: return "lost arbitration";
+    case BusEvent::kProtocolViolation: return "protocol violation";
+    case BusEvent::kTransceiver: return "transceiver";
+    case BusEvent::kNoAck: return "no acknowledgement";
+    case BusEvent::kOther: return "other";
+  }
+  return "unknown";
+}
 
 // One received item: a data frame (event == kNone) or a bus event (the frame then holds the
 // raw error frame where the driver has one).
