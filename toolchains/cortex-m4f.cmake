@@ -6,6 +6,7 @@
 # (also inside Eigen) and the M4F results would then differ from a host float build of the same code.
 set(MINORCTL_TARGET_CORE m4f)
 set(MINORCTL_TARGET_SCALAR float)
+set(MINORCTL_TARGET_BOARD mps2)   # platform/cortex_m
 set(MINORCTL_QEMU_MACHINE mps2-an386)
 set(MINORCTL_TARGET_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
 set(MINORCTL_TARGET_CXX_FLAGS "-Wdouble-promotion")

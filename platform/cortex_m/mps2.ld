@@ -68,14 +68,5 @@ SECTIONS
 
 ASSERT(__bss_end__ <= __stack_start, "minorctl: .data + .bss overlap the stack: reduce RAM use or __stack_size")
 
-/* Heap guard (docs/decisions/0001): nothing in the image may allocate. There is no _sbrk provider
- * (no nosys.specs), and if any allocator or operator new is linked in, the link fails here, naming it.
- * The map file (<image>.map, "Archive member included to satisfy reference by file") shows who pulled it. */
-ASSERT(!DEFINED(malloc) && !DEFINED(_malloc_r), "minorctl heap guard: malloc linked into the image (see the map file for who calls it)")
-ASSERT(!DEFINED(calloc) && !DEFINED(_calloc_r), "minorctl heap guard: calloc linked into the image (see the map file for who calls it)")
-ASSERT(!DEFINED(realloc) && !DEFINED(_realloc_r), "minorctl heap guard: realloc linked into the image (see the map file for who calls it)")
-ASSERT(!DEFINED(memalign) && !DEFINED(_memalign_r) && !DEFINED(aligned_alloc), "minorctl heap guard: memalign/aligned_alloc linked into the image")
-ASSERT(!DEFINED(free) && !DEFINED(_free_r), "minorctl heap guard: free linked into the image (see the map file for who calls it)")
-ASSERT(!DEFINED(_sbrk) && !DEFINED(_sbrk_r) && !DEFINED(sbrk), "minorctl heap guard: an sbrk provider is linked into the image")
-ASSERT(!DEFINED(_Znwj) && !DEFINED(_Znaj) && !DEFINED(_ZnwjRKSt9nothrow_t) && !DEFINED(_ZnajRKSt9nothrow_t), "minorctl heap guard: operator new linked into the image (see the map file for who calls it)")
-ASSERT(!DEFINED(_ZnwjSt11align_val_t) && !DEFINED(_ZnajSt11align_val_t), "minorctl heap guard: aligned operator new linked into the image")
+/* Heap guard (docs/decisions/0001): any allocator linked into the image is a link error. */
+INCLUDE heap_guard.ld

@@ -1,16 +1,8 @@
 # Tests of the control core (lib/include/minorctl/core). Few binaries on purpose: each one links
 # GoogleTest and instantiates Eigen-heavy templates for double and float.
-#
-# Line tables only (-g1) for these binaries: full debug info of the typed Eigen tests makes
-# objects of ~200 MB and multiplies the compile time on the shared build machines, while line
-# tables keep usable backtraces. A failing test is debugged by rebuilding with -g locally.
-# -O1: these tests instantiate the laws and algorithms for several arms, tasks and both scalar
-# types, and their compile time is the largest part of CI's; -O1 keeps it about a third lower than
-# -O2, and the results are the same IEEE arithmetic (no -ffast-math at any level). The programs
-# (minorctl-sim, -ctrl, the images, the benchmarks) keep the build type's optimisation.
+# (Every test binary is built at -O1 with line tables: tests/CMakeLists.txt, minorctl_add_test.)
 function(minorctl_core_test name)
   minorctl_add_test(${name} ${ARGN})
-  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
 endfunction()
 
 # Kinematics and dynamics of PlanarArm, RK4.

@@ -1,9 +1,11 @@
-# Target checks (CTest label "target"): run the Cortex-M images under qemu-system-arm, prove the heap
-# guard, inspect the images' symbols, compare their numbers with a host build of the same code, and
-# run the aarch64 unit tests under qemu-aarch64-static. A host project of its own (build dir
+# Target checks (CTest label "target"): run the Cortex-M images under qemu-system-arm and the
+# Cortex-R5F images under qemu-system-aarch64 (tools/scripts/zynqmp-run), prove the heap guard,
+# inspect the images' symbols, compare their numbers with a host build of the same code, and run the
+# aarch64 unit tests under qemu-aarch64-static. A host project of its own (build dir
 # build-target-host), pointed at the cross build dirs; tools/scripts/target-tests drives it:
 #   cmake -S tests/target/checks -B build-target-host -DMINORCTL_M7_BUILD_DIR=$PWD/build-m7 \
-#         -DMINORCTL_M4F_BUILD_DIR=$PWD/build-m4f -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64
+#         -DMINORCTL_M4F_BUILD_DIR=$PWD/build-m4f -DMINORCTL_R5F_BUILD_DIR=$PWD/build-r5f \
+#         -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64
 #   cmake --build build-target-host && ctest --test-dir build-target-host -L target
 # Adding a check for a new image: give it a host reference with minorctl_add_host_reference() and
 # register run + compare tests in minorctl_add_core_checks(). compare-outputs.sh requires bit
@@ -15,6 +17,7 @@ enable_testing()
 get_filename_component(MINORCTL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../../.. ABSOLUTE)
 set(MINORCTL_M7_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-m7.cmake")
 set(MINORCTL_M4F_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-m4f.cmake")
+set(MINORCTL_R5F_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-r5f.cmake")
 set(MINORCTL_AARCH64_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/aarch64-linux-gnu.cmake")
 find_program(MINORCTL_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
 set(CHECKS ${CMAKE_CURRENT_SOURCE_DIR})
@@ -29,7 +32,7 @@ add_subdirectory(${MINORCTL_ROOT}/lib ${CMAKE_BINARY_DIR}/minorctl-lib)  # minor
 add_library(minorctl_host_reference INTERFACE)
 target_compile_options(minorctl_host_reference INTERFACE -ffp-contract=off -Wall -Wextra -Wpedantic -Werror)
 target_compile_definitions(minorctl_host_reference INTERFACE EIGEN_DONT_VECTORIZE)
-target_include_directories(minorctl_host_reference INTERFACE ${MINORCTL_ROOT}/platform/cortex_m/include)
+target_include_directories(minorctl_host_reference INTERFACE ${MINORCTL_ROOT}/platform/baremetal/include)
 target_link_libraries(minorctl_host_reference INTERFACE minorctl::core)
 
 # minorctl_add_host_reference(<name> SOURCES ...): <name>-double and <name>-float host programs.
@@ -37,16 +40,16 @@ function(minorctl_add_host_reference name)
   cmake_parse_arguments(R "" "" "SOURCES" ${ARGN})
   foreach(scalar double float)
     add_executable(${name}-${scalar} ${R_SOURCES} ${CHECKS}/host_board.cpp
-      ${MINORCTL_ROOT}/platform/cortex_m/src/print.cpp)
+      ${MINORCTL_ROOT}/platform/baremetal/src/print.cpp)
     target_compile_definitions(${name}-${scalar} PRIVATE MINORCTL_TARGET_SCALAR=${scalar})
     target_link_libraries(${name}-${scalar} PRIVATE minorctl_host_reference)
   endforeach()
 endfunction()
 
-minorctl_add_host_reference(smoke SOURCES ${MINORCTL_ROOT}/platform/cortex_m/firmware/smoke_main.cpp)
-set(FIRMWARE ${MINORCTL_ROOT}/platform/cortex_m/firmware)
+set(FIRMWARE ${MINORCTL_ROOT}/platform/baremetal/firmware)
+minorctl_add_host_reference(smoke SOURCES ${FIRMWARE}/smoke_main.cpp)
 minorctl_add_host_reference(experiment SOURCES ${FIRMWARE}/experiment_main.cpp ${FIRMWARE}/control_step.cpp)
-minorctl_add_host_reference(libm SOURCES ${MINORCTL_ROOT}/platform/cortex_m/probes/libm_probe.cpp)
+minorctl_add_host_reference(libm SOURCES ${MINORCTL_ROOT}/platform/baremetal/probes/libm_probe.cpp)
 
 # How the experiment's printed results are compared (compare-results.sh; docs/embedded.md, "Results
 # on the target", derives the bounds). Never compared: the stack figures (the host does not paint its
@@ -71,33 +74,47 @@ set(EXCEPTION_SYMBOLS "^(__cxa_throw|__cxa_allocate_exception|__cxa_begin_catch|
 # libgcc's soft-float double helpers (EABI and GNU names): their presence means double arithmetic.
 set(SOFT_DOUBLE_SYMBOLS "^(__aeabi_d[a-z0-9]+|__aeabi_[a-z0-9]*2d|__[a-z]*df[0-9]?|__[a-z]*dfs[id]|__truncdfsf2)$")
 
-# Registers the checks of one Cortex-M build dir. Runs in a function so that each build's
-# minorctl-target-info.cmake stays in its own scope.
+# Registers the checks of one bare-metal build dir (Cortex-M7/M4F on QEMU's MPS2, Cortex-R5F on QEMU's
+# ZCU102). Runs in a function so that each build's minorctl-target-info.cmake stays in its own scope.
 function(minorctl_add_core_checks build_dir)
   if(NOT build_dir)
     return()
   endif()
   if(NOT EXISTS ${build_dir}/minorctl-target-info.cmake)
-    message(FATAL_ERROR "${build_dir} is not a configured Cortex-M build (no minorctl-target-info.cmake)")
+    message(FATAL_ERROR "${build_dir} is not a configured bare-metal build (no minorctl-target-info.cmake)")
   endif()
   include(${build_dir}/minorctl-target-info.cmake)
   string(TOUPPER ${MINORCTL_TARGET_CORE} core)
-  set(run ${CHECKS}/run-image.sh ${MINORCTL_QEMU_SYSTEM_ARM} ${MINORCTL_QEMU_MACHINE})
   set(smoke ${MINORCTL_IMAGE_minorctl_smoke})
+  get_filename_component(image_dir ${smoke} DIRECTORY)  # build-<core>/platform/<board>
+  if(MINORCTL_TARGET_BOARD STREQUAL "zynqmp_r5")
+    # The R5 starts through the A53 release stub, prints on UART0 and exits over semihosting.
+    find_program(MINORCTL_QEMU_SYSTEM_AARCH64 qemu-system-aarch64 REQUIRED)
+    set(run ${CHECKS}/run-image.sh ${MINORCTL_ROOT}/tools/scripts/zynqmp-run ${MINORCTL_QEMU_MACHINE})
+    # An undefined instruction is the R5's undefined-instruction exception (vector 0x04).
+    set(fault_line "^FAULT: undefined instruction")
+  else()
+    set(run ${CHECKS}/run-image.sh ${MINORCTL_QEMU_SYSTEM_ARM} ${MINORCTL_QEMU_MACHINE})
+    set(fault_line "^FAULT: HardFault")  # on the M profile the UsageFault escalates to HardFault
+  endif()
 
   add_test(NAME ${core}.SmokeImageRunsAndPasses COMMAND ${run} ${smoke} 0 "^scalar_bytes = " "^SMOKE PASSED$")
   add_test(NAME ${core}.SmokeMatchesHostBitForBit
     COMMAND ${CHECKS}/compare-outputs.sh ${CMAKE_BINARY_DIR}/smoke-${MINORCTL_TARGET_SCALAR}.out
-            ${build_dir}/platform/cortex_m/minorctl-smoke-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
+            ${image_dir}/minorctl-smoke-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
   set_tests_properties(${core}.SmokeMatchesHostBitForBit PROPERTIES
     DEPENDS "${core}.SmokeImageRunsAndPasses;Host.SmokeReference${MINORCTL_TARGET_SCALAR}")
   # The experiment image: the paper's experiment in closed loop over CiA 402 frames.
   set(experiment ${MINORCTL_IMAGE_minorctl_experiment})
-  set(experiment_out ${build_dir}/platform/cortex_m/minorctl-experiment-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
+  set(experiment_out ${image_dir}/minorctl-experiment-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
   add_test(NAME ${core}.ExperimentImageRunsTheClosedLoop
     COMMAND ${run} ${experiment} 0 "^proposed[.]completed = 1$" "^proposed[.]can_frames = [1-9]" "^EXPERIMENT PASSED$")
   set(compare ${CHECKS}/compare-results.sh)
   if(MINORCTL_TARGET_SCALAR STREQUAL "double")
+    # Same scalar, different libm: not bit-identical (the torque digests differ) on any core. On the R5
+    # the results also differ from the M7's in the last bits: the M7's newlib libm (multilib
+    # thumb/v7e-m+dp) uses fused multiply-add inside sin/cos, the R5's (thumb/v7+fp, VFPv3 has no FMA)
+    # cannot (docs/embedded.md, "Cortex-R5F"); the same-scalar rules hold for both.
     add_test(NAME ${core}.ExperimentMatchesHostDouble
       COMMAND ${compare} ${CMAKE_BINARY_DIR}/experiment-double.out ${experiment_out} ${EXPERIMENT_SAME_SCALAR_RULES})
     set_tests_properties(${core}.ExperimentMatchesHostDouble PROPERTIES
@@ -118,7 +135,7 @@ function(minorctl_add_core_checks build_dir)
       COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_assert} 2 "^zero torque commanded$" "^ASSERT FAILED: ")
   endif()
   add_test(NAME ${core}.FaultCommandsZeroTorqueThenExits
-    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_fault} 3 "^zero torque commanded$" "^FAULT: HardFault")
+    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_probe_fault} 3 "^zero torque commanded$" "${fault_line}")
 
   foreach(probe new malloc printf)
     add_test(NAME ${core}.HeapGuardRejects_${probe}
@@ -130,16 +147,24 @@ function(minorctl_add_core_checks build_dir)
 
   # The instruction-counting images (tools/scripts/embedded-costs counts them; here they only have to run):
   # every law's counted steps end without a fault, and the Panda image reports the stack of its steps.
-  add_test(NAME ${core}.StepcountImageRuns
-    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount} 0 "^stepcount_arm = 3r$" "^stepcount_law = proposed$"
-            "^last_status = [0-2]$" "^stepcount_law = rdc$" "^last_status = [0-2]$" "^STEPCOUNT DONE$")
-  add_test(NAME ${core}.PandaStepcountImageRuns
-    COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount_panda} 0 "^stepcount_arm = panda$" "^stepcount_law = proposed$"
-            "^last_status = [0-2]$" "^proposed[.]step_stack_peak_bytes = [1-9][0-9]*$" "^stepcount_law = rdc$"
-            "^last_status = [0-2]$" "^STEPCOUNT DONE$")
-
-  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault} ${experiment} ${MINORCTL_IMAGE_minorctl_stepcount}
-             ${MINORCTL_IMAGE_minorctl_stepcount_panda})
+  # Only where the build's `all` makes them (minorctl-target-info.cmake lists them).
+  set(images ${smoke} ${MINORCTL_IMAGE_minorctl_probe_fault} ${experiment})
+  if(DEFINED MINORCTL_IMAGE_minorctl_stepcount)
+    add_test(NAME ${core}.StepcountImageRuns
+      COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount} 0 "^stepcount_arm = 3r$" "^stepcount_law = proposed$"
+              "^last_status = [0-2]$" "^stepcount_law = rdc$" "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+    list(APPEND images ${MINORCTL_IMAGE_minorctl_stepcount})
+  endif()
+  if(DEFINED MINORCTL_IMAGE_minorctl_stepcount_panda)
+    add_test(NAME ${core}.PandaStepcountImageRuns
+      COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount_panda} 0 "^stepcount_arm = panda$" "^stepcount_law = proposed$"
+              "^last_status = [0-2]$" "^proposed[.]step_stack_peak_bytes = [1-9][0-9]*$" "^stepcount_law = rdc$"
+              "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+    list(APPEND images ${MINORCTL_IMAGE_minorctl_stepcount_panda})
+  endif()
+  if(DEFINED MINORCTL_IMAGE_minorctl_can_master)  # the R5's CAN master (platform/zynqmp/firmware)
+    list(APPEND images ${MINORCTL_IMAGE_minorctl_can_master})
+  endif()
   add_test(NAME ${core}.ImagesLinkNoAllocator
     COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "allocation symbols" "${ALLOCATION_SYMBOLS}" ${images})
   add_test(NAME ${core}.ImagesLinkNoExceptionHandling
@@ -158,6 +183,7 @@ foreach(scalar double float)
 endforeach()
 minorctl_add_core_checks("${MINORCTL_M7_BUILD_DIR}")
 minorctl_add_core_checks("${MINORCTL_M4F_BUILD_DIR}")
+minorctl_add_core_checks("${MINORCTL_R5F_BUILD_DIR}")
 
 if(MINORCTL_AARCH64_BUILD_DIR)
   add_test(NAME Aarch64.UnitTestsPassUnderQemu

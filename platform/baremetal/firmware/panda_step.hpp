@@ -11,7 +11,7 @@ namespace minorctl::firmware::panda {
 
 inline constexpr int kJoints = 7;
 inline constexpr int kTaskDim = 6;  // the pose task: position and orientation of the flange
-using Scalar = board::Scalar;       // double on the Cortex-M7, float on the Cortex-M4F
+using Scalar = board::Scalar;       // double on the Cortex-M7 and R5F, float on the Cortex-M4F
 using Arm = SerialArm<kJoints, kTaskDim, Scalar>;
 using Law = AnyLaw<Arm>;
 using StepIn = Law::Input;

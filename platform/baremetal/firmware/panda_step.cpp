@@ -1,4 +1,4 @@
-// The Panda's control step (see panda_step.hpp). platform/cortex_m/CMakeLists.txt compiles this file
+// The Panda's control step (see panda_step.hpp). platform/baremetal/firmware.cmake compiles this file
 // with -fstack-usage and -fcallgraph-info=su, the inputs of the static stack figure of docs/embedded.md.
 #include "panda_step.hpp"
 

@@ -1,8 +1,8 @@
 #pragma once
-// Board support API for the bare-metal images (QEMU MPS2 an500 = Cortex-M7, an386 = Cortex-M4F).
+// Board support API for the bare-metal images (QEMU MPS2 an500 = Cortex-M7, an386 = Cortex-M4F; ZCU102 = R5F).
 // Everything a firmware needs from the board: text output, exit, the zero-torque hook and the stack
-// region. On QEMU output and exit go through Arm semihosting; a real board replaces write() and
-// exit() (UART/RTT, a reset) and nothing above this header changes.
+// region. On the MPS2 output and exit go through Arm semihosting, on the R5F output goes to UART0; a real
+// board replaces write() and exit() (UART/RTT, a reset) and nothing above this header changes.
 #include <cstddef>
 #include <cstdint>
 
@@ -11,7 +11,7 @@
 namespace minorctl::board {
 
 #ifdef MINORCTL_TARGET_SCALAR
-using Scalar = MINORCTL_TARGET_SCALAR;  // double on the Cortex-M7, float on the Cortex-M4F
+using Scalar = MINORCTL_TARGET_SCALAR;  // double on the Cortex-M7 and R5F, float on the Cortex-M4F
 #endif
 
 // Exit status of the image: QEMU's exit status is this value (semihosting SYS_EXIT_EXTENDED).
@@ -21,9 +21,11 @@ enum class ExitCode : std::uint8_t {
   kAssert = 2,            // an assert (project or Eigen) failed
   kFault = 3,             // HardFault, MemManage, BusFault, UsageFault, NMI
   kReturnedFromMain = 4,  // main returned non-zero
+  kNotStarted = 5,        // a CAN master's drives never came up (no boot-up, configuration failed)
+  kSafeStop = 6,          // a CAN master stopped the drives on a fault or a crossed bound
 };
 
-// Writes NUL-terminated text (semihosting SYS_WRITE0: QEMU prints it on its stderr).
+// Writes NUL-terminated text (MPS2: semihosting SYS_WRITE0, on QEMU's stderr; R5F: UART0, on stdout).
 void write(const char* text) noexcept;
 // Ends the run; on QEMU the process exits with `code`.
 [[noreturn]] void exit(ExitCode code) noexcept;

@@ -1,4 +1,4 @@
-// The control step (see control_step.hpp). platform/cortex_m/CMakeLists.txt compiles this file with
+// The control step (see control_step.hpp). platform/baremetal/firmware.cmake compiles this file with
 // -fstack-usage and -fcallgraph-info=su, the inputs of the static stack figure of docs/embedded.md.
 #include "control_step.hpp"
 

@@ -10,7 +10,7 @@
 namespace minorctl::firmware {
 
 inline constexpr int kJoints = 3;
-using Scalar = board::Scalar;  // double on the Cortex-M7, float on the Cortex-M4F
+using Scalar = board::Scalar;  // double on the Cortex-M7 and R5F, float on the Cortex-M4F
 using Arm = PlanarArm<kJoints, Scalar>;
 using Law = AnyLaw<Arm>;
 using StepIn = Law::Input;
