@@ -1332,6 +1332,12 @@ def case_firmware_lockstep(h):
     check(abs(max_f - max_c) <= 4 * e_x + 5e-5 and abs(final_f - final_c) <= 4 * e_x + 5e-5,
           "the path error (largest and final) matches minorctl-ctrl's within the bound")
     check(int(v.get("summary.samples", -1)) == 1501, "the firmware ran all 1501 samples")
+    fw_row = re.search(r"^proposed .*$", r.stdout, re.M)
+    if check(fw_row is not None and len(fw_row.group(0).split()) == len(row.group(0).split()),
+             "the firmware prints minorctl-ctrl's summary table row, the same columns"):
+        same = fw_row.group(0) == row.group(0)
+        print("info: the firmware's table row %s minorctl-ctrl's:\n  fw:   %s\n  ctrl: %s"
+              % ("equals" if same else "differs from", fw_row.group(0), row.group(0)))
     print("info: wall time minorctl-ctrl %.1f s, firmware under QEMU %.1f s" % (wall_ctrl, wall_fw))
     logs = glob.glob(os.path.join(h.work, "candump-*.log"))
     if check(len(logs) == 1, "candump -l wrote one log file of the firmware's run"):

@@ -76,6 +76,27 @@ void print_can(Can& can0, const firmware::CanMasterResult& r) {
   print_text_line(line);
 }
 
+// minorctl-ctrl's summary table (tools/run_log.hpp, summary_table<3, 2>), the same columns and
+// formats, from TextBuffer instead of printf (which the heap guard keeps out of the image).
+void print_table(const char* method, const RunSummary<3, 2>& s) {
+  board::TextBuffer<200> line;
+  line.put_padded("method", 15).put(' ').put_padded("peak|tau|", -10).put(' ').put_padded("rms|tau|", -10);
+  for (const char* name : {"min|d12|", "min|d13|", "min|d23|"}) line.put(' ').put_padded(name, -9);
+  line.put(' ').put_padded("flip", -6).put(' ').put_padded("final_err", -11).put(' ').put_padded("max_err", -11).put(" status");
+  print_text_line(line);
+  line.clear();
+  line.put_padded(method, 15).put(' ');
+  if (s.peak_tau_norm_Nm < 1e6) {
+    line.put_fixed(s.peak_tau_norm_Nm, 1, 10).put(' ').put_fixed(s.rms_tau_norm_Nm(), 1, 10);
+  } else {  // a diverging run: printf's %10.2e there, six digits here
+    line.put_real(s.peak_tau_norm_Nm, 6).put(' ').put_real(s.rms_tau_norm_Nm(), 6);
+  }
+  for (int c = 0; c < 3; ++c) line.put(' ').put_fixed(s.smallest_abs_minor[c], 4, 9);
+  line.put(' ').put_padded(s.minor_sign_changed ? "yes" : "no", -6).put(' ').put_fixed(s.final_task_err_m, 4, 9).put(" m ")
+      .put_fixed(s.max_task_err_m, 4, 9).put(" m ").put(s.stopped ? "stopped" : to_string(s.worst_status));
+  print_text_line(line);
+}
+
 }  // namespace
 
 int main() {
@@ -131,11 +152,14 @@ int main() {
     print_text_line(line);
   }
 
+  print_table(to_string(cfg.method), r.summary);
   print_summary(r.summary);
   print_line("run.outcome", static_cast<std::int64_t>(r.outcome));
   print_line("run.enable_cycles", static_cast<std::int64_t>(r.enable_cycles));
   print_line("run.cycles", static_cast<std::int64_t>(r.cycles));
   print_line("run.ms", static_cast<std::int64_t>(r.run_us / 1000u));
+  // The deepest stack since reset (painted by the start-up code), for docs/embedded.md.
+  print_line("run.stack_peak_bytes", static_cast<std::int64_t>(board::stack_peak_bytes()));
   // minorctl-ctrl's "bus:" line.
   line.clear();
   line.put("bus: malformed frames ").put_uint(r.malformed_frames).put(", foreign frames ").put_uint(r.foreign_frames)

@@ -130,11 +130,67 @@ class TextBuffer {
     return put_uint(static_cast<std::uint64_t>(magnitude));
   }
 
+  // printf's "%<width>.<decimals>f" (decimals 0..9): rounded to nearest, a value whose scaled form
+  // is exactly halfway to even, as glibc does; right-aligned in `width` characters. Computed in T's
+  // own arithmetic, so a value within an ulp of a rounding boundary may come out one unit off in the
+  // last digit. NaN, Inf and magnitudes whose scaled form reaches 2^53 fall back to put_real.
+  template <std::floating_point T>
+  TextBuffer& put_fixed(T value, int decimals, int width = 0) noexcept {
+    TextBuffer<48> t;
+    t.fixed(value, decimals < 0 ? 0 : (decimals > 9 ? 9 : decimals));
+    for (int i = static_cast<int>(t.size()); i < width; ++i) put(' ');
+    return put(t.c_str());
+  }
+  // Text left-aligned in `width` characters (printf's "%-<width>s"), or right-aligned if width < 0.
+  TextBuffer& put_padded(const char* s, int width) noexcept {
+    int n = 0;
+    while (s != nullptr && s[n] != '\0') ++n;
+    for (int i = n; i < -width; ++i) put(' ');
+    put(s);
+    for (int i = n; i < width; ++i) put(' ');
+    return *this;
+  }
+
   // The IEEE 754 bit pattern: exact, for comparing target and host results.
   TextBuffer& put_bits(float value) noexcept { return put_hex(std::bit_cast<std::uint32_t>(value), 8); }
   TextBuffer& put_bits(double value) noexcept { return put_hex(std::bit_cast<std::uint64_t>(value), 16); }
 
  private:
+  template <std::size_t>
+  friend class TextBuffer;  // put_fixed formats into a buffer of another capacity first
+
+  template <std::floating_point T>
+  void fixed(T value, int decimals) noexcept {
+    const bool negative = sign_bit(value);
+    const T magnitude = negative ? -value : value;
+    std::uint64_t scale = 1;
+    T scale_real = T(1);
+    for (int i = 0; i < decimals; ++i) {
+      scale *= 10u;
+      scale_real *= T(10);
+    }
+    const T scaled = magnitude * scale_real;
+    constexpr T kExactLimit = T(std::uint64_t{1} << (std::numeric_limits<T>::digits));
+    if (value != value || !(scaled < kExactLimit)) {
+      put_real(value, 6);
+      return;
+    }
+    std::uint64_t n = to_uint(scaled);
+    const T fraction = scaled - to_real<T>(n);  // exact: both below 2^digits
+    if (fraction > T(0.5) || (fraction == T(0.5) && (n & 1u) != 0)) ++n;
+    if (negative) put('-');  // as printf: -0.0 for a negative value that rounds to zero
+    put_uint(n / scale);
+    if (decimals == 0) return;
+    put('.');
+    const std::uint64_t frac_digits = n % scale;
+    for (std::uint64_t d = scale / 10u; d > 0; d /= 10u) put(static_cast<char>('0' + (frac_digits / d) % 10u));
+  }
+  // 0 <= n < 2^53 to T without the 64-bit conversion helpers (as to_uint).
+  template <std::floating_point T>
+  static T to_real(std::uint64_t n) noexcept {
+    return T(static_cast<std::uint32_t>(n >> 32)) * T(4294967296.0) + T(static_cast<std::uint32_t>(n));
+  }
+
   static bool sign_bit(float v) noexcept { return (std::bit_cast<std::uint32_t>(v) >> 31) != 0; }
   static bool sign_bit(double v) noexcept { return (std::bit_cast<std::uint64_t>(v) >> 63) != 0; }
 
