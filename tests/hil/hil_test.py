@@ -493,35 +493,46 @@ def case_duplicate_node(h):
     check("supervision: every bound held" not in out, "it does not report a supervised success")
 
 
-def case_plant_killed(h):
-    bus = Bus(h.iface)
-    h.start_plant("--lockstep")
-    cmd = h.ctrl_cmd("--lockstep", "--method", "proposed")
+def kill_plant_mid_run(h, cmd, bus, started, who, wait_s=60, exit_wait_s=30):
+    """Runs cmd against the plant; SIGKILLs the plant 0.5 s after started(can_id, data) shows on the
+    bus; returns (exit status, stdout, stderr, seconds from the kill to the exit)."""
     print("$ " + " ".join(cmd), flush=True)
-    ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    t_run = bus.wait_for(is_running_rpdo, 60)
-    check(t_run is not None, "the controller reached cyclic operation")
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(bus.wait_for(started, wait_s) is not None, "the %s reached cyclic operation" % who)
     time.sleep(0.5)
     t_kill = time.monotonic()
     h.plant_proc.kill()
     h.plant_proc.wait()
-    out, err = ctrl_output(ctrl, 30)
+    out, err = ctrl_output(proc, exit_wait_s)
     t_exit = time.monotonic()
     time.sleep(0.1)
     bus.close()
-    print("ctrl exit %d, %.3f s after the kill\nctrl stdout:\n%s\nctrl stderr:\n%s" % (ctrl.returncode, t_exit - t_kill,
-                                                                                      out.rstrip(), err.rstrip()))
-    check(ctrl.returncode == 3, "the controller exits 3 (got %d)" % ctrl.returncode)
-    m = re.search(r"SAFE STOP: node (\d+): (TPDO1 timeout|heartbeat lost)", err)
-    check(m is not None, "the message names a node and 'TPDO1 timeout' or 'heartbeat lost'")
-    frames = bus.snapshot()
+    print("%s exit %d, %.3f s after the kill\nstdout:\n%s\nstderr:\n%s" % (who, proc.returncode, t_exit - t_kill,
+                                                                        out.rstrip(), err.rstrip()), flush=True)
+    return proc.returncode, out, err, t_exit - t_kill
+
+
+def check_cia402_stop_after_feedback(frames, who):
+    """After the last TPDO1, quick stop / disable voltage RPDO1s with zero torque; returns the delay
+    from the last TPDO1 to the first of them (None if there is none)."""
     last_tpdo = max((t for t, i, d in frames if 0x181 <= i <= 0x183), default=None)
     stops = [(t, i, d) for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and t > (last_tpdo or 0)
              and struct.unpack("<Hh", d)[0] in (0x0002, 0x0000)]
-    check(bool(stops), "after the last TPDO1 the controller sent quick stop / disable voltage RPDO1s")
+    check(bool(stops), "after the last TPDO1 the %s sent quick stop / disable voltage RPDO1s" % who)
     check(all(struct.unpack("<Hh", d)[1] == 0 for _, _, d in stops), "with zero torque")
-    if stops and last_tpdo is not None:
-        dt = stops[0][0] - last_tpdo
+    return stops[0][0] - last_tpdo if stops and last_tpdo is not None else None
+
+
+def case_plant_killed(h):
+    bus = Bus(h.iface)
+    h.start_plant("--lockstep")
+    rc, out, err, _ = kill_plant_mid_run(h, h.ctrl_cmd("--lockstep", "--method", "proposed"), bus, is_running_rpdo,
+                                         "controller")
+    check(rc == 3, "the controller exits 3 (got %d)" % rc)
+    m = re.search(r"SAFE STOP: node (\d+): (TPDO1 timeout|heartbeat lost)", err)
+    check(m is not None, "the message names a node and 'TPDO1 timeout' or 'heartbeat lost'")
+    dt = check_cia402_stop_after_feedback(bus.snapshot(), "controller")
+    if dt is not None:
         # In lockstep the TPDO1 timeout is 0.5 s from the SYNC; the slack is for the emulated kernel.
         print("info: safe stop %.1f ms after the last TPDO1 (lockstep TPDO1 timeout 500 ms)" % (dt * 1e3))
         # The times are when this script's thread read the frames, which can lag the bus by a
@@ -1349,26 +1360,11 @@ def case_firmware_plant_killed(h):
     cmd = firmware_cmd(h)
     bus = Bus(h.iface)
     h.start_plant("--lockstep")
-    print("$ " + " ".join(cmd), flush=True)
-    fw = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    t_run = bus.wait_for(is_running_rpdo, 300)
-    check(t_run is not None, "the firmware reached cyclic operation")
-    time.sleep(0.5)
-    h.plant_proc.kill()
-    h.plant_proc.wait()
-    out, err = ctrl_output(fw, 120)
-    time.sleep(0.1)
-    bus.close()
-    print("firmware exit %d\nfirmware output:\n%s\nqemu stderr:\n%s" % (fw.returncode, out.rstrip(), err.rstrip()))
-    check(fw.returncode == 6, "the firmware exits 6, safe stop (got %d)" % fw.returncode)
+    rc, out, err, _ = kill_plant_mid_run(h, cmd, bus, is_running_rpdo, "firmware", wait_s=300, exit_wait_s=120)
+    check(rc == 6, "the firmware exits 6, safe stop (got %d)" % rc)
     check(re.search(r"SAFE STOP: node (\d+): (TPDO1 timeout|heartbeat lost)", out) is not None,
           "the message names a node and 'TPDO1 timeout' or 'heartbeat lost'")
-    frames = bus.snapshot()
-    last_tpdo = max((t for t, i, d in frames if 0x181 <= i <= 0x183), default=None)
-    stops = [(t, i, d) for t, i, d in frames if 0x201 <= i <= 0x203 and len(d) == 4 and t > (last_tpdo or 0)
-             and struct.unpack("<Hh", d)[0] in (0x0002, 0x0000)]
-    check(bool(stops), "after the last TPDO1 the firmware sent quick stop / disable voltage RPDO1s")
-    check(all(struct.unpack("<Hh", d)[1] == 0 for _, _, d in stops), "with zero torque")
+    check_cia402_stop_after_feedback(bus.snapshot(), "firmware")
     check("supervision: every bound held" not in out, "no success reported")
 
 

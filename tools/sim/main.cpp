@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     }
     if (arm_name == "planar3") return sim::study_planar3(flags, request);
     if (arm_name == "panda" || arm_name == "iiwa14") {
-      return pose ? sim::study_serial7_m6(arm_name, flags, request) : sim::study_serial7_m3(arm_name, flags, request);
+      return pose ? sim::study_serial7<6>(arm_name, flags, request) : sim::study_serial7<3>(arm_name, flags, request);
     }
     std::fprintf(stderr, "minorctl-sim: error: --arm: unknown arm '%s' (planar3|panda|iiwa14)\n", arm);
     return 2;
@@ -102,8 +102,8 @@ int main(int argc, char** argv) {
     return sim::run_planar3(flags, methods, csv_dir, summary);
   }
   if (arm_name == "panda" || arm_name == "iiwa14") {
-    return pose ? sim::run_serial7_m6(arm_name, flags, methods, csv_dir, summary)
-                : sim::run_serial7_m3(arm_name, flags, methods, csv_dir, summary);
+    return pose ? sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary)
+                : sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
   }
   std::fprintf(stderr, "minorctl-sim: error: --arm: unknown arm '%s' (planar3|panda|iiwa14)\n", arm);
   return 2;

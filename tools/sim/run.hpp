@@ -132,18 +132,24 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
 struct StudyRequest;  // study.hpp: --study and its flags
 
 // The entry points, one per arm type. The Panda and the iiwa 14 are both SerialArm<7, M>: one
-// translation unit per task dimension (M = 3 position, M = 6 pose) instantiates the laws once for
-// both, `arm` choosing the scenario ("panda" or "iiwa14").
+// translation unit per task dimension (run_serial7_m3.cpp: M = 3 position, run_serial7_m6.cpp:
+// M = 6 pose) instantiates the templates of run_serial7.hpp once for both, `arm` choosing the
+// scenario ("panda" or "iiwa14").
 int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
                 bool summary);
-int run_serial7_m3(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-                   const std::string& csv_dir, bool summary);
-int run_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-                   const std::string& csv_dir, bool summary);
+template <int M>
+int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+                const std::string& csv_dir, bool summary);
 // minorctl-sim --study on each arm type (study.hpp).
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
-int study_serial7_m3(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
-int study_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
+template <int M>
+int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
+extern template int run_serial7<3>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&,
+                                   const std::string&, bool);
+extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&,
+                                   const std::string&, bool);
+extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
+extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 
 // The default scenario of a 7-joint arm by name: the Panda's unless `arm` is "iiwa14".
 template <int M>

@@ -1,16 +1,10 @@
-// minorctl-sim --arm panda|iiwa14 --task pose: the default scenarios of models/scenarios.hpp.
-// Both arms are SerialArm<7, 6>, so this one translation unit instantiates the laws for both (run.hpp).
-#include "study.hpp"
+// minorctl-sim --arm panda|iiwa14 --task pose: run_serial7.hpp for M = 6.
+#include "run_serial7.hpp"
 
 namespace minorctl::sim {
 
-int run_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-                   const std::string& csv_dir, bool summary) {
-  return run_all(serial7_scenario<6>(arm), flags, methods, csv_dir, summary, arm.c_str());
-}
-
-int study_serial7_m6(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request) {
-  return study_arm(serial7_scenario<6>(arm), flags, request, spatial_study_config(), arm.c_str());
-}
+template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&, const std::string&,
+                            bool);
+template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 
 }  // namespace minorctl::sim
