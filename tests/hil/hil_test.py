@@ -39,7 +39,8 @@ Cases (docs/hil.md explains each and what it checks):
                      with CAN0 bridged to the bus) against minorctl-plant --lockstep: WHAT is
                      lockstep (the run matches minorctl-ctrl's lockstep run within the quantisation
                      bound: every plant step, peak |tau|, the path error; its candump decodes cleanly
-                     in tshark) or plant-killed (the firmware safe-stops, exit 6, naming a node)
+                     in tshark), plant-killed (the firmware safe-stops, exit 6, naming a node) or
+                     no-drives (no plant: exit 5 naming a node that never came up)
 
 Exit status: 0 passed, 1 failed, 77 skipped (no vcan, no AF_CAN, a missing tool; the reason is
 printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), else
@@ -1368,8 +1369,27 @@ def case_firmware_plant_killed(h):
     check("supervision: every bound held" not in out, "no success reported")
 
 
+def case_firmware_no_drives(h):
+    """No plant on the bus: the firmware says which node never came up and exits 5, within its boot
+    timeout (3 s of R5 time), with no success reported and nothing enabled."""
+    cmd = firmware_cmd(h)
+    bus = Bus(h.iface)
+    print("$ " + " ".join(cmd), flush=True)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    time.sleep(0.1)
+    bus.close()
+    print("firmware exit %d\nfirmware output:\n%s" % (r.returncode, r.stdout.rstrip()), flush=True)
+    check(r.returncode == 5, "the firmware exits 5, not started (got %d)" % r.returncode)
+    check(re.search(r"error: node [123]: .*no boot-up, or its configuration failed, within 3000 ms", r.stdout) is not None,
+          "the message names a node that never came up")
+    check("every bound held" not in r.stdout and "SAFE STOP" not in r.stdout, "no success and no run reported")
+    frames = bus.snapshot()
+    check(not any(0x201 <= i <= 0x203 for _, i, _ in frames), "no RPDO1 went out: nothing was enabled")
+
+
 def case_firmware(h, what):
-    cases = {"lockstep": lambda: case_firmware_lockstep(h), "plant-killed": lambda: case_firmware_plant_killed(h)}
+    cases = {"lockstep": lambda: case_firmware_lockstep(h), "plant-killed": lambda: case_firmware_plant_killed(h),
+             "no-drives": lambda: case_firmware_no_drives(h)}
     if what not in cases:
         print("unknown firmware case " + what)
         sys.exit(2)
