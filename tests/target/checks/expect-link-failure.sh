@@ -5,6 +5,9 @@ set -uo pipefail
 cmake=$1 dir=$2 target=$3 regex=$4
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
+# A link interrupted earlier (a killed build) can leave a partial <target>-<core>.elf that make takes
+# as up to date, and the check would then report it as linked: remove any before building.
+find "$dir" -name "$target-*.elf" -delete 2>/dev/null
 "$cmake" --build "$dir" --target "$target" >"$log" 2>&1
 status=$?
 grep -E -- "$regex|error" "$log" | sed 's/^/  /' | head -n 20
