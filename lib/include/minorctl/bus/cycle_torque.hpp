@@ -39,7 +39,7 @@ class CycleTorque {
   CycleTorque(const Arm& arm, Method method, const LawConfig<Scalar, N>& law, const Path& path, Scalar period_s,
               const SupervisionLimits<Scalar, N>& limits, bool supervise)
       : arm_(arm), law_(method, arm, law), joint_gains_(law.joint), path_(path), period_s_(period_s),
-        supervisor_(limits), supervise_(supervise), method_(method) {}
+        supervisor_(limits), supervise_(supervise) {}
 
   // elapsed_s: the time since the previous cycle (one period in lockstep; the clock's in real time,
   // so a late cycle's larger position change is not taken for a jump).
@@ -71,8 +71,6 @@ class CycleTorque {
   const StepOutput<Scalar, N>& law_output() const { return out_; }
 
   const Supervisor<Scalar, N>& supervisor() const { return supervisor_; }
-  bool supervising() const { return supervise_; }
-  Method method() const { return method_; }
 
  private:
   const Arm& arm_;
@@ -82,7 +80,6 @@ class CycleTorque {
   Scalar period_s_;
   Supervisor<Scalar, N> supervisor_;
   bool supervise_;
-  Method method_;
   typename AnyLaw<Arm>::Input in_{};
   StepOutput<Scalar, N> out_{};
   typename Arm::Data data_{};
