@@ -34,6 +34,11 @@ Cases (docs/hil.md explains each and what it checks):
                      WHAT is lockstep (every column of the run equals the one-bus run, bit for
                      bit; each bus carries only its own joints' frames; the summary has a line per
                      bus) or plant-killed (the safe stop names the bus and reaches both buses)
+  spatial A:P:B:R    the 7-joint arm A (panda, iiwa14), tool-point task, over protocol P on B buses
+                     (the bus, vcan5, vcan6, vcan7; the joints split in order) at R Hz in lockstep:
+                     every sample within the quantisation bound of minorctl-sim, equal to the
+                     bus-rounding model, every supervision bound held (the model's joint limits
+                     among them), each bus carrying only its own joints' frames
 
   firmware WHAT      the Cortex-R5F CAN master (--firmware IMAGE, run by --zynqmp-run under QEMU's ZCU102
                      with CAN0 bridged to the bus) against minorctl-plant --lockstep: WHAT is
@@ -260,6 +265,48 @@ def ctrl_counter(out, name):
 
 
 # ---------------------------------------------------------------------------------------------
+def compare_with_bound(sim, ctrl, bound, model, n, cols, method, dt):
+    """Sample by sample: |ctrl - sim| <= B_i = 2 * (running max of the ensemble envelope), and the
+    run equals the bus-rounding model. For the baselines only over the prefix where that bound is
+    below 2 % of the running peak |tau| (beyond it they are chaotic: the ensemble itself spreads as
+    wide as the signal)."""
+    taus = [k for k in cols if k.startswith("tau")]
+    run_env = {k: 0.0 for k in cols}
+    peak_tau = 0.0
+    max_d = {k: 0.0 for k in cols}
+    max_b = {k: 0.0 for k in cols}
+    worst = {k: (0.0, 0) for k in cols}
+    max_model = 0.0
+    prefix = n
+    for i in range(n):
+        for k in cols:
+            run_env[k] = max(run_env[k], float(bound[i]["e_" + k]))
+        peak_tau = max(peak_tau, float(sim[i]["tau_norm"]))
+        if method != "proposed" and max(run_env[k] for k in taus) * 2 > 0.02 * peak_tau:
+            prefix = i
+            break
+        for k in cols:
+            d = abs(float(ctrl[i][k]) - float(sim[i][k]))
+            b = 2 * run_env[k]
+            max_d[k] = max(max_d[k], d)
+            max_b[k] = max(max_b[k], b)
+            if b > 0 and d / b > worst[k][0]:
+                worst[k] = (d / b, i)
+            m = float(model[i][k])
+            max_model = max(max_model, abs(float(ctrl[i][k]) - m) / (1e-9 + abs(m)))
+    print("compared %d of %d samples (t <= %.3f s)" % (prefix, n, (prefix - 1) * dt))
+    print("%-5s %12s %12s %10s" % ("", "max|hil-sim|", "max bound", "worst d/B"))
+    for k in cols:
+        print("%-5s %12.3g %12.3g %10.3f (t=%.3f s)" % (k, max_d[k], max_b[k], worst[k][0], worst[k][1] * dt))
+    if method == "proposed":
+        check(prefix == n, "proposed: the whole trajectory is compared")
+    else:
+        check(prefix >= 5, "%s: at least 5 samples before the loop turns chaotic (got %d)" % (method, prefix))
+    check(all(worst[k][0] <= 1.0 for k in cols), "%s: |hil - sim| <= bound at every compared sample" % method)
+    check(max_model <= 1e-6, "%s: the run equals the bus-rounding model over the compared samples (max rel diff %.2g)"
+          % (method, max_model))
+
+
 def case_lockstep(h, method, proto="cia402"):
     """Lockstep over vcan against minorctl-sim, within the bound measured by hil-quantisation-bound."""
     a = h.a
@@ -318,43 +365,7 @@ def case_lockstep(h, method, proto="cia402"):
           "ctrl t=0 row equals the sim's first row within the bound at t=0 (measurement rounding + hold): " +
           ", ".join("%s %.2g<=%.2g" % (k, d0[k], b0[k]) for k in JOINT_COLS))
 
-    # Sample by sample: |ctrl - sim| <= B_i = 2 * (running max of the ensemble envelope).
-    # For the baselines only over the prefix where that bound is below 2 % of the running peak
-    # |tau| (beyond it they are chaotic: the ensemble itself spreads as wide as the signal).
-    run_env = {k: 0.0 for k in JOINT_COLS}
-    peak_tau = 0.0
-    max_d = {k: 0.0 for k in JOINT_COLS}
-    max_b = {k: 0.0 for k in JOINT_COLS}
-    worst = {k: (0.0, 0) for k in JOINT_COLS}
-    max_model = 0.0
-    prefix = n
-    for i in range(n):
-        for k in JOINT_COLS:
-            run_env[k] = max(run_env[k], float(bound[i]["e_" + k]))
-        peak_tau = max(peak_tau, float(sim[i]["tau_norm"]))
-        if method != "proposed" and max(run_env["tau%d" % j] for j in (1, 2, 3)) * 2 > 0.02 * peak_tau:
-            prefix = i
-            break
-        for k in JOINT_COLS:
-            d = abs(float(ctrl[i][k]) - float(sim[i][k]))
-            b = 2 * run_env[k]
-            max_d[k] = max(max_d[k], d)
-            max_b[k] = max(max_b[k], b)
-            if b > 0 and d / b > worst[k][0]:
-                worst[k] = (d / b, i)
-            m = float(model[i][k])
-            max_model = max(max_model, abs(float(ctrl[i][k]) - m) / (1e-9 + abs(m)))
-    print("compared %d of %d samples (t <= %.3f s)" % (prefix, n, (prefix - 1) * 0.002))
-    print("%-5s %12s %12s %10s" % ("", "max|hil-sim|", "max bound", "worst d/B"))
-    for k in JOINT_COLS:
-        print("%-5s %12.3g %12.3g %10.3f (t=%.3f s)" % (k, max_d[k], max_b[k], worst[k][0], worst[k][1] * 0.002))
-    if method == "proposed":
-        check(prefix == n, "proposed: the whole trajectory is compared")
-    else:
-        check(prefix >= 5, "%s: at least 5 samples before the loop turns chaotic (got %d)" % (method, prefix))
-    check(all(worst[k][0] <= 1.0 for k in JOINT_COLS), "%s: |hil - sim| <= bound at every compared sample" % method)
-    check(max_model <= 1e-6, "%s: the run equals the bus-rounding model over the compared samples (max rel diff %.2g)"
-          % (method, max_model))
+    compare_with_bound(sim, ctrl, bound, model, n, JOINT_COLS, method, 0.002)
     print("info: protocol %s" % proto)
     # Information: the full run against the model (bit-identical on x86-64 even where chaotic).
     full = max(abs(float(ctrl[i][k]) - float(model[i][k])) / (1e-9 + abs(float(model[i][k])))
@@ -1240,6 +1251,89 @@ def case_twobus(h, spec):
 
 
 # ---------------------------------------------------------------------------------------------
+# A spatial arm over CAN: the 7-joint arm's default scenario (models/scenarios.hpp) in lockstep
+# over several buses, against minorctl-sim within the quantisation bound of that protocol.
+MORE_IFACES = ["vcan5", "vcan6", "vcan7"]  # buses 1..3 (bus 0 is the closed-loop bus)
+# The torque quantum of CiA 402 is a per-mille of the rated torque (0x6076): the drives of the
+# Panda's joints are rated at their joints' limits (87 N m j1-j4, 12 N m j5-j7).
+SPATIAL_RATED_TORQUE = {"panda": "87,87,87,87,12,12,12", "iiwa14": "320,320,176,176,110,40,40"}
+SPATIAL_PROTOCOL = {"cia402": [], "odrive": ["--protocol", "odrive"], "mit": ["--protocol", "mit", "--mit-preset", "ak80-9"]}
+AK80_9_RANGES = "12.5,50,18"
+
+
+def case_spatial(h, spec):
+    """spec arm:protocol:buses:rate, e.g. panda:cia402:2:500 or panda:mit:4:1000."""
+    try:
+        arm, proto, buses, rate = spec.split(":")
+        buses, rate = int(buses), float(rate)
+    except ValueError:
+        check(False, "spatial case: 'arm:protocol:buses:rate' expected, got '%s'" % spec)
+        return
+    if proto not in SPATIAL_PROTOCOL or not 1 <= buses <= 1 + len(MORE_IFACES):
+        check(False, "spatial case: unknown protocol or too many buses in '%s'" % spec)
+        return
+    ifaces = [h.iface] + MORE_IFACES[:buses - 1]
+    for i in ifaces[1:]:
+        if not os.path.exists("/sys/class/net/" + i):
+            check(False, "no %s for bus %d; run through tools/scripts/hil-tests" % (i, ifaces.index(i)))
+            return
+    a = h.a
+    dt = 1.0 / rate
+    arm_flags = ["--arm", arm, "--task", "position"]
+    flags = SPATIAL_PROTOCOL[proto] + ["--iface", ",".join(ifaces)]
+    rated = ["--rated-torque", SPATIAL_RATED_TORQUE[arm]] if proto == "cia402" else []
+    sim_dir = h.path("sim")
+    subprocess.run([a.sim] + arm_flags + ["--method", "proposed", "--dt", repr(dt), "--csv", sim_dir], check=True,
+                   stdout=subprocess.DEVNULL)
+    bound_flags = ["--protocol", proto, "--model-hold", "2" if proto == "cia402" else "1", "--dt", repr(dt)] + rated
+    if proto == "mit":
+        bound_flags += ["--mit-ranges", AK80_9_RANGES]
+    subprocess.run([a.bound] + arm_flags + ["--method", "proposed", "--out", h.path("bound.csv"), "--model", h.path("model.csv")]
+                   + bound_flags, check=True)
+    taps = [Bus(i) for i in ifaces]
+    h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), *rated, *flags, log="plant.csv")
+    rc, out, err, wall = h.run_ctrl("--lockstep", *arm_flags, "--method", "proposed", "--rate", repr(rate), "--csv", h.path("ctrl.csv"),
+                                    *flags, timeout_s=600)
+    prc, perr, _ = h.stop_plant()
+    for t in taps:
+        t.close()
+    check(rc == 0, "minorctl-ctrl --lockstep --arm %s over %s on %d buses at %g Hz exits 0 (got %d)" % (arm, proto, buses, rate, rc))
+    check("SAFE STOP" not in err, "no safe stop")
+    check("supervision: every bound held" in out, "the run stays within the supervision bounds (with the model's joint limits)")
+    check(prc == 0, "minorctl-plant exits 0 on SIGTERM")
+    check(plant_counter(perr, "malformed frames") == 0 and ctrl_counter(out, "malformed frames") == 0,
+          "no malformed frame on either side")
+    if proto == "cia402":
+        check(plant_counter(perr, "drive faults") == 0, "no drive fault")
+    # Every bus: its line in the summary, and on the wire only the frames of its own joints' nodes.
+    for b, name in enumerate(ifaces):
+        line = re.search(r"bus %d \(%s\): frames out (\d+), in (\d+) \(([\d.]+) per cycle\), load .* ([\d.]+) %% nominal" % (b, name), out)
+        check(line is not None, "the summary has a line for bus %d (%s)" % (b, name))
+        if line:
+            print("info: bus %d (%s): load %s %% nominal" % (b, name, line.group(4)))
+        joints = [j for j in range(7) if j * buses // 7 == b]  # the default split of --buses
+        seen = {node_of_frame(proto, i, d) for _, i, d in taps[b].snapshot()} - {None}
+        nodes = {j + 1 for j in joints}
+        check(seen and seen <= nodes, "bus %d (%s) carried frames of its nodes %s only (saw %s)" % (b, name, sorted(nodes), sorted(seen)))
+    if rc != 0:
+        return
+    sim = load_csv(os.path.join(sim_dir, "proposed.csv"))
+    ctrl = load_csv(h.path("ctrl.csv"))
+    bound = load_csv(h.path("bound.csv"))
+    model = load_csv(h.path("model.csv"))
+    n = len(sim)
+    hold = int(round(0.2 / dt))
+    check(len(ctrl) == n + hold, "ctrl CSV has the trajectory's %d samples plus %d of hold (got %d)" % (n, hold, len(ctrl)))
+    n = min(n, len(ctrl))
+    cols = ["%s%d" % (c, j) for c in ("q", "dq", "tau") for j in range(1, 8)]
+    compare_with_bound(sim, ctrl, bound, model, n, cols, "proposed", dt)
+    err_c = max(float(r["task_err"]) for r in ctrl[:n])
+    err_s = max(float(r["task_err"]) for r in sim)
+    print("info: %s over %s, %d buses, %g Hz: largest task error hil %.6f m, sim %.6f m; lockstep wall time %.1f s"
+          % (arm, proto, buses, rate, err_c, err_s, wall))
+
+
+# ---------------------------------------------------------------------------------------------
 # The firmware as the CAN master: the Cortex-R5F image under QEMU, CAN0 bridged to the bus.
 def firmware_cmd(h):
     if not h.a.firmware or not os.path.exists(h.a.firmware):
@@ -1418,6 +1512,7 @@ def main():
              "duplicate-node": lambda: case_duplicate_node(h), "stall": lambda: case_stall(h),
              "impaired": lambda: case_impaired(h, a.arg), "soak": lambda: case_soak(h, a.arg),
              "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg),
+             "spatial": lambda: case_spatial(h, a.arg),
              "firmware": lambda: case_firmware(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)

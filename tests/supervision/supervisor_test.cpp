@@ -24,6 +24,7 @@ SupervisionLimits<double, kN> limits() {
     j.torque_max_Nm = 100.0;
   }
   l.task_error_max_m = 0.01;
+  l.orientation_error_max_rad = 0.05;
   l.position_rate_max_radps = 25.0;  // 0.05 rad per 2 ms
   l.near_singular_max_cycles = 3;
   l.saturated_max_cycles = 2;
@@ -153,6 +154,25 @@ TEST(Supervisor, DefaultLimitsWatchNothingButFaultsAndNonFiniteValues) {
   EXPECT_TRUE(s.check(V::Constant(1e6), V::Constant(1e6), 1e6, law_output(V::Constant(1e9), StepStatus::kNearSingular), kDt));
   EXPECT_TRUE(s.check(V::Constant(-1e6), V::Constant(1e6), 1e6, law_output(V::Constant(1e9), StepStatus::kTorqueSaturated), kDt));
   EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kInvalidInput), kDt));
+}
+
+TEST(Supervisor, OrientationErrorIsWatchedOnAPoseTaskOnly) {
+  Supervisor<double, kN> s(limits());
+  EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0.0, 0.0500, law_output(), kDt));  // at the bound: still inside
+  EXPECT_TRUE(s.watched_orientation());
+  EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0.0, 0.0501, law_output(), kDt));
+  EXPECT_EQ(s.breach().what, Breach::kOrientationError);
+  EXPECT_DOUBLE_EQ(s.breach().value, 0.0501);
+  EXPECT_DOUBLE_EQ(s.breach().bound, 0.05);
+  EXPECT_EQ(s.breach().joint, -1);
+  EXPECT_DOUBLE_EQ(s.peak_orientation_error_rad(), 0.0501);
+  // A position task passes no orientation error: the bound is not watched and none is reported.
+  Supervisor<double, kN> p(limits());
+  EXPECT_TRUE(p.check(V::Zero(), V::Zero(), 0.0, law_output(), kDt));
+  EXPECT_FALSE(p.watched_orientation());
+  Supervisor<double, kN> q(limits());
+  EXPECT_FALSE(q.check(V::Zero(), V::Zero(), 0.0, std::numeric_limits<double>::quiet_NaN(), law_output(), kDt));
+  EXPECT_EQ(q.breach().what, Breach::kNonFinite);
 }
 
 }  // namespace

@@ -46,6 +46,19 @@ TEST(DriveFlags, WithoutBusesTheJointsAreSplitInOrder) {
   for (std::size_t b = 0; b < 3; ++b) EXPECT_EQ(g.joints_on(b), std::vector<std::size_t>{b});
 }
 
+TEST(DriveFlags, SevenJointsOnFourBusesDefaultToNodesOneToSeven) {
+  DriveFlags f;
+  ASSERT_EQ(parse(f, {"--iface", "a,b,c,d"}, 7), "");
+  EXPECT_EQ(f.node_ids, (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(f.joints_on(0), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(f.joints_on(1), (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(f.joints_on(2), (std::vector<std::size_t>{4, 5}));
+  EXPECT_EQ(f.joints_on(3), (std::vector<std::size_t>{6}));
+  EXPECT_EQ(f.nodes_on(3), std::vector<int>{7});
+  DriveFlags g;  // given ids are kept, and their count is checked against the joints
+  EXPECT_EQ(parse(g, {"--nodes", "1,2,3"}, 7), "--nodes: 7 ids needed (one per joint), got 3");
+}
+
 TEST(DriveFlags, BusesMapEachJointAndNodeIdsMayRepeatAcrossBuses) {
   DriveFlags f;
   ASSERT_EQ(parse(f, {"--iface", "vcan0,vcan1", "--buses", "1,0,1", "--nodes", "1,1,2"}), "");

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "study.hpp"
 
@@ -67,8 +68,10 @@ int main(int argc, char** argv) {
     }
     methods.push_back(m);
   }
-  if (task_name != "position" && task_name != "pose") {
-    std::fprintf(stderr, "minorctl-sim: error: --task: unknown task '%s' (position|pose)\n", task_name.c_str());
+  tools::ArmChoice choice{arm_name, task_name};
+  std::string error;
+  if (!choice.build(error)) {
+    std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
     return 2;
   }
   if (!csv_dir.empty()) {
@@ -79,32 +82,18 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const bool pose = task_name == "pose";
-  const char* arm = arm_name.c_str();
   if (study) {
     if (!csv_dir.empty()) request.csv_path = (std::filesystem::path(csv_dir) / "study.csv").string();
-    if (arm_name == "planar3" && pose) {
-      std::fprintf(stderr, "minorctl-sim: error: --task pose needs a spatial arm (panda|iiwa14)\n");
-      return 2;
+    switch (choice.kind) {
+      case tools::ArmKind::kPlanar3: return sim::study_planar3(flags, request);
+      case tools::ArmKind::kSerial7Position: return sim::study_serial7<3>(arm_name, flags, request);
+      case tools::ArmKind::kSerial7Pose: return sim::study_serial7<6>(arm_name, flags, request);
     }
-    if (arm_name == "planar3") return sim::study_planar3(flags, request);
-    if (arm_name == "panda" || arm_name == "iiwa14") {
-      return pose ? sim::study_serial7<6>(arm_name, flags, request) : sim::study_serial7<3>(arm_name, flags, request);
-    }
-    std::fprintf(stderr, "minorctl-sim: error: --arm: unknown arm '%s' (planar3|panda|iiwa14)\n", arm);
-    return 2;
   }
-  if (arm_name == "planar3") {
-    if (pose) {
-      std::fprintf(stderr, "minorctl-sim: error: --task pose needs a spatial arm (panda|iiwa14)\n");
-      return 2;
-    }
-    return sim::run_planar3(flags, methods, csv_dir, summary);
+  switch (choice.kind) {
+    case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, methods, csv_dir, summary);
+    case tools::ArmKind::kSerial7Position: return sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
+    case tools::ArmKind::kSerial7Pose: return sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary);
   }
-  if (arm_name == "panda" || arm_name == "iiwa14") {
-    return pose ? sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary)
-                : sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
-  }
-  std::fprintf(stderr, "minorctl-sim: error: --arm: unknown arm '%s' (planar3|panda|iiwa14)\n", arm);
   return 2;
 }

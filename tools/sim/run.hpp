@@ -9,6 +9,7 @@
 
 #include "minorctl/minorctl.hpp"
 #include "minorctl/models/scenarios.hpp"
+#include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/run_log.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
 
@@ -150,11 +151,5 @@ extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlag
                                    const std::string&, bool);
 extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
-
-// The default scenario of a 7-joint arm by name: the Panda's unless `arm` is "iiwa14".
-template <int M>
-Scenario<SerialArm<7, M, double>> serial7_scenario(const std::string& arm) {
-  return arm == "iiwa14" ? models::iiwa14_scenario<M>() : models::panda_scenario<M>();
-}
 
 }  // namespace minorctl::sim

@@ -57,7 +57,13 @@ class CycleTorque {
     law_status_ = law_.step(in_, out_);
     if (is_fault(law_status_)) return CycleVerdict::kLawFault;
     row_ = make_row(arm_, data_, t_s_, q_rad, dq_radps, out_.torque_Nm, in_.target.position_m, law_status_);
-    if (!supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m), out_, elapsed_s) && supervise_) {
+    bool held;
+    if constexpr (M == 6) {
+      held = supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m), Scalar(row_.orient_err_rad), out_, elapsed_s);
+    } else {
+      held = supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m), out_, elapsed_s);
+    }
+    if (!held && supervise_) {
       return CycleVerdict::kBoundCrossed;  // before the torque goes out: the safe stop sends zero instead
     }
     tau_Nm = out_.torque_Nm;

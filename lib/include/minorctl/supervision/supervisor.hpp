@@ -5,7 +5,8 @@
 // must not report success.
 //
 // Watched, each only where its bound is finite:
-//   - the task tracking error |x_d - x| (the caller's norm of model.task_error());
+//   - the task tracking error |x_d - x| (the caller's norm of model.task_error()'s position part)
+//     and, on a pose task, the orientation error |log(R_d R^T)| (the norm of its rotation part);
 //   - per joint: position range, |speed|, |commanded torque| (JointLimits);
 //   - per joint: the rate of the position change between two checks, |q_k - q_{k-1}| / dt (beyond
 //     what the joint can move, it is an encoder jump or another node's feedback, not motion; dt is
@@ -27,6 +28,7 @@ namespace minorctl {
 enum class Breach : std::uint8_t {
   kNone = 0,
   kTaskError,         // |x_d - x| above its bound
+  kOrientationError,  // the pose task's orientation error above its bound
   kPositionLimit,     // a joint outside [q_min, q_max]
   kVelocityLimit,     // a joint faster than dq_max
   kTorqueLimit,       // a commanded torque above torque_max
@@ -41,6 +43,7 @@ constexpr const char* to_string(Breach b) {
   switch (b) {
     case Breach::kNone: return "none";
     case Breach::kTaskError: return "task error above its bound";
+    case Breach::kOrientationError: return "orientation error above its bound";
     case Breach::kPositionLimit: return "joint position outside its limits";
     case Breach::kVelocityLimit: return "joint velocity above its limit";
     case Breach::kTorqueLimit: return "joint torque above its limit";
@@ -58,6 +61,7 @@ struct SupervisionLimits {
   static constexpr Scalar kUnbounded = std::numeric_limits<Scalar>::infinity();
   std::array<JointLimits<Scalar>, static_cast<std::size_t>(N)> joints{};  // infinite: not watched
   Scalar task_error_max_m = kUnbounded;
+  Scalar orientation_error_max_rad = kUnbounded;  // pose tasks only
   Scalar position_rate_max_radps = kUnbounded;  // largest |q_k - q_{k-1}| / dt between two checks
   std::int32_t near_singular_max_cycles = std::numeric_limits<std::int32_t>::max();  // consecutive
   std::int32_t saturated_max_cycles = std::numeric_limits<std::int32_t>::max();      // consecutive
@@ -84,14 +88,48 @@ class Supervisor {
   // breach is latched until reset().
   bool check(const Vec<Scalar, N>& q_rad, const Vec<Scalar, N>& dq_radps, Scalar task_error_m,
              const StepOutput<Scalar, N>& law, Scalar elapsed_s) {
+    return check_cycle(q_rad, dq_radps, task_error_m, nullptr, law, elapsed_s);
+  }
+  // The same on a pose task, with its orientation error in rad.
+  bool check(const Vec<Scalar, N>& q_rad, const Vec<Scalar, N>& dq_radps, Scalar task_error_m,
+             Scalar orientation_error_rad, const StepOutput<Scalar, N>& law, Scalar elapsed_s) {
+    return check_cycle(q_rad, dq_radps, task_error_m, &orientation_error_rad, law, elapsed_s);
+  }
+
+  bool breached() const { return breach_.what != Breach::kNone; }
+  const BreachInfo<Scalar>& breach() const { return breach_; }
+  // Over every checked cycle: cycles the law reported near-singular / torque-saturated, and the
+  // largest task error (and orientation error, where one was checked).
+  std::int64_t near_singular_cycles() const { return near_singular_cycles_; }
+  std::int64_t saturated_cycles() const { return saturated_cycles_; }
+  Scalar peak_task_error_m() const { return peak_task_error_m_; }
+  bool watched_orientation() const { return watched_orientation_; }
+  Scalar peak_orientation_error_rad() const { return peak_orientation_error_rad_; }
+  std::int64_t cycles() const { return cycles_; }
+  const SupervisionLimits<Scalar, N>& limits() const { return limits_; }
+
+  // Forgets the breach, the counters and the previous position: a new run.
+  void reset() { *this = Supervisor(limits_); }
+
+ private:
+  bool check_cycle(const Vec<Scalar, N>& q_rad, const Vec<Scalar, N>& dq_radps, Scalar task_error_m,
+                   const Scalar* orientation_error_rad, const StepOutput<Scalar, N>& law, Scalar elapsed_s) {
     using std::abs;
     const std::int64_t cycle = cycles_++;
-    if (!q_rad.allFinite() || !dq_radps.allFinite() || !std::isfinite(task_error_m) || !(elapsed_s > Scalar(0))) {
+    const bool orientation_finite = orientation_error_rad == nullptr || std::isfinite(*orientation_error_rad);
+    if (!q_rad.allFinite() || !dq_radps.allFinite() || !std::isfinite(task_error_m) || !orientation_finite ||
+        !(elapsed_s > Scalar(0))) {
       latch(Breach::kNonFinite, -1, Scalar(0), Scalar(0), cycle);
     }
     peak_task_error_m_ = task_error_m > peak_task_error_m_ ? task_error_m : peak_task_error_m_;
     if (task_error_m > limits_.task_error_max_m) {
       latch(Breach::kTaskError, -1, task_error_m, limits_.task_error_max_m, cycle);
+    }
+    if (orientation_error_rad != nullptr) {
+      const Scalar e = *orientation_error_rad;
+      watched_orientation_ = true;
+      peak_orientation_error_rad_ = e > peak_orientation_error_rad_ ? e : peak_orientation_error_rad_;
+      if (e > limits_.orientation_error_max_rad) latch(Breach::kOrientationError, -1, e, limits_.orientation_error_max_rad, cycle);
     }
     for (int j = 0; j < N; ++j) {
       const JointLimits<Scalar>& lim = limits_.joints[static_cast<std::size_t>(j)];
@@ -122,20 +160,6 @@ class Supervisor {
     return !breached();
   }
 
-  bool breached() const { return breach_.what != Breach::kNone; }
-  const BreachInfo<Scalar>& breach() const { return breach_; }
-  // Over every checked cycle: cycles the law reported near-singular / torque-saturated, and the
-  // largest task error.
-  std::int64_t near_singular_cycles() const { return near_singular_cycles_; }
-  std::int64_t saturated_cycles() const { return saturated_cycles_; }
-  Scalar peak_task_error_m() const { return peak_task_error_m_; }
-  std::int64_t cycles() const { return cycles_; }
-  const SupervisionLimits<Scalar, N>& limits() const { return limits_; }
-
-  // Forgets the breach, the counters and the previous position: a new run.
-  void reset() { *this = Supervisor(limits_); }
-
- private:
   void latch(Breach what, int joint, Scalar value, Scalar bound, std::int64_t cycle) {
     if (breached()) return;  // the first one is the cause; what follows is its consequence
     breach_ = {what, joint, value, bound, cycle};
@@ -151,6 +175,8 @@ class Supervisor {
   std::int64_t near_singular_cycles_ = 0;
   std::int64_t saturated_cycles_ = 0;
   Scalar peak_task_error_m_ = 0;
+  bool watched_orientation_ = false;
+  Scalar peak_orientation_error_rad_ = 0;
 };
 
 }  // namespace minorctl

@@ -8,6 +8,7 @@
 //   --protocol cia402|odrive|mit
 //   --nodes 1,2,3          CiA 402 node-id, ODrive node id (1..63) or MIT motor id (1..127) per
 //                          joint; unique on its bus, the same id may serve on another bus
+//                          (default: 1..N, joint j on node j)
 //   --gear-ratio 1,1,1     motor turns per joint turn, a negative value reverses the joint (ODrive, MIT)
 //   --mit-preset ak80-9    the AK80-9, AK60-6 or AK70-10 ranges of DRIVES.md, or
 //   --mit-ranges P,V,T     p_max [rad], v_max [rad/s], t_max [N m] of every motor (kp 0..500, kd 0..5)
@@ -26,7 +27,7 @@ struct DriveFlags {
   std::vector<std::string> ifaces{"vcan0"};
   std::vector<int> bus_of;  // empty: split in order
   std::string protocol_name = "cia402";
-  std::vector<int> node_ids{1, 2, 3};
+  std::vector<int> node_ids;  // empty: 1..N
   std::vector<double> gear_ratios;  // empty: 1 for every joint
   std::string mit_preset = "ak80-9";
   std::vector<double> mit_ranges;   // empty: the preset's
@@ -43,8 +44,8 @@ struct DriveFlags {
         ->delimiter(',');
     app.add_option("--protocol", protocol_name, "drive protocol: cia402 (CiA 402 CST), odrive (CAN Simple, 0.6 firmware), mit (MIT mode)")
         ->capture_default_str();
-    app.add_option("--nodes", node_ids, "node id of each joint, comma separated (CiA 402 node-id, ODrive node id, MIT motor id)")
-        ->delimiter(',')->capture_default_str();
+    app.add_option("--nodes", node_ids, "node id of each joint, comma separated (CiA 402 node-id, ODrive node id, MIT motor id; default 1..N)")
+        ->delimiter(',');
     app.add_option("--gear-ratio", gear_ratios,
                    "odrive, mit: motor turns per joint turn of each joint, comma separated; negative reverses the joint (default 1)")
         ->delimiter(',');
@@ -59,6 +60,9 @@ struct DriveFlags {
     else if (protocol_name == "mit") protocol = bus::Protocol::kMit;
     else return fail(error, "--protocol: unknown protocol '" + protocol_name + "' (cia402|odrive|mit)");
     const int max_id = protocol == bus::Protocol::kODrive ? 63 : 127;
+    if (node_ids.empty()) {
+      for (std::size_t j = 0; j < joints; ++j) node_ids.push_back(static_cast<int>(j + 1));
+    }
     if (node_ids.size() != joints) {
       return fail(error, "--nodes: " + std::to_string(joints) + " ids needed (one per joint), got " + std::to_string(node_ids.size()));
     }

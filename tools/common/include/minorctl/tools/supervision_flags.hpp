@@ -21,6 +21,9 @@ struct SupervisionFlags : SupervisionBounds {
     app.add_flag("!--no-supervision", enabled, "do not watch the bounds below (the run is not checked)");
     app.add_option("--max-task-error", task_error_max_m, "safe stop when |x_d - x| exceeds this, m")
         ->capture_default_str()->check(CLI::Range(1e-9, 1e3));
+    app.add_option("--max-orientation-error", orientation_error_max_rad,
+                   "pose task (--task pose): safe stop when the orientation error |log(R_d R^T)| exceeds this, rad")
+        ->capture_default_str()->check(CLI::Range(1e-9, 4.0));
     app.add_option("--max-joint-torque", joint_torque_max_Nm, "safe stop when a commanded |tau_j| exceeds this, N m")
         ->capture_default_str()->check(CLI::Range(1e-9, 1e9));
     app.add_option("--max-joint-velocity", joint_velocity_max_radps, "safe stop when a measured |dq_j| exceeds this, rad/s")
@@ -44,7 +47,7 @@ struct SupervisionFlags : SupervisionBounds {
   bool build(double period_s, SupervisionLimits<double, N>& limits, std::string& error) const {
     limits = SupervisionLimits<double, N>{};
     if (!enabled) return true;
-    for (double v : {task_error_max_m, joint_torque_max_Nm, joint_velocity_max_radps, position_rate_max_radps,
+    for (double v : {task_error_max_m, orientation_error_max_rad, joint_torque_max_Nm, joint_velocity_max_radps, position_rate_max_radps,
                      near_singular_max_s, saturated_max_s}) {
       if (!std::isfinite(v)) { error = "supervision bounds must be finite"; return false; }
     }
@@ -94,16 +97,20 @@ std::string describe_breach(const BreachInfo<Scalar>& b, double t_s) {
 // way. A run cut short by another fault (stopped) is not called a success here either.
 template <typename Scalar, int N>
 std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bool stopped, double period_s) {
-  char buf[320];
+  char buf[400];
+  char orientation[64] = "";
+  if (s.watched_orientation()) {
+    std::snprintf(orientation, sizeof orientation, ", peak orientation error %.4g rad", static_cast<double>(s.peak_orientation_error_rad()));
+  }
   const char* verdict = !enabled      ? "off (bounds not checked)"
                         : s.breached() ? "BOUND CROSSED"
                         : stopped      ? "no bound crossed before the safe stop (see its cause)"
                                        : "every bound held";
   std::snprintf(buf, sizeof buf,
-                "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld, peak task error %.4g m%s%s\n",
+                "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld, peak task error %.4g m%s%s%s\n",
                 verdict, static_cast<long long>(s.cycles()), static_cast<long long>(s.near_singular_cycles()),
                 static_cast<long long>(s.saturated_cycles()), static_cast<double>(s.peak_task_error_m()),
-                s.breached() ? "; " : "",
+                orientation, s.breached() ? "; " : "",
                 s.breached() ? describe_breach(s.breach(), static_cast<double>(s.breach().cycle) * period_s).c_str() : "");
   return buf;
 }
