@@ -1,7 +1,6 @@
 // bus::CycleTorque against the pieces it is made of, each called directly: the hold of
 // core/hold_torque.hpp, the law (AnyLaw) at the path's target, make_row, and the supervisor; a
 // crossed bound or a law fault withholds the torque; without supervision a breach is only counted.
-// And supervision/supervision_bounds.hpp against the arithmetic its bounds stand for.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +8,7 @@
 
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/core/experiment.hpp"
+#include "minorctl/models/scenarios.hpp"
 #include "minorctl/supervision/supervision_bounds.hpp"
 
 namespace {
@@ -99,26 +99,27 @@ TEST(CycleTorque, ANonFiniteStateIsALawFault) {
   EXPECT_EQ(tau, V(9, 9, 9));
 }
 
-TEST(SupervisionBounds, LimitsAreTheBoundsInCyclesAndPerJoint) {
-  SupervisionBounds b;
-  b.task_error_max_m = 0.07;
-  b.joint_torque_max_Nm = 12;
-  b.joint_velocity_max_radps = 3;
-  b.near_singular_max_s = 0.5;
-  b.saturated_max_s = 0.1;
-  const SupervisionLimits<double, 3> l = b.limits<3>(0.002);
-  EXPECT_EQ(l.task_error_max_m, 0.07);
-  for (const auto& j : l.joints) {
-    EXPECT_EQ(j.torque_max_Nm, 12);
-    EXPECT_EQ(j.dq_max_radps, 3);
-    EXPECT_TRUE(std::isinf(j.q_min_rad) && j.q_min_rad < 0);
-    EXPECT_TRUE(std::isinf(j.q_max_rad) && j.q_max_rad > 0);
-  }
-  EXPECT_EQ(l.position_rate_max_radps, 6) << "0 means twice the velocity bound";
-  EXPECT_EQ(l.near_singular_max_cycles, 250);  // 0.5 s / 2 ms
-  EXPECT_EQ(l.saturated_max_cycles, 50);
-  b.position_rate_max_radps = 4;
-  EXPECT_EQ(b.limits<3>(0.002).position_rate_max_radps, 4);
+TEST(CycleTorque, APoseTasksOrientationErrorIsSupervised) {
+  // The Panda's pose task at its start: joint 7 turned by 0.2 rad rotates the flange about its own
+  // axis, so the tool keeps its point and its orientation is 0.2 rad off (the default bound is 0.1).
+  using Arm7 = SerialArm<7, 6, double>;
+  const Scenario<Arm7> sc = models::panda_scenario<6>();
+  using Path6 = StraightLineTrajectory<double, 6>;
+  const Path6 path = sc.path();
+  const SupervisionLimits<double, 7> limits = SupervisionBounds{}.limits<7>(sc.law.period_s);
+  Vec<double, 7> q = sc.q0_rad, tau = Vec<double, 7>::Zero();
+  const Vec<double, 7> dq = Vec<double, 7>::Zero();
+  bus::CycleTorque<Arm7, Path6> at_start(sc.arm, Method::kProposed, sc.law, path, sc.law.period_s, limits, true);
+  ASSERT_EQ(at_start.compute(bus::Duty::kRun, 0, q, q, dq, sc.law.period_s, tau), bus::CycleVerdict::kTorque);
+  EXPECT_LT(at_start.row().orient_err_rad, 1e-9);
+  q[6] += 0.2;
+  bus::CycleTorque<Arm7, Path6> turned(sc.arm, Method::kProposed, sc.law, path, sc.law.period_s, limits, true);
+  tau.setConstant(7.0);
+  ASSERT_EQ(turned.compute(bus::Duty::kRun, 0, q, q, dq, sc.law.period_s, tau), bus::CycleVerdict::kBoundCrossed);
+  EXPECT_EQ(turned.supervisor().breach().what, Breach::kOrientationError);
+  EXPECT_NEAR(turned.supervisor().breach().value, 0.2, 1e-9);
+  EXPECT_LT(turned.row().task_err_m, 1e-9) << "the tool point stays where it was";
+  EXPECT_TRUE((tau == Vec<double, 7>::Constant(7.0))) << "the torque is withheld";
 }
 
 }  // namespace

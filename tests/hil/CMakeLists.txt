@@ -11,6 +11,9 @@ endif()
 find_package(CLI11 REQUIRED)
 add_executable(hil-quantisation-bound quantisation_bound.cpp)
 target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11)
+# -O1 and line tables, as minorctl-sim: three arm types' laws at -O2 triple the compile time, and
+# -O1 computes the same IEEE arithmetic (the Panda's 819-run ensemble takes seconds either way).
+target_compile_options(hil-quantisation-bound PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
 
 set(hil_driver /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py
   --plant $<TARGET_FILE:minorctl-plant> --ctrl $<TARGET_FILE:minorctl-ctrl> --sim $<TARGET_FILE:minorctl-sim>
@@ -62,6 +65,9 @@ foreach(proto cia402 odrive mit)
 endforeach()
 hil_case(HilTwoBuses_cia402_PlantKilledSafeStopsBothBuses twobus cia402:plant-killed)
 hil_case(HilTwoBuses_mit_PlantKilledSafeStopsBothBuses twobus mit:plant-killed)
+# The Panda over CAN (issue 10's examples): CiA 402 on two buses at 500 Hz, MIT on four at 1 kHz.
+hil_case(HilSpatial_panda_cia402_2Buses500Hz_MatchesSimulator spatial panda:cia402:2:500)
+hil_case(HilSpatial_panda_mit_4Buses1kHz_MatchesSimulator spatial panda:mit:4:1000)
 # The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a
 # build with toolchains/cortex-r5f.cmake under QEMU's ZCU102, its CAN0 bridged to the bus, against
 # minorctl-plant. Registered only when that build is named (labels hil and target).

@@ -2,6 +2,9 @@
 // and the arm on SocketCAN interfaces (one per bus: --iface, --buses), so that minorctl-ctrl runs
 // against it in closed loop (hardware in the loop on vcan). The drives follow docs/protocol.md; the arm is integrated with
 // the same model and RK4 as minorctl-sim (plant::ArmPlant).
+//   --arm      : planar3 (the paper's 3R, default), panda or iiwa14 (tools/arm_choice.hpp), one drive
+//                per joint; each starts at its default scenario's pose (tools/arm_choice.hpp), with
+//                --gravity along -y (planar) or -z (spatial), as minorctl-ctrl's.
 //   --lockstep : simulated time advances one period per cycle. CiA 402: TPDO1 with the state at
 //                t_k at a SYNC, then wait for every operational node's RPDO1 (wall-clock
 //                timeout), then integrate; with several buses, once every bus had its SYNC and
@@ -13,9 +16,11 @@
 // Exit status: 0 stopped by SIGINT/SIGTERM or --run-for, 1 CAN error (or a diverged arm for
 // ODrive and MIT), 2 bad flags.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "minorctl/bus/bus_group.hpp"
@@ -27,6 +32,7 @@
 #include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
+#include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/can_buses.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -36,8 +42,9 @@
 namespace {
 
 using namespace minorctl;
-constexpr int kN = 3;
-using Arm = PlanarArm<kN, double>;
+// The arms the plant serves; a spatial arm's task dimension does not matter to its dynamics.
+using Planar3 = PlanarArm<3, double>;
+using Serial7 = SerialArm<7, 3, double>;
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -50,8 +57,11 @@ int state_code(const odrive::SimulatedAxis& a) { return a.axis_state(); }
 int state_code(const mit::SimulatedMotor& m) { return static_cast<int>(m.mode()); }
 
 // The arm and the drives of one protocol on every bus: bus b's drives serve map's joints of b.
-template <typename Drives>
+template <typename Arm, typename Drives>
 struct Plant {
+  static_assert(std::is_same_v<typename Arm::Scalar, double>, "the drives take double vectors");
+  static constexpr int kN = Arm::kJoints;
+
   Plant(const Arm& arm, const JointState<Arm>& initial, const bus::BusJointMap<>& joint_map, platform::SocketCanSet& set)
       : arm_plant(arm, initial), map(joint_map), can(set), sides(joint_map.buses()) {}
 
@@ -132,7 +142,7 @@ struct Plant {
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", q()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", dq()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", tau[j]);
-      for (std::size_t j = 0; j < kN; ++j) std::fprintf(log, ",%d", state_code(drive(j)));
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) std::fprintf(log, ",%d", state_code(drive(j)));
       std::fprintf(log, ",%u\n", braked);
     }
     return ok;
@@ -144,6 +154,28 @@ struct PlantOptions {
   double period_s = 0.002;
   double run_for_s = 0;
 };
+
+// The flags past the arm and the drive flags, as parsed.
+struct PlantFlags {
+  bool lockstep = false;
+  double period_s = 0.002;
+  std::vector<double> rated_torque_Nm{200};  // one for every drive, or one per joint
+  int rpdo_timeout_periods = 10;
+  double lockstep_timeout_s = 0.5;
+  double heartbeat_s = 0.1;
+  double estimate_period_s = 0;
+  double run_for_s = 0;
+  std::string log_path;
+};
+
+// The --log CSV header for N joints: t,q1..qN,dq1..dqN,tau1..tauN,state1..stateN,braked_mask.
+std::string log_header(int joints) {
+  std::string h = "t";
+  for (const char* name : {"q", "dq", "tau", "state"}) {
+    for (int j = 1; j <= joints; ++j) h += std::string(",") + name + std::to_string(j);
+  }
+  return h + ",braked_mask\n";
+}
 
 // Waits for the next frame on any bus: up to 1 ms, in real time no later than the next step.
 can::IoStatus receive(platform::SocketCanSet& can, can::Received& rx, std::size_t& b, bool lockstep, std::int64_t next_step_ns) {
@@ -160,8 +192,9 @@ can::IoStatus receive(platform::SocketCanSet& can, can::Received& rx, std::size_
 // wall-clock timeout from a SYNC), the arm advances one period. A bus's next SYNC that comes
 // before the other buses' RPDO1s (the sockets are read in turn) is answered after that step. Real
 // time: the arm advances on the wall clock; an RPDO1 takes effect at the next SYNC, as drives do.
-int run_cia402(Plant<canopen::SimulatedDrives<>>& p, const PlantOptions& o) {
-  using Side = Plant<canopen::SimulatedDrives<>>::Side;
+template <typename Arm>
+int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o) {
+  using Side = typename Plant<Arm, canopen::SimulatedDrives<>>::Side;
   const bool lockstep = o.lockstep;
   const std::uint32_t start_us = now_us();
   for (auto& s : p.sides) s.drives.boot(start_us, s.out);
@@ -280,9 +313,10 @@ int run_cia402(Plant<canopen::SimulatedDrives<>>& p, const PlantOptions& o) {
 // drive in its torque state on every bus holds a command, the arm advances one period and every
 // drive sends its feedback. Real time: the arm advances on the wall clock and the drives report
 // it on their own (ODrive: estimates on its timer; MIT: a reply to every command).
-template <typename Drives>
-int run_commanded(Plant<Drives>& p, const PlantOptions& o) {
-  using Side = typename Plant<Drives>::Side;
+template <typename Arm, typename Drives>
+int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
+  using Side = typename Plant<Arm, Drives>::Side;
+  constexpr int kN = Arm::kJoints;
   const std::uint32_t start_us = now_us();
   for (std::size_t b = 0; b < p.sides.size(); ++b) {
     p.with_state(b, [&](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) {
@@ -346,95 +380,47 @@ int run_commanded(Plant<Drives>& p, const PlantOptions& o) {
     p.sides[b].drives.torques_Nm(qb, dqb, tb);
     p.map.scatter(b, tb, tau);
   }
-  for (std::size_t j = 0; j < kN; ++j) {
+  for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
     std::fprintf(stderr, "minorctl-plant: joint %zu: state %d, torque %.3f N m\n", j + 1, state_code(p.drive(j)),
                  tau[static_cast<int>(j)]);
   }
   return exit_status;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"minorctl-plant: simulated drives (CiA 402, ODrive CAN Simple or MIT mode) and the arm on a CAN interface",
-               "minorctl-plant"};
-  bool lockstep = false;
-  double period_s = 0.002;
-  double gravity = 9.81;
-  std::vector<double> q0_deg{140, -50, -10};
-  double rated_torque_Nm = 200;
-  int rpdo_timeout_periods = 10;
-  double lockstep_timeout_s = 0.5;
-  double heartbeat_s = 0.1;
-  double estimate_period_s = 0;
-  double run_for_s = 0;
-  std::string log_path;
-  tools::DriveFlags drive_flags;
-  drive_flags.add_to(app);
-  app.add_flag("--lockstep", lockstep, "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
-                                       "every joint holds a command)");
-  app.add_option("--period", period_s, "integration period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
-  app.add_option("--gravity", gravity, "gravity along -y in m/s^2")->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  app.add_option("--q0", q0_deg, "initial joint angles in degrees (3 values)")->delimiter(',')->expected(3)->capture_default_str();
-  app.add_option("--rated-torque", rated_torque_Nm, "cia402: motor rated torque 0x6076 of every drive in N m")
-      ->capture_default_str()->check(CLI::Range(0.001, 4e6));
-  app.add_option("--rpdo-timeout", rpdo_timeout_periods,
-                 "periods without a command before a drive's own watchdog acts, real time (cia402: fault; odrive: IDLE "
-                 "with WATCHDOG_TIMER_EXPIRED; mit: limp)")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
-  app.add_option("--lockstep-timeout", lockstep_timeout_s,
-                 "lockstep: wall-clock wait for the commands of a cycle (cia402: after a SYNC), also the drives' watchdog, s")
-      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
-  app.add_option("--heartbeat", heartbeat_s, "heartbeat period in s (cia402: the default of 0x1017; odrive: the axis's)")
-      ->capture_default_str()->check(CLI::Range(0.001, 60.0));
-  app.add_option("--estimate-period", estimate_period_s, "odrive, real time: encoder estimate period in s (0: one per --period)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  app.add_option("--run-for", run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  app.add_option("--log", log_path, "CSV of the plant state, one row per integration step");
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
-  std::string error;
-  if (!drive_flags.build(kN, error)) {
-    std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
-    return 2;
-  }
-  for (double v : q0_deg) {
-    if (!std::isfinite(v)) {
-      std::fprintf(stderr, "minorctl-plant: error: --q0: angles must be finite\n");
-      return 2;
-    }
-  }
-
+// Everything past the flags for one arm: the sockets, the log, the drives of the protocol, the run.
+// The flags are checked already (main), so a bad flag never waits for a socket.
+template <typename Arm>
+int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string& arm_name, tools::DriveFlags& drive_flags,
+              const PlantFlags& f) {
+  constexpr int kN = Arm::kJoints;
   tools::CanBuses sockets;
+  std::string error;
   if (!sockets.open(drive_flags.ifaces, error)) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
     return 1;
   }
   platform::SocketCanSet& can = sockets.set();
-  const Arm arm = Arm::uniform_rods(1.0, 10.0, gravity);
-  const double deg = M_PI / 180.0;
-  JointState<Arm> initial{};
-  initial.q_rad = Vec<double, kN>(q0_deg[0] * deg, q0_deg[1] * deg, q0_deg[2] * deg);
-  initial.dq_radps.setZero();
   std::FILE* log = nullptr;
-  if (!log_path.empty()) {
-    log = std::fopen(log_path.c_str(), "w");
+  if (!f.log_path.empty()) {
+    log = std::fopen(f.log_path.c_str(), "w");
     if (!log) {
-      std::fprintf(stderr, "minorctl-plant: error: --log: cannot write '%s'\n", log_path.c_str());
+      std::fprintf(stderr, "minorctl-plant: error: --log: cannot write '%s'\n", f.log_path.c_str());
       return 2;
     }
-    std::fprintf(log, "t,q1,q2,q3,dq1,dq2,dq3,tau1,tau2,tau3,state1,state2,state3,braked_mask\n");
+    std::fputs(log_header(kN).c_str(), log);
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const PlantOptions o{lockstep, period_s, run_for_s};
+  const bool lockstep = f.lockstep;
+  const double period_s = f.period_s;
+  const PlantOptions o{lockstep, period_s, f.run_for_s};
   // The drives' own watchdog: in lockstep on the wall clock (as long as a cycle may wait), else periods.
-  const std::uint32_t watchdog_us = lockstep ? static_cast<std::uint32_t>(lockstep_timeout_s * 1e6)
-                                             : static_cast<std::uint32_t>(rpdo_timeout_periods * period_s * 1e6);
+  const std::uint32_t watchdog_us = lockstep ? static_cast<std::uint32_t>(f.lockstep_timeout_s * 1e6)
+                                             : static_cast<std::uint32_t>(f.rpdo_timeout_periods * period_s * 1e6);
   std::string on;
   for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
-  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(), on.c_str(),
-               lockstep ? "lockstep" : "real time", period_s);
+  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(),
+               on.c_str(), arm_name.c_str(), lockstep ? "lockstep" : "real time", period_s);
   auto setup = [&](auto& p) {
     p.ifaces = drive_flags.ifaces;
     p.period_s = period_s;
@@ -442,21 +428,22 @@ int main(int argc, char** argv) {
   };
   int status = 0;
   if (drive_flags.protocol == bus::Protocol::kODrive) {
-    Plant<odrive::SimulatedAxes<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, odrive::SimulatedAxes<>> p(arm, initial, drive_flags.map, can);
     setup(p);
-    for (std::size_t j = 0; j < kN; ++j) {
+    for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       odrive::SimulatedAxisConfig ac;
       ac.node = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
-      ac.heartbeat_period_us = static_cast<std::uint32_t>(heartbeat_s * 1e6);
-      ac.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>((estimate_period_s > 0 ? estimate_period_s : period_s) * 1e6);
+      ac.heartbeat_period_us = static_cast<std::uint32_t>(f.heartbeat_s * 1e6);
+      ac.estimate_period_us =
+          lockstep ? 0u : static_cast<std::uint32_t>((f.estimate_period_s > 0 ? f.estimate_period_s : period_s) * 1e6);
       ac.watchdog_timeout_us = watchdog_us;
       (void)p.sides[drive_flags.map.bus_of(j)].drives.add(ac, odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)});
     }
     status = run_commanded(p, o);
   } else if (drive_flags.protocol == bus::Protocol::kMit) {
-    Plant<mit::SimulatedMotors<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, mit::SimulatedMotors<>> p(arm, initial, drive_flags.map, can);
     setup(p);
-    for (std::size_t j = 0; j < kN; ++j) {
+    for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       mit::SimulatedMotorConfig mc;
       mc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
       mc.ranges = drive_flags.ranges;
@@ -466,11 +453,12 @@ int main(int argc, char** argv) {
     }
     status = run_commanded(p, o);
   } else {
-    Plant<canopen::SimulatedDrives<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, canopen::SimulatedDrives<>> p(arm, initial, drive_flags.map, can);
     setup(p);
     for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) {
       canopen::NodeList<bus::kMaxJointsPerBus> nodes;
       const std::vector<int> ids = drive_flags.nodes_on(b);
+      const std::vector<std::size_t> joints = drive_flags.joints_on(b);  // in the order of ids
       if (!tools::build_node_list(ids, ids.size(), nodes, error)) {
         std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
         return 2;
@@ -478,8 +466,9 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < nodes.size(); ++i) {
         canopen::SimulatedDriveConfig dc;
         dc.node = nodes[i];
-        dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_torque_Nm * 1000.0 + 0.5);
-        dc.heartbeat_ms = static_cast<std::uint16_t>(heartbeat_s * 1000.0 + 0.5);
+        const double rated_Nm = f.rated_torque_Nm.size() == 1 ? f.rated_torque_Nm[0] : f.rated_torque_Nm[joints[i]];
+        dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_Nm * 1000.0 + 0.5);
+        dc.heartbeat_ms = static_cast<std::uint16_t>(f.heartbeat_s * 1000.0 + 0.5);
         // In lockstep the RPDO timeout is on the wall clock, measured from the SYNC that asked.
         dc.rpdo_timeout_us = watchdog_us;
         (void)p.sides[b].drives.add(dc);
@@ -489,4 +478,98 @@ int main(int argc, char** argv) {
   }
   if (log) std::fclose(log);
   return status;
+}
+
+// The start pose: --q0 in degrees, or the arm's default in radians when it was not given.
+template <typename Arm>
+JointState<Arm> initial_state(const std::vector<double>& q0_deg, const typename Arm::JointVector& default_rad) {
+  const double deg = M_PI / 180.0;
+  JointState<Arm> initial{};
+  if (q0_deg.empty()) {
+    initial.q_rad = default_rad;
+  } else {
+    for (int j = 0; j < Arm::kJoints; ++j) initial.q_rad[j] = q0_deg[static_cast<std::size_t>(j)] * deg;
+  }
+  initial.dq_radps.setZero();
+  return initial;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"minorctl-plant: simulated drives (CiA 402, ODrive CAN Simple or MIT mode) and the arm on a CAN interface",
+               "minorctl-plant"};
+  PlantFlags f;
+  std::string arm_name = "planar3";
+  double gravity = 9.81;
+  std::vector<double> q0_deg;  // empty: the arm's default
+  tools::DriveFlags drive_flags;
+  app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")->capture_default_str();
+  drive_flags.add_to(app);
+  app.add_flag("--lockstep", f.lockstep, "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
+                                         "every joint holds a command)");
+  app.add_option("--period", f.period_s, "integration period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
+  app.add_option("--gravity", gravity, "gravity in m/s^2, along -y (planar) or -z (spatial arms)")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  app.add_option("--q0", q0_deg, "initial joint angles in degrees, one per joint, comma separated (default: planar3 "
+                                 "140,-50,-10; panda, iiwa14 the start pose of their default scenario)")
+      ->delimiter(',');
+  app.add_option("--rated-torque", f.rated_torque_Nm,
+                 "cia402: motor rated torque 0x6076 in N m, one value for every drive or one per joint, comma separated")
+      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.001, 4e6));
+  app.add_option("--rpdo-timeout", f.rpdo_timeout_periods,
+                 "periods without a command before a drive's own watchdog acts, real time (cia402: fault; odrive: IDLE "
+                 "with WATCHDOG_TIMER_EXPIRED; mit: limp)")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--lockstep-timeout", f.lockstep_timeout_s,
+                 "lockstep: wall-clock wait for the commands of a cycle (cia402: after a SYNC), also the drives' watchdog, s")
+      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
+  app.add_option("--heartbeat", f.heartbeat_s, "heartbeat period in s (cia402: the default of 0x1017; odrive: the axis's)")
+      ->capture_default_str()->check(CLI::Range(0.001, 60.0));
+  app.add_option("--estimate-period", f.estimate_period_s, "odrive, real time: encoder estimate period in s (0: one per --period)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  app.add_option("--run-for", f.run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
+  // Every flag is checked here, before a socket opens.
+  tools::ArmChoice choice{arm_name};
+  std::string error;
+  if (!choice.build(error) || !drive_flags.build(static_cast<std::size_t>(choice.joints()), error)) {
+    std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
+    return 2;
+  }
+  const std::size_t joints = static_cast<std::size_t>(choice.joints());
+  if (!q0_deg.empty() && q0_deg.size() != joints) {
+    std::fprintf(stderr, "minorctl-plant: error: --q0: %zu angles needed (one per joint of %s), got %zu\n", joints,
+                 arm_name.c_str(), q0_deg.size());
+    return 2;
+  }
+  for (double v : q0_deg) {
+    if (!std::isfinite(v)) {
+      std::fprintf(stderr, "minorctl-plant: error: --q0: angles must be finite\n");
+      return 2;
+    }
+  }
+  if (f.rated_torque_Nm.size() != 1 && f.rated_torque_Nm.size() != joints) {
+    std::fprintf(stderr, "minorctl-plant: error: --rated-torque: 1 value (every drive) or %zu (one per joint of %s), got %zu\n",
+                 joints, arm_name.c_str(), f.rated_torque_Nm.size());
+    return 2;
+  }
+
+  switch (choice.kind) {
+    case tools::ArmKind::kPlanar3: {
+      // The paper's arm and start (Sec. 4), as minorctl-ctrl and minorctl-sim take them.
+      const PlanarScenario<double, 3> scenario = paper_scenario<double>(gravity);
+      return run_plant(scenario.arm, initial_state<Planar3>(q0_deg, scenario.q0_rad), arm_name, drive_flags, f);
+    }
+    case tools::ArmKind::kSerial7Position:
+    case tools::ArmKind::kSerial7Pose: {
+      Scenario<Serial7> scenario = tools::serial7_scenario<3>(arm_name);
+      // Along -z of the base frame, as minorctl-ctrl's --gravity (tools/scenario_flags.hpp).
+      scenario.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity};
+      return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name, drive_flags, f);
+    }
+  }
+  return 2;
 }
