@@ -20,20 +20,27 @@ StepOutput<double, kN> law_output(V tau) {
   return o;
 }
 
-TEST(SupervisionBounds, LimitsAtAPeriodCountCyclesAndDefaultTheRate) {
+TEST(SupervisionBounds, LimitsAreTheBoundsInCyclesAndPerJoint) {
   SupervisionBounds b;
+  b.task_error_max_m = 0.07;
+  b.joint_torque_max_Nm = 12;
+  b.joint_velocity_max_radps = 3;
   b.near_singular_max_s = 0.5;
   b.saturated_max_s = 0.1;
-  const SupervisionLimits<double, kN> l = b.limits<kN>(kDt);
-  EXPECT_EQ(l.near_singular_max_cycles, 250);
-  EXPECT_EQ(l.saturated_max_cycles, 50);
-  EXPECT_EQ(l.position_rate_max_radps, 2 * b.joint_velocity_max_radps);
-  EXPECT_EQ(l.task_error_max_m, b.task_error_max_m);
+  const SupervisionLimits<double, 3> l = b.limits<3>(0.002);
+  EXPECT_EQ(l.task_error_max_m, 0.07);
   EXPECT_EQ(l.orientation_error_max_rad, b.orientation_error_max_rad);
   for (const auto& j : l.joints) {
-    EXPECT_EQ(j.torque_max_Nm, b.joint_torque_max_Nm);
+    EXPECT_EQ(j.torque_max_Nm, 12);
+    EXPECT_EQ(j.dq_max_radps, 3);
     EXPECT_TRUE(std::isinf(j.q_min_rad) && j.q_min_rad < 0);
+    EXPECT_TRUE(std::isinf(j.q_max_rad) && j.q_max_rad > 0);
   }
+  EXPECT_EQ(l.position_rate_max_radps, 6) << "0 means twice the velocity bound";
+  EXPECT_EQ(l.near_singular_max_cycles, 250);  // 0.5 s / 2 ms
+  EXPECT_EQ(l.saturated_max_cycles, 50);
+  b.position_rate_max_radps = 4;
+  EXPECT_EQ(b.limits<3>(0.002).position_rate_max_radps, 4);
 }
 
 TEST(SupervisionBounds, WithinJointLimitsTakesTheTighterOfEachBound) {
