@@ -3,8 +3,9 @@
 // against it in closed loop (hardware in the loop on vcan). The drives follow docs/protocol.md; the arm is integrated with
 // the same model and RK4 as minorctl-sim (plant::ArmPlant).
 //   --arm      : planar3 (the paper's 3R, default), panda or iiwa14 (tools/arm_choice.hpp), one drive
-//                per joint; each starts at its default scenario's pose (tools/arm_choice.hpp), with
-//                --gravity along -y (planar) or -z (spatial), as minorctl-ctrl's.
+//                per joint; each starts at its default scenario's pose for --task position|pose
+//                (tools/arm_choice.hpp), with --gravity along -y (planar) or -z (spatial), as
+//                minorctl-ctrl's.
 //   --lockstep : simulated time advances one period per cycle. CiA 402: TPDO1 with the state at
 //                t_k at a SYNC, then wait for every operational node's RPDO1 (wall-clock
 //                timeout), then integrate; with several buses, once every bus had its SYNC and
@@ -501,10 +502,13 @@ int main(int argc, char** argv) {
                "minorctl-plant"};
   PlantFlags f;
   std::string arm_name = "planar3";
+  std::string task_name = "position";
   double gravity = 9.81;
   std::vector<double> q0_deg;  // empty: the arm's default
   tools::DriveFlags drive_flags;
   app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")->capture_default_str();
+  app.add_option("--task", task_name, "position | pose: whose default start the arm takes (the controller's --task)")
+      ->capture_default_str();
   drive_flags.add_to(app);
   app.add_flag("--lockstep", f.lockstep, "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
                                          "every joint holds a command)");
@@ -533,7 +537,7 @@ int main(int argc, char** argv) {
   app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
   if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
   // Every flag is checked here, before a socket opens.
-  tools::ArmChoice choice{arm_name};
+  tools::ArmChoice choice{arm_name, task_name};
   std::string error;
   if (!choice.build(error) || !drive_flags.build(static_cast<std::size_t>(choice.joints()), error)) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
@@ -565,7 +569,9 @@ int main(int argc, char** argv) {
     }
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose: {
+      // The dynamics do not depend on the task; the start does (models/scenarios.hpp).
       Scenario<Serial7> scenario = tools::serial7_scenario<3>(arm_name);
+      if (choice.kind == tools::ArmKind::kSerial7Pose) scenario.q0_rad = tools::serial7_scenario<6>(arm_name).q0_rad;
       // Along -z of the base frame, as minorctl-ctrl's --gravity (tools/scenario_flags.hpp).
       scenario.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity};
       return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name, drive_flags, f);
