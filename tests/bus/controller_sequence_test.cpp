@@ -217,4 +217,19 @@ TEST(ControllerSequence, ClampedJointsAreReportedByCommand) {
   EXPECT_EQ(seq.command(V(5, 0, 0), now), 0u);
 }
 
+TEST(ControllerSequence, RunSequenceConfigCountsCyclesFromSeconds) {
+  // The paper's run: 1501 samples at 2 ms, 0.2 s of hold, 0.1 s of ramp.
+  const bus::SequenceConfig c = bus::run_sequence_config(1501, 0.002, 0.2, 0.1, 3'000'000);
+  EXPECT_EQ(c.run_cycles, 1601);
+  EXPECT_EQ(c.ramp_cycles, 50);
+  EXPECT_EQ(c.max_enable_cycles, 2500);
+  EXPECT_EQ(c.disable_cycles, 3);
+  EXPECT_EQ(c.boot_timeout_us, 3'000'000u);
+  // 1 kHz, and durations that are not whole periods round to the nearest.
+  const bus::SequenceConfig k = bus::run_sequence_config(3001, 0.001, 0.2004, 0.0996, 1);
+  EXPECT_EQ(k.run_cycles, 3201);
+  EXPECT_EQ(k.ramp_cycles, 100);
+  EXPECT_EQ(k.max_enable_cycles, 5000);
+}
+
 }  // namespace

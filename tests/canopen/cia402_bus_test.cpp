@@ -4,6 +4,8 @@
 // definitions, not read back from the code under test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <vector>
@@ -585,6 +587,27 @@ TEST(Cia402Bus, SeamFaultsRaisedByTheSequenceStopTheBusAndKeepTheirWords) {
     // The first fault stays.
     m.raise(canopen::BusFault::kBusOff, 0, 0);
     EXPECT_EQ(m.drive_fault().kind, k);
+  }
+}
+
+TEST(Cia402Bus, SetLockstepAllowsOneLostHeartbeatPlusTheFeedbackWaits) {
+  // Against the expression minorctl-ctrl evaluated in double before it moved into the library:
+  // max(2.5 periods, 2 periods + 2 (tolerance + 1) wait), the waits at most 4e9 us.
+  for (const std::uint32_t tolerance : {0u, 1u, 3u, 1000u, 0xFFFF'FFFFu}) {
+    for (const std::uint32_t wait_us : {0u, 1'000u, 20'000u, 500'000u, 60'000'000u}) {
+      for (const std::uint16_t hb_ms : {std::uint16_t{10}, std::uint16_t{100}, std::uint16_t{1000}}) {
+        canopen::Cia402BusConfig c;
+        c.heartbeat_ms = hb_ms;
+        c.feedback_tolerance_cycles = tolerance;
+        canopen::set_lockstep(c, wait_us);
+        const double waits = std::min(4e9, 2.0 * (std::min<double>(tolerance, 1e6) + 1) * wait_us);
+        const double expected = std::min(4294967295.0, std::max(hb_ms * 2500.0, hb_ms * 2000.0 + waits));
+        EXPECT_EQ(c.heartbeat_timeout_us, static_cast<std::uint32_t>(expected))
+            << "tolerance " << tolerance << ", wait " << wait_us << " us, heartbeat " << hb_ms << " ms";
+        EXPECT_EQ(c.tpdo_timeout_us, 0xFFFF'FFFFu) << "no wall-clock TPDO1 timeout in lockstep";
+        EXPECT_EQ(c.feedback_tolerance_cycles, tolerance) << "the tolerance is the caller's";
+      }
+    }
   }
 }
 

@@ -222,12 +222,8 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   const double period_s = sc.law.period_s;
   // The trajectory's samples over every pass (t = 0 .. passes T), then the hold.
   const int path_samples = passes * (sc.sample_count() - 1) + 1;
-  bus::SequenceConfig seq_cfg;
-  seq_cfg.boot_timeout_us = static_cast<std::uint32_t>(boot_timeout_s * 1e6);
-  seq_cfg.max_enable_cycles = static_cast<int>(5.0 / period_s);
-  seq_cfg.run_cycles = path_samples + static_cast<int>(hold_s / period_s + 0.5);
-  seq_cfg.ramp_cycles = static_cast<int>(ramp_s / period_s + 0.5);
-  seq_cfg.disable_cycles = 3;
+  const bus::SequenceConfig seq_cfg =
+      bus::run_sequence_config(path_samples, period_s, hold_s, ramp_s, static_cast<std::uint32_t>(boot_timeout_s * 1e6));
   Sequence seq(group, seq_cfg);
   Controller<Sequence> ctl(can, seq);
 
@@ -519,19 +515,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
   } else if (lockstep) {
     mc.feedback_tolerance_cycles = 0;  // lockstep: every cycle's feedback is waited for, so a missing one is lost
   }
-  // 2.5 heartbeat periods. In lockstep a drive produces no heartbeat while it waits for this
-  // cycle's RPDO1s, which is as long as the controller waits for a missing TPDO1 (up to the
-  // tolerance + 1 cycles in a row), so there the check allows one lost heartbeat plus those waits.
-  const std::uint32_t waits_us =
-      lockstep ? static_cast<std::uint32_t>(
-                     std::min<double>(4e9, 2.0 * (std::min<double>(mc.feedback_tolerance_cycles, 1e6) + 1) * tpdo_timeout_s * 1e6))
-               : 0u;
-  mc.heartbeat_timeout_us = std::max(static_cast<std::uint32_t>(mc.heartbeat_ms * 2500u),
-                                     lockstep ? static_cast<std::uint32_t>(mc.heartbeat_ms * 2000u) + waits_us : 0u);
-  // In lockstep each cycle waits at most --tpdo-timeout for its frames, and the missing ones are
-  // counted in cycles (end_collection()); a wall-clock timeout on top would turn the first miss
-  // into a fault whatever the tolerance.
-  if (lockstep) mc.tpdo_timeout_us = 0xFFFF'FFFFu;
+  mc.heartbeat_timeout_us = static_cast<std::uint32_t>(mc.heartbeat_ms) * 2500u;  // 2.5 heartbeat periods
+  if (lockstep) canopen::set_lockstep(mc, static_cast<std::uint32_t>(tpdo_timeout_s * 1e6));
   std::vector<canopen::Cia402Bus<double>> buses;
   buses.reserve(n_buses);
   for (std::size_t b = 0; b < n_buses; ++b) {

@@ -145,28 +145,16 @@ class CanMaster {
     for (std::uint8_t i = 0; i < 3; ++i) (void)n.add(static_cast<std::uint8_t>(cfg.first_node + i));
     return n;
   }
-  // minorctl-ctrl --lockstep's master settings: every cycle's TPDO1s are waited for (a missing one
-  // is lost, tolerance 0), no wall-clock TPDO1 timeout on top, and the heartbeat check allows one
-  // lost heartbeat plus the waits of a cycle (a drive sends none while it waits for RPDO1s).
+  // minorctl-ctrl --lockstep's master and sequence, from the same functions: every cycle's TPDO1s
+  // waited for (a missing one is lost, tolerance 0), canopen::set_lockstep()'s timeouts.
   static canopen::Cia402BusConfig master_config(const CanMasterConfig& cfg) {
     canopen::Cia402BusConfig mc;
     mc.feedback_tolerance_cycles = 0;
-    mc.tpdo_timeout_us = 0xFFFF'FFFFu;
-    const std::uint32_t waits_us = 2u * cfg.feedback_wait_us;
-    const std::uint32_t lost = static_cast<std::uint32_t>(mc.heartbeat_ms) * 2500u;
-    const std::uint32_t lockstep = static_cast<std::uint32_t>(mc.heartbeat_ms) * 2000u + waits_us;
-    mc.heartbeat_timeout_us = lost > lockstep ? lost : lockstep;
+    canopen::set_lockstep(mc, cfg.feedback_wait_us);
     return mc;
   }
   static bus::SequenceConfig sequence_config(const PlanarScenario<double, 3>& sc, const CanMasterConfig& cfg) {
-    const double period_s = sc.law.period_s;
-    bus::SequenceConfig c;
-    c.boot_timeout_us = cfg.boot_timeout_us;
-    c.max_enable_cycles = static_cast<int>(5.0 / period_s);
-    c.run_cycles = sc.sample_count() + static_cast<int>(cfg.hold_s / period_s + 0.5);
-    c.ramp_cycles = static_cast<int>(cfg.ramp_s / period_s + 0.5);
-    c.disable_cycles = 3;
-    return c;
+    return bus::run_sequence_config(sc.sample_count(), sc.law.period_s, cfg.hold_s, cfg.ramp_s, cfg.boot_timeout_us);
   }
 
   std::uint32_t now_us() { return static_cast<std::uint32_t>(clock_.now_us()); }

@@ -33,6 +33,20 @@ struct SequenceConfig {
   int disable_cycles = 3;                     // zero torque, power stage off, before release
 };
 
+// The sequence of a run of path_samples law cycles plus hold_s at period_s, then ramp_s of ramp:
+// the cycle counts rounded to the nearest, 5 s for the drives to enable. minorctl-ctrl and the
+// firmware's CAN master both take their sequence from here.
+inline SequenceConfig run_sequence_config(int path_samples, double period_s, double hold_s, double ramp_s,
+                                          std::uint32_t boot_timeout_us) {
+  SequenceConfig c;
+  c.boot_timeout_us = boot_timeout_us;
+  c.max_enable_cycles = static_cast<int>(5.0 / period_s);
+  c.run_cycles = path_samples + static_cast<int>(hold_s / period_s + 0.5);
+  c.ramp_cycles = static_cast<int>(ramp_s / period_s + 0.5);
+  c.disable_cycles = 3;
+  return c;
+}
+
 enum class Phase : std::uint8_t {
   kIdle,           // start() not called yet
   kBringUp,        // the drives answer, are configured and started

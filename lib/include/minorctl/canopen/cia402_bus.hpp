@@ -38,6 +38,22 @@ struct Cia402BusConfig {
   canopen::EnablerConfig enabler{};
 };
 
+// Lockstep (the plant advances once it holds every RPDO1, docs/protocol.md): each cycle waits up to
+// feedback_wait_us for its TPDO1s, and a missing one is counted in cycles (end_collection()), so
+// there is no wall-clock TPDO1 timeout, which would turn the first miss into a fault whatever the
+// tolerance. And a drive sends no heartbeat while it waits for a cycle's RPDO1s, which is as long
+// as the controller waits for a missing TPDO1 (up to tolerance + 1 cycles in a row, twice over), so
+// the heartbeat timeout allows one lost heartbeat plus those waits, and at least 2.5 periods.
+inline void set_lockstep(Cia402BusConfig& c, std::uint32_t feedback_wait_us) {
+  c.tpdo_timeout_us = 0xFFFF'FFFFu;
+  const std::uint64_t in_a_row = static_cast<std::uint64_t>(c.feedback_tolerance_cycles < 1'000'000u ? c.feedback_tolerance_cycles : 1'000'000u) + 1u;
+  const std::uint64_t waits_us = 2u * in_a_row * feedback_wait_us;
+  const std::uint64_t lockstep_us = static_cast<std::uint64_t>(c.heartbeat_ms) * 2000u + (waits_us < 4'000'000'000u ? waits_us : 4'000'000'000u);
+  const std::uint64_t lost_us = static_cast<std::uint64_t>(c.heartbeat_ms) * 2500u;
+  const std::uint64_t timeout_us = lost_us > lockstep_us ? lost_us : lockstep_us;
+  c.heartbeat_timeout_us = static_cast<std::uint32_t>(timeout_us < 0xFFFF'FFFFu ? timeout_us : 0xFFFF'FFFFu);
+}
+
 enum class NodePhase : std::uint8_t { kSilent, kBooted, kConfiguring, kConfigured, kFailed };
 
 template <typename Scalar, std::size_t MaxNodes = bus::kMaxJointsPerBus>
