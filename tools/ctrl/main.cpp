@@ -1,16 +1,19 @@
-// minorctl-ctrl: the controller, over CiA 402, ODrive CAN Simple or MIT-mode drives (--protocol),
-// on one CAN bus or several (--iface vcan0,vcan1 --buses 0,0,1: one cycle serves every bus).
-// bus::ControllerSequence runs it: bring-up (CiA 402: boot-up, SDO configuration, NMT start),
-// enabling while the controller holds the arm, then the chosen law at the control rate (feedback
-// in, law, torques out), hold, a ramp of the torque to zero, disable. Any fault gives the
-// protocol's safe stop (zero torque, then quick stop and disable voltage / Estop and IDLE / exit
-// motor mode) and a non-zero exit status naming the node and the cause. A supervisor (on by default, --no-supervision) watches the task
-// error, the joints' position, speed, commanded torque and position steps, and how long the law
-// stays near-singular or saturated; crossing a bound is a safe stop too, naming what and which
-// joint. In real time a cycle that starts late or whose feedback is stale when its torque is due
-// is an overrun (counted; a stale cycle's torque is not sent), and --max-overruns in a row stop the
-// run the same way. Exit status: 0 done with every bound held, 1 could not start (interface, a node that
-// never boots, configuration), 2 bad flags, 3 safe stop during the run.
+// minorctl-ctrl: the controller of an arm (--arm planar3|panda|iiwa14, --task position|pose: the
+// scenario of tools/arm_choice.hpp), over CiA 402, ODrive CAN Simple or MIT-mode drives
+// (--protocol), on one CAN bus or several (--iface vcan0,vcan1 --buses 0,0,1: one cycle serves
+// every bus). bus::ControllerSequence runs it: bring-up (CiA 402: boot-up, SDO configuration, NMT
+// start), enabling while the controller holds the arm, then the chosen law at the control rate
+// (feedback in, law, torques out), hold, a ramp of the torque to zero, disable. Any fault gives
+// the protocol's safe stop (zero torque, then quick stop and disable voltage / Estop and IDLE /
+// exit motor mode) and a non-zero exit status naming the node and the cause. A supervisor (on by
+// default, --no-supervision) watches the task error (and a pose task's orientation error), the
+// joints' position, speed, commanded torque (within a spatial model's own limits too) and
+// position steps, and how long the law stays near-singular or saturated; crossing a bound is a
+// safe stop too, naming what and which joint. In real time a cycle that starts late or whose
+// feedback is stale when its torque is due is an overrun (counted; a stale cycle's torque is not
+// sent), and --max-overruns in a row stop the run the same way. Exit status: 0 done with every
+// bound held, 1 could not start (interface, a node that never boots, configuration), 2 bad flags,
+// 3 safe stop during the run. The run itself is run.hpp, one translation unit per arm type.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
