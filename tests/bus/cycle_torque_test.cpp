@@ -122,4 +122,15 @@ TEST(CycleTorque, APoseTasksOrientationErrorIsSupervised) {
   EXPECT_TRUE((tau == Vec<double, 7>::Constant(7.0))) << "the torque is withheld";
 }
 
+TEST(CycleTorque, ClampsBeyondTheSaturationBoundStopUnlessUnsupervised) {
+  Fixture f;
+  f.limits.saturated_max_cycles = 1;
+  for (const bool supervise : {true, false}) {
+    bus::CycleTorque<Arm, Path> ct(f.sc.arm, Method::kProposed, f.sc.law, f.path, f.sc.law.period_s, f.limits, supervise);
+    EXPECT_EQ(ct.commanded(0b001), bus::CycleVerdict::kTorque);
+    EXPECT_EQ(ct.commanded(0b001), supervise ? bus::CycleVerdict::kBoundCrossed : bus::CycleVerdict::kTorque);
+    EXPECT_EQ(ct.supervisor().breach().what, Breach::kDriveClamped) << "counted either way";
+  }
+}
+
 }  // namespace

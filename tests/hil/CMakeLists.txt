@@ -65,6 +65,7 @@ foreach(proto cia402 odrive mit)
 endforeach()
 hil_case(HilTwoBuses_cia402_PlantKilledSafeStopsBothBuses twobus cia402:plant-killed)
 hil_case(HilTwoBuses_mit_PlantKilledSafeStopsBothBuses twobus mit:plant-killed)
+hil_case(HilProtocol_mit_ClampedTorqueIsABoundCrossed protocol mit:clamped)
 # The Panda over CAN (issue 10's examples): CiA 402 on two buses at 500 Hz, MIT on four at 1 kHz.
 hil_case(HilSpatial_panda_cia402_2Buses500Hz_MatchesSimulator spatial panda:cia402:2:500)
 hil_case(HilSpatial_panda_mit_4Buses1kHz_MatchesSimulator spatial panda:mit:4:1000)

@@ -28,7 +28,9 @@ Cases (docs/hil.md explains each and what it checks):
                      lockstep (against minorctl-sim within that protocol's quantisation bound),
                      plant-killed (safe stop naming the joint), ctrl-killed (the drives' own
                      watchdog: ODrive IDLE with WATCHDOG_TIMER_EXPIRED, MIT limp), never-answers
-                     (a clear error, exit 1) or malformed (counted and ignored, the run completes)
+                     (a clear error, exit 1), malformed (counted and ignored, the run completes)
+                     or clamped (MIT only: motors whose t_max is below the law's torque; the
+                     supervisor stops the run after the saturation bound, naming the joint)
   twobus P:WHAT      two buses (the bus and SECOND_IFACE, vcan5), joints 1-2 on the first and 3 on
                      the second, P = cia402, odrive or mit (MIT reuses motor id 1 on the second bus):
                      WHAT is lockstep (every column of the run equals the one-bus run, bit for
@@ -1140,6 +1142,27 @@ def case_protocol_never_answers(h, proto):
     check(wall < 1.5 + 3.0, "within the boot timeout 1.5 s (+3 s to start the process): %.2f s" % wall)
 
 
+def case_protocol_clamped(h, proto):
+    """Motors whose torque range is below what the law asks (MIT t_max 25 N m against the planar
+    arm's 400 N m): the bus clamps every command, and after the saturation bound (0.1 s) the
+    supervisor stops the run, naming the joint; no success is reported."""
+    flags = ["--protocol", "mit", "--mit-ranges", "12.5,50,25"]
+    h.start_plant("--lockstep", *flags)
+    # The arm sags under the clamped torque and the law asks for more: with the default 1000 N m
+    # bound the torque bound is crossed first (t = 0.096 s), so it is raised out of the way here.
+    rc, out, err, wall = h.run_ctrl("--lockstep", *flags, "--max-joint-torque", "100000", timeout_s=120)
+    h.stop_plant()
+    check(rc == 3, "the controller exits 3 (got %d)" % rc)
+    m = re.search(r"SAFE STOP: supervision: the drive's torque range clamped the command for too long: joint (\d), "
+                  r"(\S+) against the bound (\S+), at t = (\S+) s", err)
+    check(m is not None, "the safe stop names the clamp, the joint and the cycles")
+    if m:
+        check(float(m.group(2)) == float(m.group(3)) + 1, "it stops at the first cycle beyond the bound (%s of %s)" % (m.group(2), m.group(3)))
+        check(float(m.group(4)) <= 0.2, "within the bound's 0.1 s of the first clamp (t = %s s)" % m.group(4))
+    check("supervision: BOUND CROSSED" in out and "drive-clamped" in out, "the summary says so and counts the clamped cycles")
+    check("every bound held" not in out, "no success reported")
+
+
 def case_protocol(h, spec):
     proto, _, what = spec.partition(":")
     if proto not in ("odrive", "mit"):
@@ -1148,7 +1171,8 @@ def case_protocol(h, spec):
     cases = {"lockstep": lambda: case_lockstep(h, "proposed", proto), "plant-killed": lambda: case_protocol_plant_killed(h, proto),
              "ctrl-killed": lambda: case_protocol_ctrl_killed(h, proto),
              "never-answers": lambda: case_protocol_never_answers(h, proto),
-             "malformed": lambda: case_malformed(h, proto)}
+             "malformed": lambda: case_malformed(h, proto),
+             "clamped": lambda: case_protocol_clamped(h, proto)}
     if what not in cases:
         check(False, "protocol case: unknown '%s' (%s)" % (what, ", ".join(cases)))
         return
@@ -1364,6 +1388,10 @@ def case_firmware_lockstep(h):
                     "--protocol", "cia402", "--model-hold", "2"], check=True)
     h.start_plant("--lockstep", log="ctrl-plant.csv")
     rc, out, err, wall_ctrl = h.run_ctrl("--lockstep", "--method", "proposed")
+    # The controller exits right after its last SYNC; a plant stopped at once may not have read
+    # it yet, and then logs one braked step fewer than under the firmware, whose exit (QEMU's)
+    # takes longer. So the plant gets time to read what is on the bus.
+    time.sleep(0.5)
     h.stop_plant()
     check(rc == 0, "the reference minorctl-ctrl --lockstep run exits 0 (got %d)" % rc)
     row = ctrl_summary_row(out)

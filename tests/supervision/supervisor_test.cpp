@@ -175,4 +175,20 @@ TEST(Supervisor, OrientationErrorIsWatchedOnAPoseTaskOnly) {
   EXPECT_EQ(q.breach().what, Breach::kNonFinite);
 }
 
+TEST(Supervisor, CommandsTheBusClampsAreASaturationOfTheirOwn) {
+  Supervisor<double, kN> s(limits());  // saturated_max_cycles = 2
+  ASSERT_TRUE(s.check(V::Zero(), V::Zero(), 0, law_output(), kDt));
+  EXPECT_TRUE(s.note_clamped(0b100));
+  EXPECT_TRUE(s.note_clamped(0b110));
+  EXPECT_TRUE(s.note_clamped(0));  // a cycle without a clamp ends the run of them
+  EXPECT_TRUE(s.note_clamped(0b010));
+  EXPECT_TRUE(s.note_clamped(0b010));
+  EXPECT_EQ(s.clamped_cycles(), 4);
+  EXPECT_FALSE(s.note_clamped(0b110));  // the third in a row
+  EXPECT_EQ(s.breach().what, Breach::kDriveClamped);
+  EXPECT_EQ(s.breach().joint, 1) << "the lowest clamped joint";
+  EXPECT_EQ(s.breach().value, 3);
+  EXPECT_EQ(s.breach().bound, 2);
+}
+
 }  // namespace

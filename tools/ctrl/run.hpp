@@ -354,7 +354,13 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       }
       seq.withhold();
     } else {
-      saturated_mask |= seq.command(tau, now_us());
+      const std::uint32_t clamped = seq.command(tau, now_us());
+      saturated_mask |= clamped;
+      if (duty == bus::Duty::kRun && cycle_torque.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
+        ctl.flush();
+        stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
+        break;
+      }
     }
     ctl.flush();
     if (!log.empty() && duty == bus::Duty::kRun) log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
@@ -494,7 +500,7 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
       for (std::size_t j : drive_flags.joints_on(b)) {
         mit::JointConfig jc;
         jc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
-        jc.ranges = drive_flags.ranges;
+        jc.ranges = drive_flags.ranges_of(j);
         jc.gear_ratio = static_cast<float>(drive_flags.ratio(j));
         jc.sign = drive_flags.sign(j);
         joints.push_back(jc);

@@ -447,7 +447,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       mit::SimulatedMotorConfig mc;
       mc.motor_id = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
-      mc.ranges = drive_flags.ranges;
+      mc.ranges = drive_flags.ranges_of(j);
       mc.lockstep = lockstep;
       mc.command_timeout_us = watchdog_us;
       (void)p.sides[drive_flags.map.bus_of(j)].drives.add(mc, mit::MotorGearing{static_cast<float>(drive_flags.ratio(j)), drive_flags.sign(j)});

@@ -115,8 +115,14 @@ class CanMaster {
         break;  // before this cycle's torque goes out: the safe stop sends zero instead
       }
       if (duty == bus::Duty::kRun && seq_.run_index() < path_samples) r.summary.add(cycle_.row());
-      r.torque_saturation_mask |= seq_.command(tau, now_us());
+      const std::uint32_t clamped = seq_.command(tau, now_us());
+      r.torque_saturation_mask |= clamped;
       flush(r);
+      if (duty == bus::Duty::kRun && cycle_.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
+        r.stop_verdict = bus::CycleVerdict::kBoundCrossed;
+        stopped = true;
+        break;  // the drives clamped the torque for longer than the saturation bound
+      }
       if (seq_.faulted()) break;
     }
     if (seq_.faulted() || stopped) {

@@ -70,6 +70,14 @@ class CycleTorque {
     return CycleVerdict::kTorque;
   }
 
+  // After a kRun cycle's torque went out: the joints whose command the bus clamped
+  // (ControllerSequence::command()'s mask). kBoundCrossed when they were clamped for longer than
+  // the saturation bound (and supervised): the arm is not getting the law's torque.
+  CycleVerdict commanded(std::uint32_t clamped_mask) {
+    if (!supervisor_.note_clamped(clamped_mask) && supervise_) return CycleVerdict::kBoundCrossed;
+    return CycleVerdict::kTorque;
+  }
+
   // Of the last kRun cycle.
   const Row& row() const { return row_; }
   StepStatus law_status() const { return law_status_; }

@@ -12,7 +12,10 @@
 //     what the joint can move, it is an encoder jump or another node's feedback, not motion; dt is
 //     the time that really passed, so that a late cycle is not taken for a jump);
 //   - the law's status: near-singular (damped) and torque-saturated for more consecutive cycles
-//     than allowed, and any fault status.
+//     than allowed, and any fault status;
+//   - the drives' side of saturation: cycles in a row whose command the bus clamped (a torque
+//     beyond what the protocol carries, such as an MIT motor's t_max), against the same bound as
+//     the law's saturation (note_clamped()): the arm does not get the torque the law asked for.
 // No OS, no heap: it runs in the firmware as in minorctl-ctrl.
 #include <array>
 #include <cmath>
@@ -35,6 +38,7 @@ enum class Breach : std::uint8_t {
   kPositionJump,      // a joint's position changed faster than the joint can move
   kNearSingular,      // the law damped (kNearSingular) for too many consecutive cycles
   kTorqueSaturated,   // the law clamped torque (kTorqueSaturated) for too many consecutive cycles
+  kDriveClamped,      // the bus clamped a joint's command for too many consecutive cycles
   kLawFault,          // the law returned a fault status
   kNonFinite,         // NaN or Inf in the measured state or the task error, or no time passed
 };
@@ -50,6 +54,7 @@ constexpr const char* to_string(Breach b) {
     case Breach::kPositionJump: return "joint position changed faster than the joint can move";
     case Breach::kNearSingular: return "near-singular for too long";
     case Breach::kTorqueSaturated: return "torque saturated for too long";
+    case Breach::kDriveClamped: return "the drive's torque range clamped the command for too long";
     case Breach::kLawFault: return "the law reported a fault";
     case Breach::kNonFinite: return "non-finite measurement";
   }
@@ -107,6 +112,20 @@ class Supervisor {
   Scalar peak_orientation_error_rad() const { return peak_orientation_error_rad_; }
   std::int64_t cycles() const { return cycles_; }
   const SupervisionLimits<Scalar, N>& limits() const { return limits_; }
+
+  // After the cycle's torque went out: the joints whose command the bus clamped (bit j: joint j).
+  // Returns true while no bound has been crossed.
+  bool note_clamped(std::uint32_t joint_mask) {
+    clamped_run_ = joint_mask != 0 ? clamped_run_ + 1 : 0;
+    if (joint_mask != 0) ++clamped_cycles_;
+    if (clamped_run_ > limits_.saturated_max_cycles) {
+      int joint = 0;
+      while (joint < 31 && ((joint_mask >> joint) & 1u) == 0) ++joint;
+      latch(Breach::kDriveClamped, joint, Scalar(clamped_run_), Scalar(limits_.saturated_max_cycles), cycles_ - 1);
+    }
+    return !breached();
+  }
+  std::int64_t clamped_cycles() const { return clamped_cycles_; }
 
   // Forgets the breach, the counters and the previous position: a new run.
   void reset() { *this = Supervisor(limits_); }
@@ -174,6 +193,8 @@ class Supervisor {
   std::int32_t saturated_run_ = 0;
   std::int64_t near_singular_cycles_ = 0;
   std::int64_t saturated_cycles_ = 0;
+  std::int32_t clamped_run_ = 0;
+  std::int64_t clamped_cycles_ = 0;
   Scalar peak_task_error_m_ = 0;
   bool watched_orientation_ = false;
   Scalar peak_orientation_error_rad_ = 0;

@@ -10,7 +10,8 @@
 //                          joint; unique on its bus, the same id may serve on another bus
 //                          (default: 1..N, joint j on node j)
 //   --gear-ratio 1,1,1     motor turns per joint turn, a negative value reverses the joint (ODrive, MIT)
-//   --mit-preset ak80-9    the AK80-9, AK60-6 or AK70-10 ranges of DRIVES.md, or
+//   --mit-preset ak80-9    the AK80-9, AK60-6 or AK70-10 ranges of DRIVES.md: one for every motor,
+//                          or one per joint (ak80-9,ak80-9,ak60-6), or
 //   --mit-ranges P,V,T     p_max [rad], v_max [rad/s], t_max [N m] of every motor (kp 0..500, kd 0..5)
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -29,12 +30,12 @@ struct DriveFlags {
   std::string protocol_name = "cia402";
   std::vector<int> node_ids;  // empty: 1..N
   std::vector<double> gear_ratios;  // empty: 1 for every joint
-  std::string mit_preset = "ak80-9";
-  std::vector<double> mit_ranges;   // empty: the preset's
+  std::vector<std::string> mit_presets{"ak80-9"};  // one for every motor, or one per joint
+  std::vector<double> mit_ranges;   // empty: the presets'; else every motor's
 
   // What build() derived.
   bus::Protocol protocol = bus::Protocol::kCia402;
-  mit::Ranges ranges = mit::kAk80_9;
+  std::vector<mit::Ranges> joint_ranges;  // the MIT ranges of each joint's motor
   bus::BusJointMap<> map;  // the joints of each bus
 
   void add_to(CLI::App& app) {
@@ -49,7 +50,9 @@ struct DriveFlags {
     app.add_option("--gear-ratio", gear_ratios,
                    "odrive, mit: motor turns per joint turn of each joint, comma separated; negative reverses the joint (default 1)")
         ->delimiter(',');
-    app.add_option("--mit-preset", mit_preset, "mit: the motors' ranges: ak80-9, ak60-6 or ak70-10 (DRIVES.md)")->capture_default_str();
+    app.add_option("--mit-preset", mit_presets,
+                   "mit: the motors' ranges: ak80-9, ak60-6 or ak70-10 (DRIVES.md), one for every motor or one per joint, comma separated")
+        ->delimiter(',')->capture_default_str();
     app.add_option("--mit-ranges", mit_ranges, "mit: P,V,T = p_max rad, v_max rad/s, t_max N m of every motor (overrides --mit-preset)")
         ->delimiter(',')->expected(3);
   }
@@ -114,16 +117,26 @@ struct DriveFlags {
     if (protocol == bus::Protocol::kCia402 && !all_one()) {
       return fail(error, "--gear-ratio: cia402 drives report joint units themselves (0x608F); no ratio here");
     }
-    if (mit_preset == "ak80-9") ranges = mit::kAk80_9;
-    else if (mit_preset == "ak60-6") ranges = mit::kAk60_6;
-    else if (mit_preset == "ak70-10") ranges = mit::kAk70_10;
-    else return fail(error, "--mit-preset: unknown preset '" + mit_preset + "' (ak80-9|ak60-6|ak70-10)");
-    if (!mit_ranges.empty()) {
-      ranges.p_max_rad = static_cast<float>(mit_ranges[0]);
-      ranges.v_max_radps = static_cast<float>(mit_ranges[1]);
-      ranges.t_max_Nm = static_cast<float>(mit_ranges[2]);
+    if (mit_presets.size() != 1 && mit_presets.size() != joints) {
+      return fail(error, "--mit-preset: 1 preset (every motor) or " + std::to_string(joints) + " (one per joint), got " +
+                             std::to_string(mit_presets.size()));
     }
-    if (mit::validate(ranges) != mit::Status::kOk) return fail(error, "--mit-ranges: every range must be finite and above 0");
+    joint_ranges.clear();
+    for (std::size_t j = 0; j < joints; ++j) {
+      const std::string& name = mit_presets[mit_presets.size() == 1 ? 0 : j];
+      mit::Ranges r;
+      if (name == "ak80-9") r = mit::kAk80_9;
+      else if (name == "ak60-6") r = mit::kAk60_6;
+      else if (name == "ak70-10") r = mit::kAk70_10;
+      else return fail(error, "--mit-preset: unknown preset '" + name + "' (ak80-9|ak60-6|ak70-10)");
+      if (!mit_ranges.empty()) {
+        r.p_max_rad = static_cast<float>(mit_ranges[0]);
+        r.v_max_radps = static_cast<float>(mit_ranges[1]);
+        r.t_max_Nm = static_cast<float>(mit_ranges[2]);
+      }
+      if (mit::validate(r) != mit::Status::kOk) return fail(error, "--mit-ranges: every range must be finite and above 0");
+      joint_ranges.push_back(r);
+    }
     return true;
   }
 
@@ -138,6 +151,7 @@ struct DriveFlags {
     for (std::size_t j : joints_on(b)) ids.push_back(node_ids[j]);
     return ids;
   }
+  const mit::Ranges& ranges_of(std::size_t joint) const { return joint_ranges[joint]; }
   double ratio(std::size_t joint) const { return std::fabs(gear_ratios[joint]); }
   std::int8_t sign(std::size_t joint) const { return gear_ratios[joint] < 0 ? std::int8_t{-1} : std::int8_t{1}; }
 

@@ -98,6 +98,10 @@ std::string describe_breach(const BreachInfo<Scalar>& b, double t_s) {
 template <typename Scalar, int N>
 std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bool stopped, double period_s) {
   char buf[400];
+  char clamped[64] = "";
+  if (s.clamped_cycles() > 0) {
+    std::snprintf(clamped, sizeof clamped, ", drive-clamped %lld", static_cast<long long>(s.clamped_cycles()));
+  }
   char orientation[64] = "";
   if (s.watched_orientation()) {
     std::snprintf(orientation, sizeof orientation, ", peak orientation error %.4g rad", static_cast<double>(s.peak_orientation_error_rad()));
@@ -107,9 +111,9 @@ std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bo
                         : stopped      ? "no bound crossed before the safe stop (see its cause)"
                                        : "every bound held";
   std::snprintf(buf, sizeof buf,
-                "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld, peak task error %.4g m%s%s%s\n",
+                "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld%s, peak task error %.4g m%s%s%s\n",
                 verdict, static_cast<long long>(s.cycles()), static_cast<long long>(s.near_singular_cycles()),
-                static_cast<long long>(s.saturated_cycles()), static_cast<double>(s.peak_task_error_m()),
+                static_cast<long long>(s.saturated_cycles()), clamped, static_cast<double>(s.peak_task_error_m()),
                 orientation, s.breached() ? "; " : "",
                 s.breached() ? describe_breach(s.breach(), static_cast<double>(s.breach().cycle) * period_s).c_str() : "");
   return buf;
