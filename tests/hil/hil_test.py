@@ -484,8 +484,9 @@ def case_duplicate_node(h):
     print("info: the second drive sent %d TPDO1s before the stop" % second.sent)
     # The master stops at the third surplus frame it receives (canopen_cia402_bus_test checks that exactly); here
     # the responder is a Python thread beside a loaded emulated kernel, whose frames can queue up
-    # behind the SYNCs, so only "early in the run" is checked (measured: 3 idle, 6 beside a build).
-    check(0 < second.sent <= 10, "the stop came early: the second drive had sent %d TPDO1s (at most 10)" % second.sent)
+    # behind the SYNCs, so only "early in the run" is checked: within 50 of the run's 1601 cycles
+    # (measured: 3 idle, 6 beside a build, 11 once in the whole HIL tier's run).
+    check(0 < second.sent <= 50, "the stop came early: the second drive had sent %d TPDO1s (at most 50)" % second.sent)
 
     # 2. Two whole sets of drives with ids 1-3.
     h.start_plant("--lockstep")
