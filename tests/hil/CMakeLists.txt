@@ -67,8 +67,10 @@ hil_case(HilTwoBuses_cia402_PlantKilledSafeStopsBothBuses twobus cia402:plant-ki
 hil_case(HilTwoBuses_mit_PlantKilledSafeStopsBothBuses twobus mit:plant-killed)
 hil_case(HilProtocol_mit_ClampedTorqueIsABoundCrossed protocol mit:clamped)
 # The Panda over CAN (issue 10's examples): CiA 402 on two buses at 500 Hz, MIT on four at 1 kHz.
-hil_case(HilSpatial_panda_cia402_2Buses500Hz_MatchesSimulator spatial panda:cia402:2:500)
-hil_case(HilSpatial_panda_mit_4Buses1kHz_MatchesSimulator spatial panda:mit:4:1000)
+if(MINORCTL_CTRL_SPATIAL)
+  hil_case(HilSpatial_panda_cia402_2Buses500Hz_MatchesSimulator spatial panda:cia402:2:500)
+  hil_case(HilSpatial_panda_mit_4Buses1kHz_MatchesSimulator spatial panda:mit:4:1000)
+endif()
 # The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a
 # build with toolchains/cortex-r5f.cmake under QEMU's ZCU102, its CAN0 bridged to the bus, against
 # minorctl-plant. Registered only when that build is named (labels hil and target).

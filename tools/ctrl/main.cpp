@@ -75,8 +75,16 @@ int main(int argc, char** argv) {
   }
   switch (o.arm.kind) {
     case tools::ArmKind::kPlanar3: return ctrl::run_planar3(o);
+#if MINORCTL_CTRL_SPATIAL
     case tools::ArmKind::kSerial7Position: return ctrl::run_serial7<3>(o);
     case tools::ArmKind::kSerial7Pose: return ctrl::run_serial7<6>(o);
+#else
+    case tools::ArmKind::kSerial7Position:
+    case tools::ArmKind::kSerial7Pose:
+      std::fprintf(stderr, "minorctl-ctrl: error: --arm %s: built without the spatial arms (MINORCTL_CTRL_SPATIAL=OFF)\n",
+                   o.arm.arm.c_str());
+      return 2;
+#endif
   }
   return 2;
 }
