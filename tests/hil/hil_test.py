@@ -1282,7 +1282,8 @@ MORE_IFACES = ["vcan5", "vcan6", "vcan7"]  # buses 1..3 (bus 0 is the closed-loo
 # The torque quantum of CiA 402 is a per-mille of the rated torque (0x6076): the drives of the
 # Panda's joints are rated at their joints' limits (87 N m j1-j4, 12 N m j5-j7).
 SPATIAL_RATED_TORQUE = {"panda": "87,87,87,87,12,12,12", "iiwa14": "320,320,176,176,110,40,40"}
-SPATIAL_PROTOCOL = {"cia402": [], "odrive": ["--protocol", "odrive"], "mit": ["--protocol", "mit", "--mit-preset", "ak80-9"]}
+# The planar cases' flags, but the MIT motors with the AK80-9's own ranges (the Panda needs 14 N m).
+SPATIAL_PROTOCOL = {**PROTOCOL_FLAGS, "mit": ["--protocol", "mit", "--mit-preset", "ak80-9"]}
 AK80_9_RANGES = "12.5,50,18"
 
 

@@ -357,7 +357,6 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       const std::uint32_t clamped = seq.command(tau, now_us());
       saturated_mask |= clamped;
       if (duty == bus::Duty::kRun && cycle_torque.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
-        ctl.flush();
         stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
         break;
       }
