@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/models/scenarios.hpp"

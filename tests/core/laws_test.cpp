@@ -18,6 +18,7 @@
 #include <random>
 
 #include "core_test_support.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/any_law.hpp"
 #include "minorctl/core/planar_arm.hpp"
 

@@ -12,6 +12,7 @@
 #include <new>
 
 #include "allocation_probe.hpp"  // first: it defines EIGEN_RUNTIME_NO_MALLOC and eigen_assert
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/experiment.hpp"
 
 namespace minorctl::test {

@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "core_test_support.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/experiment.hpp"
 
 namespace minorctl::test {

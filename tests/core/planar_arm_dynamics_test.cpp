@@ -13,6 +13,7 @@
 #include <random>
 
 #include "core_test_support.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/planar_arm.hpp"
 #include "minorctl/core/rk4.hpp"
 

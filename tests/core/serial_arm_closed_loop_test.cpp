@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core_test_support.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/spatial/serial_arm.hpp"
 #include "minorctl/models/panda.hpp"

@@ -13,6 +13,7 @@
 
 #include "allocation_probe.hpp"  // first: it defines EIGEN_RUNTIME_NO_MALLOC and eigen_assert
 #include "core_test_support.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/spatial/serial_arm.hpp"
 #include "minorctl/models/iiwa14.hpp"

@@ -16,6 +16,7 @@
 //   eps |x| / h ~ 2e-10; asserted 1e-8.
 //   M as the Hessian of T: exact up to rounding, 1e-12. N by Lagrange with h = 1e-5 on M ~ 1 kg m^2:
 //   rounding 1e-16 / 1e-5 ~ 1e-11 relative, truncation h^2 ~ 1e-10; asserted 1e-7.
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/spatial/serial_arm.hpp"
 
 #include <gtest/gtest.h>

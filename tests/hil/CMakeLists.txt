@@ -10,7 +10,7 @@ endif()
 # The effect of the frames' quantisation on the closed loop, measured on the simulator.
 find_package(CLI11 REQUIRED)
 add_executable(hil-quantisation-bound quantisation_bound.cpp)
-target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11)
+target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl::arms minorctl_tools_common minorctl_policy CLI11::CLI11)
 # -O1 and line tables, as minorctl-sim: three arm types' laws at -O2 triple the compile time, and
 # -O1 computes the same IEEE arithmetic (the Panda's 819-run ensemble takes seconds either way).
 target_compile_options(hil-quantisation-bound PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)

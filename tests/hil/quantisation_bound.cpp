@@ -50,6 +50,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/canopen/units.hpp"
 #include "minorctl/core/hold_torque.hpp"
 #include "minorctl/mit/codec.hpp"

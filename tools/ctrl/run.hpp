@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/bus/controller_sequence.hpp"
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"

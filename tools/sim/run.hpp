@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/models/scenarios.hpp"
 #include "minorctl/tools/arm_choice.hpp"

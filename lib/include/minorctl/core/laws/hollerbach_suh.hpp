@@ -25,29 +25,35 @@ struct HollerbachSuhStep {
 
   void reset() {}
 
+  // Defined below the class, so that an `extern template` of the class (minorctl/arms/) keeps
+  // callers from compiling it again.
   StepStatus step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
-    if (!begin_step(in, out)) return out.status;
-    const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
-    const auto& J = data.J;
-    const auto& mass = data.mass;
-    const auto pinv = pseudo_inverse(J, cfg.damping);
-    out.sigma_min = pinv.sigma_min;
-    out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
-    const Vec<Scalar, N> ddq_hat = pinv.matrix * ddx;
-    const Vec<Scalar, N> tau_hat = mass * ddq_hat + data.bias_Nm;  // Eq. (5)
-
-    const Mat<Scalar, N, R> Z = null_space_basis(J);
-    const Mat<Scalar, N, R> B = mass * Z;
-    const Eigen::LDLT<Mat<Scalar, R, R>> btb(B.transpose() * B);
-    const Vec<Scalar, R> coeff = btb.solve(Vec<Scalar, R>(B.transpose() * tau_hat));
-    const Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
-    // The acceleration this torque produces: ddq_hat minus the removed self-motion Z coeff.
-    out.ddq_command_radps2 = ddq_hat - Z * coeff;
-    finish_step(cfg, tau, out);
-    return out.status;
-  }
+                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out);
 };
+
+template <ArmModel Arm>
+StepStatus HollerbachSuhStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
+                                        const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+  if (!begin_step(in, out)) return out.status;
+  const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
+  const auto& J = data.J;
+  const auto& mass = data.mass;
+  const auto pinv = pseudo_inverse(J, cfg.damping);
+  out.sigma_min = pinv.sigma_min;
+  out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
+  const Vec<Scalar, N> ddq_hat = pinv.matrix * ddx;
+  const Vec<Scalar, N> tau_hat = mass * ddq_hat + data.bias_Nm;  // Eq. (5)
+
+  const Mat<Scalar, N, R> Z = null_space_basis(J);
+  const Mat<Scalar, N, R> B = mass * Z;
+  const Eigen::LDLT<Mat<Scalar, R, R>> btb(B.transpose() * B);
+  const Vec<Scalar, R> coeff = btb.solve(Vec<Scalar, R>(B.transpose() * tau_hat));
+  const Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
+  // The acceleration this torque produces: ddq_hat minus the removed self-motion Z coeff.
+  out.ddq_command_radps2 = ddq_hat - Z * coeff;
+  finish_step(cfg, tau, out);
+  return out.status;
+}
 
 template <ArmModel Arm>
 using HollerbachSuhLaw = Law<Arm, HollerbachSuhStep>;

@@ -16,18 +16,24 @@ struct KhatibStep {
 
   void reset() {}
 
+  // Defined below the class, so that an `extern template` of the class (minorctl/arms/) keeps
+  // callers from compiling it again.
   StepStatus step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
-    if (!begin_step(in, out)) return out.status;
-    const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
-    const auto pinv = inertia_weighted_pseudo_inverse(data.J, data.mass, cfg.damping);  // Eq. (2)
-    out.sigma_min = pinv.sigma_min;
-    out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
-    out.ddq_command_radps2 = pinv.matrix * ddx;  // Eq. (3)
-    finish_step(cfg, Vec<Scalar, N>(data.mass * out.ddq_command_radps2 + data.bias_Nm), out);
-    return out.status;
-  }
+                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out);
 };
+
+template <ArmModel Arm>
+StepStatus KhatibStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
+                                 const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+  if (!begin_step(in, out)) return out.status;
+  const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
+  const auto pinv = inertia_weighted_pseudo_inverse(data.J, data.mass, cfg.damping);  // Eq. (2)
+  out.sigma_min = pinv.sigma_min;
+  out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
+  out.ddq_command_radps2 = pinv.matrix * ddx;  // Eq. (3)
+  finish_step(cfg, Vec<Scalar, N>(data.mass * out.ddq_command_radps2 + data.bias_Nm), out);
+  return out.status;
+}
 
 template <ArmModel Arm>
 using KhatibLaw = Law<Arm, KhatibStep>;

@@ -27,55 +27,10 @@ class ProposedStep {
   // Forgets theta_d and dtheta_d: the next step starts a new motion from its measurement.
   void reset() { started_ = false; }
 
+  // Defined below the class, so that an `extern template` of the class (minorctl/arms/) keeps
+  // callers from compiling it again.
   StepStatus step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
-    if (!begin_step(in, out)) return out.status;
-    const bool first = !started_;
-    if (first) {
-      q_d_ = in.q_rad;
-      dq_d_ = in.dq_radps;
-    }
-    model.compute_frames(data, in.q_rad);
-    model.compute_kinematics(data, in.dq_radps);
-    model.compute_jacobian_partials(data);
-    const auto& J = data.J;
-    const auto pinv = pseudo_inverse(J, cfg.damping);
-    // The undamped J^+ is a right inverse of J, which the minors' one-redundancy path can reuse.
-    KnownRightInverse<Scalar, M, N> right_inverse;
-    if (!pinv.damped && pinv.sigma_min > Scalar(0)) right_inverse = {&pinv.matrix, J.norm() / pinv.sigma_min};
-    const auto measure =
-        minor_measure_with_gradient(J, data.dJ, cfg.minor_epsilon, model.minor_mask(), right_inverse);
-    out.sigma_min = pinv.sigma_min;
-    out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
-
-    Vec<Scalar, M> dx_cmd = in.target.velocity_mps;
-    if (cfg.clik_gain_per_s != Scalar(0)) {
-      dx_cmd += cfg.clik_gain_per_s * model.task_error(data, in.target.position_m);
-    }
-    const Vec<Scalar, N>& ascent =
-        cfg.null_space == NullSpaceForm::kLogMeasure ? measure.log_gradient : measure.gradient;
-    const Vec<Scalar, N> dq_min_norm = pinv.matrix * dx_cmd;
-    Vec<Scalar, N> dq_null = project_onto_null_space(J, pinv.matrix, ascent);
-    if (cfg.null_space == NullSpaceForm::kSpeedScaled) {
-      const Scalar n = dq_null.norm();
-      dq_null = n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
-    }
-    const Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
-    const Vec<Scalar, N> ddq_d =
-        first ? Vec<Scalar, N>::Zero() : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
-    out.ddq_command_radps2 = ddq_d;
-    const Vec<Scalar, N> servo = ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) +
-                                 cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
-    model.compute_dynamics(data, in.dq_radps);
-    const Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
-    finish_step(cfg, tau, out);
-    if (is_fault(out.status)) return out.status;  // keep the reference where it was
-
-    q_d_ += dq_d_ * cfg.period_s;  // Eq. (8)
-    dq_d_ = dq_d_next;
-    started_ = true;
-    return out.status;
-  }
+                  const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out);
 
   const Vec<Scalar, N>& desired_position_rad() const { return q_d_; }
   const Vec<Scalar, N>& desired_velocity_radps() const { return dq_d_; }
@@ -85,6 +40,57 @@ class ProposedStep {
   Vec<Scalar, N> q_d_ = Vec<Scalar, N>::Zero();   // theta_d^i
   Vec<Scalar, N> dq_d_ = Vec<Scalar, N>::Zero();  // dtheta_d^i
 };
+
+template <ArmModel Arm>
+StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
+                                   const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+  if (!begin_step(in, out)) return out.status;
+  const bool first = !started_;
+  if (first) {
+    q_d_ = in.q_rad;
+    dq_d_ = in.dq_radps;
+  }
+  model.compute_frames(data, in.q_rad);
+  model.compute_kinematics(data, in.dq_radps);
+  model.compute_jacobian_partials(data);
+  const auto& J = data.J;
+  const auto pinv = pseudo_inverse(J, cfg.damping);
+  // The undamped J^+ is a right inverse of J, which the minors' one-redundancy path can reuse.
+  KnownRightInverse<Scalar, M, N> right_inverse;
+  if (!pinv.damped && pinv.sigma_min > Scalar(0)) right_inverse = {&pinv.matrix, J.norm() / pinv.sigma_min};
+  const auto measure =
+      minor_measure_with_gradient(J, data.dJ, cfg.minor_epsilon, model.minor_mask(), right_inverse);
+  out.sigma_min = pinv.sigma_min;
+  out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
+
+  Vec<Scalar, M> dx_cmd = in.target.velocity_mps;
+  if (cfg.clik_gain_per_s != Scalar(0)) {
+    dx_cmd += cfg.clik_gain_per_s * model.task_error(data, in.target.position_m);
+  }
+  const Vec<Scalar, N>& ascent =
+      cfg.null_space == NullSpaceForm::kLogMeasure ? measure.log_gradient : measure.gradient;
+  const Vec<Scalar, N> dq_min_norm = pinv.matrix * dx_cmd;
+  Vec<Scalar, N> dq_null = project_onto_null_space(J, pinv.matrix, ascent);
+  if (cfg.null_space == NullSpaceForm::kSpeedScaled) {
+    const Scalar n = dq_null.norm();
+    dq_null = n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
+  }
+  const Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
+  const Vec<Scalar, N> ddq_d =
+      first ? Vec<Scalar, N>::Zero() : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
+  out.ddq_command_radps2 = ddq_d;
+  const Vec<Scalar, N> servo = ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) +
+                               cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
+  model.compute_dynamics(data, in.dq_radps);
+  const Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
+  finish_step(cfg, tau, out);
+  if (is_fault(out.status)) return out.status;  // keep the reference where it was
+
+  q_d_ += dq_d_ * cfg.period_s;  // Eq. (8)
+  dq_d_ = dq_d_next;
+  started_ = true;
+  return out.status;
+}
 
 template <ArmModel Arm>
 using ProposedLaw = Law<Arm, ProposedStep>;

@@ -1,0 +1,5 @@
+// minorctl::arms: the templates of minorctl/arms/compiled_arms.hpp for arms::Serial7Position.
+#include "minorctl/arms/compiled_arms.hpp"
+
+MINORCTL_ARM_LAWS(, ::minorctl::arms::Serial7Position);
+MINORCTL_ARM_ROW(, ::minorctl::arms::Serial7Position);

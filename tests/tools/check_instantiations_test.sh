@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# tools/scripts/check-instantiations can fail: on the compiled arm units' objects alone it passes;
+# with a second object that also defines the Panda pose task's proposed step (a stand-in compiled here in
+# a second, as a test that forgot minorctl/arms/compiled_arms.hpp would) it fails and names both.
+#   check_instantiations_test.sh <source dir> <C++ compiler> <minorctl::arms objects...>
+set -euo pipefail
+src=$1 cxx=$2
+shift 2
+arms_objects=("$@")
+check=$src/tools/scripts/check-instantiations
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$check" "${arms_objects[@]}" >"$work/once.txt" || fail "the arms objects alone: $(cat "$work/once.txt")"
+grep -q "each compiled in one object file" "$work/once.txt" || fail "no summary line: $(cat "$work/once.txt")"
+grep -q "^check-instantiations: 0 " "$work/once.txt" && fail "no 7-joint step found in ${arms_objects[*]}"
+
+cat >"$work/second.cpp" <<'CPP'
+namespace minorctl {
+template <int N, int M, typename S> class SerialArm {};
+template <class Arm> struct ProposedStep { int step(int x); };
+template <class Arm> int ProposedStep<Arm>::step(int x) { return x + 1; }
+template struct ProposedStep<SerialArm<7, 6, double>>;
+}  // namespace minorctl
+CPP
+"$cxx" -c "$work/second.cpp" -o "$work/second.o"
+rc=0
+"$check" "${arms_objects[@]}" "$work/second.o" >"$work/twice.txt" 2>&1 || rc=$?
+[ $rc -eq 1 ] || fail "a second definition: exit $rc, expected 1: $(cat "$work/twice.txt")"
+grep -q "ProposedStep<minorctl::SerialArm<7, 6, double> >::step is compiled in 2 object files" "$work/twice.txt" ||
+  fail "the message does not name the step: $(cat "$work/twice.txt")"
+grep -q "second.o" "$work/twice.txt" || fail "the message does not name the second object"
+echo "check-instantiations passes on one definition and fails on two"
