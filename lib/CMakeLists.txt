@@ -27,7 +27,7 @@ endif()
 if(MINORCTL_IS_TOP_LEVEL AND NOT MINORCTL_BARE_METAL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS minorctl_core minorctl_arms EXPORT minorctlTargets)
+  install(TARGETS minorctl_core EXPORT minorctlTargets)
   install(EXPORT minorctlTargets NAMESPACE minorctl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/minorctl)
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/minorctlConfig.cmake.in
     ${PROJECT_BINARY_DIR}/minorctlConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/minorctl)
