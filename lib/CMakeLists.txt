@@ -15,13 +15,21 @@ target_compile_features(minorctl_core INTERFACE cxx_std_20)
 # compiled once here instead of in every program and test that uses it. Hosted builds only: an
 # image includes the headers and instantiates what it needs.
 if(NOT MINORCTL_BARE_METAL)
-  add_library(minorctl_arms STATIC arms/planar3.cpp arms/serial7_position.cpp arms/serial7_pose.cpp)
+  # One library per arm type, so that a build for the planar arm alone (the aarch64 tier's
+  # controller, MINORCTL_CTRL_SPATIAL=OFF) does not compile the 7-joint laws; minorctl::arms is both.
+  add_library(minorctl_arms_planar3 STATIC arms/planar3.cpp)
+  add_library(minorctl_arms_serial7 STATIC arms/serial7_position.cpp arms/serial7_pose.cpp)
+  foreach(unit minorctl_arms_planar3 minorctl_arms_serial7)
+    target_link_libraries(${unit} PUBLIC minorctl_core PRIVATE $<BUILD_INTERFACE:minorctl_policy>)
+    # Line tables only where the build keeps debug information: the same code as -g (debug
+    # information never changes what GCC generates) in less compile time, for the tree's heaviest units.
+    target_compile_options(${unit} PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:RelWithDebInfo,Debug>>:-g1>)
+  endforeach()
+  add_library(minorctl::arms::planar3 ALIAS minorctl_arms_planar3)
+  add_library(minorctl::arms::serial7 ALIAS minorctl_arms_serial7)
+  add_library(minorctl_arms INTERFACE)
+  target_link_libraries(minorctl_arms INTERFACE minorctl_arms_planar3 minorctl_arms_serial7)
   add_library(minorctl::arms ALIAS minorctl_arms)
-  set_target_properties(minorctl_arms PROPERTIES EXPORT_NAME arms)
-  target_link_libraries(minorctl_arms PUBLIC minorctl_core PRIVATE $<BUILD_INTERFACE:minorctl_policy>)
-  # Line tables only where the build keeps debug information: the same code as -g (debug
-  # information never changes what GCC generates) in less compile time, for the tree's heaviest units.
-  target_compile_options(minorctl_arms PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:RelWithDebInfo,Debug>>:-g1>)
 endif()
 
 if(MINORCTL_IS_TOP_LEVEL AND NOT MINORCTL_BARE_METAL)

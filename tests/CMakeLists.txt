@@ -16,8 +16,7 @@ include(GoogleTest)
 function(minorctl_add_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  # minorctl::arms: the shared arm types compiled once (a test includes minorctl/arms/compiled_arms.hpp to use it).
-  target_link_libraries(${name} PRIVATE minorctl::core minorctl::arms minorctl_policy GTest::gtest_main ${T_LIBS})
+    target_link_libraries(${name} PRIVATE minorctl::core minorctl_policy GTest::gtest_main ${T_LIBS})
   target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${T_LABEL} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -1,8 +1,11 @@
 # Tests of the control core (lib/include/minorctl/core). Few binaries on purpose: each one links
 # GoogleTest and instantiates Eigen-heavy templates for double and float.
 # (Every test binary is built at -O1 with line tables: tests/CMakeLists.txt, minorctl_add_test.)
+# The core's tests: the shared arm types from minorctl::arms (minorctl/arms/compiled_arms.hpp),
+# the others (planar arms of 4 and 7 joints, float) instantiated in the test itself.
 function(minorctl_core_test name)
   minorctl_add_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE minorctl::arms)
 endfunction()
 
 # Kinematics and dynamics of PlanarArm, RK4.

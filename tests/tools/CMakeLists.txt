@@ -41,9 +41,9 @@ minorctl_add_test(tools_bus_traffic_test LABEL unit SOURCES bus_traffic_test.cpp
 target_link_libraries(tools_bus_traffic_test PRIVATE minorctl_tools_common)
 # Each 7-joint law's step compiled once in the host build (minorctl::arms), and the check that says
 # so able to fail (docs/testing.md, "CI's time").
-if(TARGET minorctl_arms AND NOT CMAKE_CROSSCOMPILING)
+if(TARGET minorctl_arms_serial7 AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME SevenJointLawsCompiledOnce COMMAND bash ${PROJECT_SOURCE_DIR}/tools/scripts/check-instantiations ${PROJECT_BINARY_DIR})
   add_test(NAME InstantiationCheckFindsASecondCopy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_instantiations_test.sh
-    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<TARGET_OBJECTS:minorctl_arms>)
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<TARGET_OBJECTS:minorctl_arms_serial7>)
   set_tests_properties(SevenJointLawsCompiledOnce InstantiationCheckFindsASecondCopy PROPERTIES LABELS unit)
 endif()

@@ -7,10 +7,11 @@ add_executable(minorctl-ctrl main.cpp run_planar3.cpp)
 if(MINORCTL_CTRL_SPATIAL)
   target_sources(minorctl-ctrl PRIVATE run_serial7_m3.cpp run_serial7_m6.cpp)
   target_compile_definitions(minorctl-ctrl PRIVATE MINORCTL_CTRL_SPATIAL=1)
+  target_link_libraries(minorctl-ctrl PRIVATE minorctl::arms::serial7)
   # Where the build keeps debug information, line tables only for the 7-joint laws' units: the
   # same code as -g (debug information never changes what GCC generates), in less compile time.
   set_source_files_properties(run_serial7_m3.cpp run_serial7_m6.cpp PROPERTIES COMPILE_OPTIONS
     "$<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:RelWithDebInfo,Debug>>:-g1>")
 endif()
-target_link_libraries(minorctl-ctrl PRIVATE minorctl::core minorctl::arms minorctl::socketcan minorctl_tools_common minorctl_policy CLI11::CLI11)
+target_link_libraries(minorctl-ctrl PRIVATE minorctl::core minorctl::arms::planar3 minorctl::socketcan minorctl_tools_common minorctl_policy CLI11::CLI11)
 install(TARGETS minorctl-ctrl)

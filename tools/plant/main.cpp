@@ -24,7 +24,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/bus/bus_group.hpp"
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/canopen/simulated_drives.hpp"
