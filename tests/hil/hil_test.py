@@ -54,7 +54,6 @@ printed). The bus is vcan3 when it exists (tools/scripts/hil-tests makes it), el
 $MINORCTL_TEST_IFACE (default vcan0).
 """
 import argparse
-import csv
 import glob
 import math
 import os
@@ -67,6 +66,9 @@ import subprocess
 import sys
 import threading
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "scripts"))
+import run_data  # noqa: E402  (tools/scripts: the CSV reading every script shares)
 
 SKIP = 77
 # MIT ranges for the paper's arm: the AK presets' +-18..25 N m cannot hold 10 kg rods of 1 m, so
@@ -112,8 +114,12 @@ def need_tool(name, package):
 
 
 def load_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    """The complete rows of a CSV as dicts; a missing, empty or truncated file is named (the checks
+    on the rows then fail with their own message, not a traceback)."""
+    rows = run_data.read_rows(path)
+    if rows.problem and rows.problem != "no samples (the header only)":
+        print("info: %s: %s" % (os.path.relpath(path), rows.problem), flush=True)
+    return rows.dicts()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -198,16 +204,21 @@ class Hil:
         cmd = [self.a.plant] + self.iface_flags(flags) + list(flags)
         if log:
             cmd += ["--log", self.path(log)]
-        self.plant_err = self.path("plant.stderr")
+        # Each plant its own files (the duplicate-node case runs two at once).
+        self.plants = getattr(self, "plants", 0) + 1
+        suffix = "" if self.plants == 1 else ".%d" % self.plants
+        self.plant_err = self.path("plant%s.stderr" % suffix)
+        ready = self.path("plant%s.ready" % suffix)
+        cmd += ["--ready-file", ready]
         print("$ " + " ".join(cmd), flush=True)
         self.plant_proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=open(self.plant_err, "w"))
-        # Up once it has said so (after its boot-up frames).
+        # Up once its --ready-file exists (written after its boot-up frames).
         deadline = time.monotonic() + 20
         while time.monotonic() < deadline and self.plant_proc.poll() is None:
-            if "drives on" in open(self.plant_err).read():
+            if os.path.exists(ready):
                 return
             time.sleep(0.02)
-        check(False, "minorctl-plant came up (stderr: %s)" % open(self.plant_err).read().strip())
+        check(False, "minorctl-plant came up (its --ready-file; stderr: %s)" % open(self.plant_err).read().strip())
 
     def stop_plant(self):
         """SIGTERM; returns (exit status, stderr text, per-node report {node: (state, torque)})."""
@@ -329,16 +340,26 @@ def case_lockstep(h, method, proto="cia402"):
     supervision = [] if method == "proposed" else ["--no-supervision"]
     rc, out, err, wall = h.run_ctrl("--lockstep", "--method", method, "--csv", h.path("ctrl.csv"), *supervision, *flags)
     prc, perr, nodes = h.stop_plant()
-    check(rc == 0, "minorctl-ctrl --lockstep --method %s %s exits 0 (got %d)" % (method, " ".join(flags), rc))
-    check("SAFE STOP" not in err, "no safe stop")
+    row = next((l.split() for l in out.splitlines() if l.startswith(method + " ")), [])
     if method == "proposed":
+        check(rc == 0, "minorctl-ctrl --lockstep --method %s %s exits 0 (got %d)" % (method, " ".join(flags), rc))
         check("supervision: every bound held" in out, "the proposed run stays within the default supervision bounds")
+        check(row[-1:] == ["ok"], "the summary's row reads 'ok' (%s)" % " ".join(row))
+    else:
+        # Unsupervised, they cross bounds: exit 4, never `ok`, and the summary names the bounds.
+        check(rc == 4, "minorctl-ctrl --lockstep --method %s --no-supervision %s completes off its bounds: exit 4 (got %d)"
+              % (method, " ".join(flags), rc))
+        check(row[-1:] == ["unsupervised"], "the summary's row reads 'unsupervised', not ok (%s)" % " ".join(row))
+        sup = next((l for l in out.splitlines() if l.startswith("supervision:")), "")
+        check("BOUNDS CROSSED" in sup and re.search(r"crossed, each at its first time: .*against the bound", sup) is not None,
+              "the supervision line names the bounds it crossed (%s)" % sup)
+    check("SAFE STOP" not in err, "no safe stop")
     check(prc == 0, "minorctl-plant exits 0 on SIGTERM")
     if proto == "cia402":
         check(plant_counter(perr, "drive faults") == 0, "no drive fault")
     check(plant_counter(perr, "malformed frames") == 0 and ctrl_counter(out, "malformed frames") == 0,
           "no malformed frame on either side")
-    if rc != 0:
+    if rc not in (0, 4):
         return
     sim = load_csv(os.path.join(sim_dir, method + ".csv"))
     ctrl = load_csv(h.path("ctrl.csv"))

@@ -11,9 +11,12 @@
 // position steps, and how long the law stays near-singular or saturated; crossing a bound is a
 // safe stop too, naming what and which joint. In real time a cycle that starts late or whose
 // feedback is stale when its torque is due is an overrun (counted; a stale cycle's torque is not
-// sent), and --max-overruns in a row stop the run the same way. Exit status: 0 done with every
-// bound held, 1 could not start (interface, a node that never boots, configuration), 2 bad flags,
-// 3 safe stop during the run. The run itself is run.hpp, one translation unit per arm type.
+// sent), and --max-overruns in a row stop the run the same way. With --no-supervision the bounds
+// are measured, not enforced: the summary's status is `unsupervised` (never `ok`) and its
+// supervision line names each bound crossed. Exit status: 0 done with every bound held (also
+// unsupervised), 1 could not start (interface, a node that never boots, configuration), 2 bad
+// flags, 3 safe stop during the run, 4 done unsupervised with a bound crossed. The run itself is
+// run.hpp, one translation unit per arm type.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -62,6 +65,8 @@ int main(int argc, char** argv) {
                  "real time: a cycle starting later than this many periods after its schedule is an overrun")
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   app.add_flag("!--no-summary", o.summary, "do not print the summary");
+  app.footer("Exit status: 0 done with every bound held, 1 could not start, 2 bad flags, 3 safe stop during the run, "
+             "4 done with --no-supervision and a bound crossed (the summary's status reads `unsupervised`, never `ok`).");
   if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-ctrl")) return *status;
   if (!parse_method(method_name, o.method)) {
     std::fprintf(stderr, "minorctl-ctrl: error: --method: unknown method '%s' (proposed|khatib|hollerbach-suh|rdc)\n",

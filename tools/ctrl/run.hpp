@@ -20,6 +20,7 @@
 #include "minorctl/supervision/overrun_monitor.hpp"
 #include "minorctl/supervision/supervision_bounds.hpp"
 #include "minorctl/tools/arm_choice.hpp"
+#include "minorctl/tools/bound_tally.hpp"
 #include "minorctl/tools/bus_traffic.hpp"
 #include "minorctl/tools/can_buses.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -270,6 +271,9 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   const Path path(sc.path(), passes);
   bus::CycleTorque<Arm, Path> cycle_torque(sc.arm, method, sc.law, path, period_s, c.supervision_limits, c.o.supervision.enabled);
   const Supervisor<double, kN>& supervisor = cycle_torque.supervisor();
+  // --no-supervision: nothing stops the run, so every bound it crosses is named in its summary.
+  const bool supervised = c.o.supervision.enabled;
+  tools::BoundTally<kN> unsupervised_bounds(c.supervision_limits);
   Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), tau = Vec<double, kN>::Zero();
   std::uint32_t saturated_mask = 0;
   std::uint64_t stale_cycles = 0;
@@ -338,6 +342,7 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       lc.row = cycle_torque.row();
       lc.period_us = this_period_us;
       if (seq.run_index() < path_samples) sum.add(lc.row);
+      if (!supervised) unsupervised_bounds.check(lc.row, cycle_torque.law_output(), elapsed_s);
       if (log.size() < log.capacity()) log.push_back(lc);
     }
     // A torque computed from a joint state older than one period (the host stalled inside this
@@ -356,6 +361,7 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     } else {
       const std::uint32_t clamped = seq.command(tau, now_us());
       saturated_mask |= clamped;
+      if (!supervised && duty == bus::Duty::kRun) unsupervised_bounds.note_clamped(clamped);
       if (duty == bus::Duty::kRun && cycle_torque.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
         stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
         break;
@@ -389,7 +395,7 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   sum.stopped = faulted;
   const tools::TimingSummary ts = stats.summarize();
   if (summary) {
-    std::printf("%s", tools::summary_table<kN, kM>({{to_string(method), sum}}).c_str());
+    std::printf("%s", tools::summary_table<kN, kM>({{to_string(method), sum}}, supervised).c_str());
     std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "
                 "deadline misses %zu, stale cycles %llu, overruns %llu (late starts %llu, stale feedback %llu, "
                 "longest run %d, worst lateness %lld us)%s%s\n",
@@ -405,10 +411,11 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     for (std::size_t b = 0; b < seq.group().buses(); ++b) {
       std::printf("%s", ctl.traffic(b).line(b, ifaces[b], cycles, rate_hz, c.o.bitrate).c_str());
     }
-    std::printf("%s", tools::supervision_summary(supervisor, c.o.supervision.enabled, faulted, period_s).c_str());
+    std::printf("%s", tools::supervision_summary(supervisor, supervised, faulted, period_s, unsupervised_bounds.crossed(period_s)).c_str());
     if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
   }
-  return faulted ? 3 : 0;
+  // 4: completed, but unsupervised and off a bound (main.cpp's exit statuses).
+  return faulted ? 3 : (!supervised && unsupervised_bounds.any()) ? 4 : 0;
 }
 
 // The run on one arm: the flags that depend on its joint count, the sockets, the buses of the
@@ -425,8 +432,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
     return 2;
   }
   if constexpr (requires { sc.arm.chain.joints; }) {
-    // A model with joint limits (the spatial arms): the supervisor watches them too.
-    if (o.supervision.enabled) {
+    // A model with joint limits (the spatial arms): the supervisor watches them too (unsupervised: measures).
+    {
       std::array<JointLimits<double>, static_cast<std::size_t>(kN)> model{};
       for (int j = 0; j < kN; ++j) model[static_cast<std::size_t>(j)] = sc.arm.chain.joints[j].limits;
       within_joint_limits(supervision_limits, model);

@@ -14,14 +14,18 @@
 //                ("Lockstep without SYNC").
 //   real time  : the arm is integrated on the wall clock every period; a CiA 402 RPDO1 takes
 //                effect at the next SYNC, as drives do; ODrive and MIT drives act on arrival.
+// Readiness: --ready-file PATH (docs/hil.md): removed at start, then written in one rename once the
+// drives are on the bus (CiA 402: after their boot-up frames), one line
+// "ready pid=P protocol=NAME iface=IFACES mode=lockstep|realtime period_s=T"; callers wait for it.
 // Exit status: 0 stopped by SIGINT/SIGTERM or --run-for, 1 CAN error (or a diverged arm for
-// ODrive and MIT), 2 bad flags.
+// ODrive and MIT; --ready-file not writable), 2 bad flags.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
 #include <type_traits>
+#include <unistd.h>
 #include <vector>
 
 #include "minorctl/bus/bus_group.hpp"
@@ -154,7 +158,24 @@ struct PlantOptions {
   bool lockstep = false;
   double period_s = 0.002;
   double run_for_s = 0;
+  std::string ready_path;   // --ready-file, "" for none
+  std::string ready_line;   // what it holds
 };
+
+// --ready-file: the line goes to PATH.tmp, then a rename onto PATH, so a caller that sees the file
+// sees all of it. False (with a message) when it cannot be written.
+bool signal_ready(const PlantOptions& o) {
+  if (o.ready_path.empty()) return true;
+  const std::string tmp = o.ready_path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  const bool written = f != nullptr && std::fputs(o.ready_line.c_str(), f) >= 0;
+  const bool closed = f != nullptr && std::fclose(f) == 0;
+  if (!written || !closed || std::rename(tmp.c_str(), o.ready_path.c_str()) != 0) {
+    std::fprintf(stderr, "minorctl-plant: error: --ready-file: cannot write '%s'\n", o.ready_path.c_str());
+    return false;
+  }
+  return true;
+}
 
 // The flags past the arm and the drive flags, as parsed.
 struct PlantFlags {
@@ -167,6 +188,7 @@ struct PlantFlags {
   double estimate_period_s = 0;
   double run_for_s = 0;
   std::string log_path;
+  std::string ready_path;
 };
 
 // The --log CSV header for N joints: t,q1..qN,dq1..dqN,tau1..tauN,state1..stateN,braked_mask.
@@ -200,6 +222,7 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
   const std::uint32_t start_us = now_us();
   for (auto& s : p.sides) s.drives.boot(start_us, s.out);
   p.flush();
+  if (!signal_ready(o)) return 1;  // the boot-up frames are out: the drives are on the bus
   tools::PeriodicClock clock(static_cast<std::int64_t>(o.period_s * 1e9));
   std::int64_t next_step_ns = tools::monotonic_ns() + clock.period_ns();
   std::uint64_t syncs = 0;
@@ -326,6 +349,7 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
     });
   }
   p.flush();
+  if (!signal_ready(o)) return 1;  // the drives listen and answer from here on
   tools::PeriodicClock clock(static_cast<std::int64_t>(o.period_s * 1e9));
   std::int64_t next_step_ns = tools::monotonic_ns() + clock.period_ns();
   std::uint64_t steps = 0;
@@ -414,7 +438,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   std::signal(SIGTERM, on_signal);
   const bool lockstep = f.lockstep;
   const double period_s = f.period_s;
-  const PlantOptions o{lockstep, period_s, f.run_for_s};
+  PlantOptions o{lockstep, period_s, f.run_for_s, f.ready_path, ""};
   // The drives' own watchdog: in lockstep on the wall clock (as long as a cycle may wait), else periods.
   const std::uint32_t watchdog_us = lockstep ? static_cast<std::uint32_t>(f.lockstep_timeout_s * 1e6)
                                              : static_cast<std::uint32_t>(f.rpdo_timeout_periods * period_s * 1e6);
@@ -422,6 +446,10 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
   std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(),
                on.c_str(), arm_name.c_str(), lockstep ? "lockstep" : "real time", period_s);
+  char ready[320];
+  std::snprintf(ready, sizeof ready, "ready pid=%ld protocol=%s iface=%s mode=%s period_s=%.6g\n", static_cast<long>(getpid()),
+                drive_flags.protocol_name.c_str(), on.c_str(), lockstep ? "lockstep" : "realtime", period_s);
+  o.ready_line = ready;
   auto setup = [&](auto& p) {
     p.ifaces = drive_flags.ifaces;
     p.period_s = period_s;
@@ -535,7 +563,13 @@ int main(int argc, char** argv) {
   app.add_option("--run-for", f.run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
+  app.add_option("--ready-file", f.ready_path,
+                 "readiness for callers: PATH is removed at start and, once the drives are on the bus (cia402: after their "
+                 "boot-up frames), written in one rename with the line 'ready pid=P protocol=NAME iface=IFACES "
+                 "mode=lockstep|realtime period_s=T'; wait for it to exist, not for a message");
   if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
+  // A file left by an earlier run must not pass for this one's readiness.
+  if (!f.ready_path.empty()) std::remove(f.ready_path.c_str());
   // Every flag is checked here, before a socket opens.
   tools::ArmChoice choice{arm_name, task_name};
   std::string error;

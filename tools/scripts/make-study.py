@@ -11,16 +11,19 @@ docs/figures/study/<key>-cdf.png (kappa = 0 against the study's best variant) an
 where that variant helps most, <key>-task<k>.png (the paper's Figs. 2-4 for both: the arm's
 motion (planar) or joint angles, the kept minors, the torque norm). With --check it only
 compares the block with what the program prints now and exits 1 on a difference (a CTest runs this).
+A study or task CSV with no or partial data is named with why (tools/scripts/run_data.py), its
+figure is left out, and the script exits 1 at the end, never with a traceback.
 Only python3-numpy and python3-matplotlib (Debian) are needed.
 """
 import argparse
-import csv
 import os
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
+
+import run_data  # next to this script
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DOC = os.path.join(ROOT, "docs", "results.md")
@@ -34,9 +37,14 @@ ARMS = (("planar3", "position", [], "planar3-position"),
 
 
 def run(binary, *args):
-    r = subprocess.run([binary, *args], capture_output=True, text=True)
+    try:
+        r = subprocess.run([binary, *args], capture_output=True, text=True)
+    except OSError as e:
+        raise SystemExit("make-study: cannot run %s: %s" % (binary, e.strerror))
     if r.returncode != 0:
-        raise SystemExit("make-study: %s %s failed (%d): %s" % (binary, " ".join(args), r.returncode, r.stderr))
+        last = [l for l in r.stderr.splitlines() if l.strip()]
+        raise SystemExit("make-study: %s %s failed: exit %d; last line of stderr: %s"
+                         % (binary, " ".join(args), r.returncode, last[-1] if last else "(none)"))
     return r.stdout
 
 
@@ -63,6 +71,7 @@ def variant_flags(name):
 
 
 def plots(binary, arm, task, extra, key, out, csv_path):
+    """Draws the study's figures; False when a CSV had no or partial data (named on stderr)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -70,9 +79,14 @@ def plots(binary, arm, task, extra, key, out, csv_path):
 
     best = re.search(r"^best: (\S+)", out, re.M)
     if not best or best.group(1) == "none":
-        return
+        return True
     best = best.group(1)
-    rows = list(csv.DictReader(open(csv_path)))
+    study_rows = run_data.read_rows(csv_path)
+    if study_rows.problem:
+        print("make-study: %s: %s; its figures are not drawn" % (key, study_rows.problem), file=sys.stderr)
+        return False
+    rows = study_rows.dicts()
+    complete = True
     os.makedirs(FIG_DIR, exist_ok=True)
     cols = (("peak_tau", "peak |tau| [N m]", True), ("max_err", "largest task error [m]", True),
             ("smallest_minor", "smallest kept |minor| reached", True))
@@ -100,11 +114,16 @@ def plots(binary, arm, task, extra, key, out, csv_path):
             with tempfile.TemporaryDirectory() as tmp:
                 run(binary, "--arm", arm, "--task", task, *extra, "--q0", q0, "--accel", accel, "--csv", tmp,
                     *variant_flags(name))
-                with open(os.path.join(tmp, "proposed.csv")) as f:
-                    header = f.readline().strip().split(",")
-                use = [i for i, h in enumerate(header) if h != "status"]
-                data = np.genfromtxt(os.path.join(tmp, "proposed.csv"), delimiter=",", skip_header=1, usecols=use, ndmin=2)
-                runs[name] = {header[i]: data[:, j] for j, i in enumerate(use)}
+                r = run_data.load_run(os.path.join(tmp, "proposed.csv"), "%s task %s, %s" % (key, k, name))
+                if r.problem:
+                    print("make-study: %s" % run_data.describe(r), file=sys.stderr)
+                    complete = False
+                if len(r) > 1:
+                    runs[name] = r
+        if len(runs) < 2:
+            print("make-study: %s-task%s.png not drawn: a variant has fewer than 2 samples" % (key, k), file=sys.stderr)
+            complete = False
+            continue
         fig, axes = plt.subplots(1, 3, figsize=(13, 4))
         for (name, r), color in zip(runs.items(), ("C3", "C0")):
             t = r["t"]
@@ -144,6 +163,7 @@ def plots(binary, arm, task, extra, key, out, csv_path):
         fig.tight_layout()
         fig.savefig(os.path.join(FIG_DIR, "%s-task%s.png" % (key, k)), dpi=100)
         plt.close(fig)
+    return complete
 
 
 def main():
@@ -155,6 +175,7 @@ def main():
     args = ap.parse_args()
     text = open(DOC).read()
     new = text
+    drawn = True
     for arm, task, extra, key in ARMS:
         if args.arm and arm != args.arm:
             continue
@@ -166,7 +187,7 @@ def main():
                 out = study(args.sim, arm, task, extra, tmp)
                 csv_path = os.path.join(args.csv_dir, key + ".csv")
                 shutil.move(os.path.join(tmp, "study.csv"), csv_path)
-            plots(args.sim, arm, task, extra, key, out, csv_path)
+            drawn &= plots(args.sim, arm, task, extra, key, out, csv_path)
         new = replace_block(new, "study-" + key, "```\n" + out + "```\n")
     if args.check:
         if new != text:
@@ -176,7 +197,7 @@ def main():
         print("docs/results.md matches minorctl-sim --study")
         return 0
     open(DOC, "w").write(new)
-    return 0
+    return 0 if drawn else 1
 
 
 if __name__ == "__main__":

@@ -6,7 +6,10 @@
 Writes OUT_DIR/path3d.png (the proposed law's tool path in 3-D with a few arm poses),
 minors.png (the kept minors of the proposed law over time, each divided by its start value),
 torque_norm.png (|tau| of the four methods) and joint_torque.png (each joint's torque against its
-limit, from CSV_DIR/limits.csv, which minorctl-sim writes from the model).
+limit, from CSV_DIR/limits.csv, which minorctl-sim writes from the model). A run with no or partial
+data is named with why (tools/scripts/run_data.py) and the figures are drawn from what there is.
+Exit status: 0 every run had its samples, 1 a run had no or partial data (each named on stderr),
+2 bad usage.
 Only python3-numpy and python3-matplotlib (Debian) are needed.
 """
 import argparse
@@ -19,15 +22,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import run_data  # noqa: E402  (next to this script)
+
 METHODS = ["proposed", "khatib", "hollerbach-suh", "rdc"]
-
-
-def load(path):
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    cols = [i for i, h in enumerate(header) if h != "status"]
-    data = np.genfromtxt(path, delimiter=",", skip_header=1, usecols=cols, ndmin=2)
-    return {header[i]: data[:, k] for k, i in enumerate(cols)}
 
 
 def joints(r):
@@ -41,12 +38,28 @@ def main():
     ap.add_argument("--title", default="")
     args = ap.parse_args()
     os.makedirs(args.out_dir, exist_ok=True)
-    runs = {m: load(os.path.join(args.csv_dir, m + ".csv")) for m in METHODS
-            if os.path.exists(os.path.join(args.csv_dir, m + ".csv"))}
-    if "proposed" not in runs:
-        print("plot_spatial.py: no proposed.csv in " + args.csv_dir, file=sys.stderr)
-        return 2
+    runs, bad = run_data.load_runs(args.csv_dir, METHODS, "plot_spatial.py")
     suffix = (" (" + args.title + ")") if args.title else ""
+    if "proposed" in runs:
+        draw_proposed(runs, args.out_dir, suffix)
+    else:
+        for name in ("path3d.png", "minors.png"):
+            run_data.not_drawn(args.out_dir, name, "the proposed run has no samples", "plot_spatial.py")
+    if not runs:
+        for name in ("torque_norm.png", "joint_torque.png"):
+            run_data.not_drawn(args.out_dir, name, "no run has samples in " + args.csv_dir, "plot_spatial.py")
+        return 1
+    draw_torques(runs, args.out_dir, suffix)
+    limits = run_data.load_run(os.path.join(args.csv_dir, "limits.csv"))
+    if limits.problem or "tau_max" not in limits:
+        run_data.not_drawn(args.out_dir, "joint_torque.png", "limits.csv: %s" % (limits.problem or "no column tau_max"),
+                           "plot_spatial.py")
+        return 1
+    draw_joint_torques(runs, limits["tau_max"], args.out_dir, suffix)
+    return 1 if bad else 0
+
+
+def draw_proposed(runs, out_dir, suffix):
     r = runs["proposed"]
     t = r["t"]
     n = len(joints(r))
@@ -68,7 +81,7 @@ def main():
     ax.set_title("Tool path" + suffix, fontsize=10)
     ax.legend(loc="upper left", fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out_dir, "path3d.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "path3d.png"), dpi=110)
     plt.close(fig)
 
     # The kept minors of the proposed law (a masked minor is 0 throughout and left out here).
@@ -84,9 +97,11 @@ def main():
         ax.legend(fontsize=7, ncol=2)
     ax.grid(True, lw=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out_dir, "minors.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "minors.png"), dpi=110)
     plt.close(fig)
 
+
+def draw_torques(runs, out_dir, suffix):
     # |tau| of the four methods.
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for m, run in runs.items():
@@ -98,11 +113,13 @@ def main():
     ax.legend(fontsize=8)
     ax.grid(True, lw=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out_dir, "torque_norm.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "torque_norm.png"), dpi=110)
     plt.close(fig)
 
+
+def draw_joint_torques(runs, limits, out_dir, suffix):
     # Each joint's torque against its limit.
-    limits = load(os.path.join(args.csv_dir, "limits.csv"))["tau_max"]
+    n = len(joints(next(iter(runs.values()))))
     fig, axes = plt.subplots(n, 1, figsize=(6.5, 1.3 * n + 0.6), sharex=True)
     for j in range(1, n + 1):
         ax = axes[j - 1]
@@ -118,9 +135,8 @@ def main():
     axes[0].legend(fontsize=6, ncol=4, loc="upper right")
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out_dir, "joint_torque.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "joint_torque.png"), dpi=110)
     plt.close(fig)
-    return 0
 
 
 if __name__ == "__main__":

@@ -75,10 +75,21 @@ std::string csv_row(const RunRow<N, M>& r) {
   return line;
 }
 
+// The status column: `stopped` for a run cut short; `unsupervised` for a controller run whose
+// bounds were not enforced (minorctl-ctrl --no-supervision: nothing stopped it off its path, so it
+// is never `ok`; its supervision line names the bounds it crossed); else the law's worst status.
+template <int N, int M>
+std::string run_status(const RunSummary<N, M>& s, bool supervised = true) {
+  if (s.stopped) return "stopped";
+  if (!supervised) return "unsupervised";
+  return to_string(s.worst_status);
+}
+
 // The summary table: one line per method. Up to 7 kept minors get a column each; with more, one
-// column gives the smallest kept minor reached and which it was.
+// column gives the smallest kept minor reached and which it was. supervised = false: the runs'
+// bounds were not enforced (run_status).
 template <int N, int M = 2>
-std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N, M>>>& runs) {
+std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N, M>>>& runs, bool supervised = true) {
   std::string out;
   char buf[256];
   const MinorMask<N, M> mask = runs.empty() ? MinorMask<N, M>::all() : runs.front().second.mask;
@@ -129,7 +140,7 @@ std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N,
       out += buf;
     }
     out += " ";
-    out += s.stopped ? "stopped" : to_string(s.worst_status);
+    out += run_status(s, supervised);
     out += "\n";
   }
   return out;

@@ -18,7 +18,8 @@ struct SupervisionFlags : SupervisionBounds {
   std::vector<double> joint_max_deg;
 
   void add_to(CLI::App& app) {
-    app.add_flag("!--no-supervision", enabled, "do not watch the bounds below (the run is not checked)");
+    app.add_flag("!--no-supervision", enabled, "do not enforce the bounds below: the run is not stopped at them, its status reads `unsupervised` and "
+                 "its summary names every bound it crossed (exit 4 if one was)");
     app.add_option("--max-task-error", task_error_max_m, "safe stop when |x_d - x| exceeds this, m")
         ->capture_default_str()->check(CLI::Range(1e-9, 1e3));
     app.add_option("--max-orientation-error", orientation_error_max_rad,
@@ -45,8 +46,8 @@ struct SupervisionFlags : SupervisionBounds {
   // The limits for N joints at the control period; false (with a message) on inconsistent values.
   template <int N>
   bool build(double period_s, SupervisionLimits<double, N>& limits, std::string& error) const {
+    // Built with supervision off too: an unsupervised run is measured against them (BoundTally).
     limits = SupervisionLimits<double, N>{};
-    if (!enabled) return true;
     for (double v : {task_error_max_m, orientation_error_max_rad, joint_torque_max_Nm, joint_velocity_max_radps, position_rate_max_radps,
                      near_singular_max_s, saturated_max_s}) {
       if (!std::isfinite(v)) { error = "supervision bounds must be finite"; return false; }
@@ -94,9 +95,11 @@ std::string describe_breach(const BreachInfo<Scalar>& b, double t_s) {
 }
 
 // The summary line: whether every bound held over the whole run, and what the law reported on the
-// way. A run cut short by another fault (stopped) is not called a success here either.
+// way. A run cut short by another fault (stopped) is not called a success here either. With
+// supervision off, `crossed` names the bounds the run crossed unchecked (BoundTally::crossed()).
 template <typename Scalar, int N>
-std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bool stopped, double period_s) {
+std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bool stopped, double period_s,
+                                const std::string& crossed = "") {
   char buf[400];
   char clamped[64] = "";
   if (s.clamped_cycles() > 0) {
@@ -106,7 +109,8 @@ std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bo
   if (s.watched_orientation()) {
     std::snprintf(orientation, sizeof orientation, ", peak orientation error %.4g rad", static_cast<double>(s.peak_orientation_error_rad()));
   }
-  const char* verdict = !enabled      ? "off (bounds not checked)"
+  const std::string off = crossed.empty() ? "off (bounds not enforced), no bound crossed" : "off (bounds not enforced), BOUNDS CROSSED";
+  const char* verdict = !enabled      ? off.c_str()
                         : s.breached() ? "BOUND CROSSED"
                         : stopped      ? "no bound crossed before the safe stop (see its cause)"
                                        : "every bound held";
@@ -114,9 +118,11 @@ std::string supervision_summary(const Supervisor<Scalar, N>& s, bool enabled, bo
                 "supervision: %s; %lld cycles checked, near-singular %lld, torque-saturated %lld%s, peak task error %.4g m%s%s%s\n",
                 verdict, static_cast<long long>(s.cycles()), static_cast<long long>(s.near_singular_cycles()),
                 static_cast<long long>(s.saturated_cycles()), clamped, static_cast<double>(s.peak_task_error_m()),
-                orientation, s.breached() ? "; " : "",
-                s.breached() ? describe_breach(s.breach(), static_cast<double>(s.breach().cycle) * period_s).c_str() : "");
-  return buf;
+                orientation, enabled && s.breached() ? "; " : "",
+                enabled && s.breached() ? describe_breach(s.breach(), static_cast<double>(s.breach().cycle) * period_s).c_str() : "");
+  std::string line = buf;
+  if (!enabled && !crossed.empty()) line.insert(line.size() - 1, "; crossed, each at its first time: " + crossed);
+  return line;
 }
 
 }  // namespace minorctl::tools
