@@ -118,7 +118,7 @@ def load_csv(path):
     on the rows then fail with their own message, not a traceback)."""
     rows = run_data.read_rows(path)
     if rows.problem and rows.problem != "no samples (the header only)":
-        print("info: %s: %s" % (os.path.relpath(path), rows.problem), flush=True)
+        print("info: %s: %s" % (path, rows.problem), flush=True)
     return rows.dicts()
 
 

@@ -39,3 +39,8 @@ minorctl_add_test(tools_drive_flags_test LABEL unit SOURCES drive_flags_test.cpp
 target_link_libraries(tools_drive_flags_test PRIVATE minorctl_tools_common)
 minorctl_add_test(tools_bus_traffic_test LABEL unit SOURCES bus_traffic_test.cpp)
 target_link_libraries(tools_bus_traffic_test PRIVATE minorctl_tools_common)
+# The scripts that plot and tabulate runs (plot.py, plot_spatial.py, run-hil's hil-table.py,
+# make-results.py, make-study.py, hil_test.py's CSV reading) fed empty and truncated CSVs: each names
+# the run and why, draws what it can, never a traceback (tools/scripts/run_data.py).
+add_test(NAME ScriptsNamePartialRuns COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/partial_runs_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(ScriptsNamePartialRuns PROPERTIES LABELS unit)
