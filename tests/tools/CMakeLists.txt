@@ -47,3 +47,8 @@ if(TARGET minorctl_arms_serial7 AND NOT CMAKE_CROSSCOMPILING)
     ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<TARGET_OBJECTS:minorctl_arms_serial7>)
   set_tests_properties(SevenJointLawsCompiledOnce InstantiationCheckFindsASecondCopy PROPERTIES LABELS unit)
 endif()
+# The scripts that plot and tabulate runs (plot.py, plot_spatial.py, run-hil's hil-table.py,
+# make-results.py, make-study.py, hil_test.py's CSV reading) fed empty and truncated CSVs: each names
+# the run and why, draws what it can, never a traceback (tools/scripts/run_data.py).
+add_test(NAME ScriptsNamePartialRuns COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/partial_runs_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(ScriptsNamePartialRuns PROPERTIES LABELS unit)
