@@ -2,11 +2,10 @@
 # tools/scripts/check-instantiations can fail: on the compiled arm units' objects alone it passes;
 # with a second object that also defines the Panda pose task's proposed step (a stand-in compiled here in
 # a second, as a test that forgot minorctl/arms/compiled_arms.hpp would) it fails and names both.
-#   check_instantiations_test.sh <source dir> <C++ compiler> <minorctl::arms objects...>
+#   check_instantiations_test.sh <source dir> <C++ compiler> <minorctl::arms objects, ;-separated>
 set -euo pipefail
 src=$1 cxx=$2
-shift 2
-arms_objects=("$@")
+IFS=';' read -r -a arms_objects <<<"$3"  # CMake's $<TARGET_OBJECTS> list
 check=$src/tools/scripts/check-instantiations
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
