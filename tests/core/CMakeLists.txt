@@ -15,6 +15,9 @@ minorctl_core_test(core_minors_test LABEL unit SOURCES
   minors_test.cpp
   pseudoinverse_test.cpp)
 
+# The core's heap-free eigenvalue solver, bit for bit Eigen's SelfAdjointEigenSolver.
+minorctl_core_test(core_symmetric_eigen_test LABEL unit SOURCES symmetric_eigen_test.cpp)
+
 # The portable random generator of the samplings (no Eigen: a small binary).
 minorctl_add_test(core_splitmix64_test LABEL unit SOURCES splitmix64_test.cpp)
 

@@ -15,11 +15,11 @@
 // bound is at least sigma_0 there is no damping, J^+ = (L^-1 J)^T L^-1 from the same factor, and the
 // bound is what is reported (within a factor sqrt(M) of sigma_min); elsewhere sigma_min is exact.
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "minorctl/core/cholesky.hpp"
 #include "minorctl/core/combinatorics.hpp"
+#include "minorctl/core/symmetric_eigen.hpp"
 #include "minorctl/core/types.hpp"
 
 namespace minorctl {
@@ -41,7 +41,7 @@ Scalar smallest_eigenvalue(const Mat<Scalar, M, M>& G) {
     const Scalar half_diff = (G(0, 0) - G(1, 1)) / Scalar(2);
     return mean - sqrt(half_diff * half_diff + G(0, 1) * G(0, 1));
   } else {
-    Eigen::SelfAdjointEigenSolver<Mat<Scalar, M, M>> es;
+    FixedSelfAdjointEigenSolver<Mat<Scalar, M, M>> es;  // Eigen's solver without its heap path
     if constexpr (M == 3) {
       es.computeDirect(G, Eigen::EigenvaluesOnly);
     } else {
@@ -192,7 +192,7 @@ Mat<Scalar, N, N - M> null_space_basis(const Mat<Scalar, M, N>& J) {
     if (norm > Scalar(0) && std::isfinite(norm)) return n / norm;
   }
   // Rank-deficient J (cross product zero) or more than one degree of redundancy.
-  Eigen::SelfAdjointEigenSolver<Mat<Scalar, N, N>> es(J.transpose() * J);
+  FixedSelfAdjointEigenSolver<Mat<Scalar, N, N>> es(J.transpose() * J);
   return es.eigenvectors().template leftCols<R>();
 }
 
