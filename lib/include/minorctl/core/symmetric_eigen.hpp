@@ -1,14 +1,18 @@
 #pragma once
 // Eigen's SelfAdjointEigenSolver for fixed-size real matrices, heap-free by construction.
 //
-// Eigen 3.4's compute() forms Q with `mat = HouseholderSequence(...)`. Its evalTo() runs the
-// unblocked in-place accumulation (dst is the sequence's own storage), but the same function also
-// holds the blocked branch (apply_block_householder_on_the_left, with a Dynamic x Dynamic
-// temporary T). Whether that dead branch survives to the link depends on the optimiser: at -O2 GCC
-// drops it, at -O3 and -O0 it links malloc/calloc/free (issue 24, item 7). compute() below is
-// Eigen 3.4.0's compute() line for line (SelfAdjointEigenSolver.h, Tridiagonalization.h,
-// HouseholderSequence.h), calling the same internal building blocks, except that the Householder
-// accumulation is that in-place branch written out, so the blocked code is never instantiated.
+// Eigen 3.4's compute() holds two heap paths that never run for a fixed size but that the optimiser
+// may leave in the image, where they link malloc/free (issue 24, item 7; docs/embedded.md):
+// - Q is formed by `mat = HouseholderSequence(...)`, whose evalTo() runs the unblocked in-place
+//   accumulation here (dst is the sequence's own storage) but also holds the blocked branch
+//   (apply_block_householder_on_the_left, a Dynamic x Dynamic temporary): kept at -O3 and -O0;
+// - the tridiagonalisation's selfadjointView() * vector product declares its buffers with
+//   ei_declare_aligned_stack_constructed_variable, whose malloc fallback (for a null buffer, never
+//   the case) only -O0 keeps.
+// compute() below is Eigen 3.4.0's compute() line for line (SelfAdjointEigenSolver.h,
+// Tridiagonalization.h, HouseholderSequence.h, SelfadjointMatrixVector.h), calling the same internal
+// building blocks, with those two steps written out as the branch Eigen takes, so the heap paths are
+// never instantiated.
 //
 // Bit for bit Eigen's result: the same operations in the same order on the same types. The class
 // derives from Eigen's solver and adds no member, so its storage (and, in a vectorised build, the
@@ -31,6 +35,7 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
   static_assert(kSize != Eigen::Dynamic && kSize == MatrixType::ColsAtCompileTime,
                 "fixed-size square matrices only: a dynamic size allocates anyway");
   static_assert(!Eigen::NumTraits<Scalar>::IsComplex, "real matrices only");
+  static_assert(!(MatrixType::Flags & Eigen::RowMajorBit), "column-major storage (the kernel call below)");
 
  public:
   FixedSelfAdjointEigenSolver() = default;
@@ -97,10 +102,55 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
       Eigen::internal::tridiagonalization_inplace(mat, diag, subdiag, hCoeffs, extractQ);
     } else {
       // The general selector's run(), with Q accumulated by accumulate_householder_in_place.
-      Eigen::internal::tridiagonalization_inplace(mat, hCoeffs);
+      tridiagonalize_householder(mat, hCoeffs);
       diag = mat.diagonal().real();
       subdiag = mat.template diagonal<-1>().real();
       if (extractQ) accumulate_householder_in_place(mat, hCoeffs);
+    }
+  }
+
+  // internal::tridiagonalization_inplace(matA, hCoeffs) (Golub and Van Loan, algorithm 8.3.1), its
+  // selfadjointView<Lower>() * (h v) written as the kernel call Eigen's product makes for it.
+  template <typename CoeffVectorType>
+  static void tridiagonalize_householder(MatrixType& matA, CoeffVectorType& hCoeffs) {
+    using Eigen::Index;
+    using Eigen::numext::conj;
+    const Index n = matA.rows();
+    eigen_assert(n == hCoeffs.size() + 1 || n == 1);
+    for (Index i = 0; i < n - 1; ++i) {
+      const Index remainingSize = n - i - 1;
+      RealScalar beta;
+      Scalar h;
+      matA.col(i).tail(remainingSize).makeHouseholderInPlace(h, beta);
+
+      // Apply similarity transformation to remaining columns,
+      // i.e., A = H A H' where H = I - h v v' and v = matA.col(i).tail(n-i-1)
+      matA.col(i).coeffRef(i + 1) = 1;
+
+      // hCoeffs.tail(n-i-1).noalias() = (matA.bottomRightCorner(remainingSize, remainingSize)
+      //     .template selfadjointView<Lower>() * (conj(h) * matA.col(i).tail(remainingSize)));
+      // is generic_product_impl_base::evalTo: setZero, then selfadjoint_product_impl::run with
+      // alpha 1, whose blas_traits take h out of the right-hand side (1 * 1 * h = h exactly) and
+      // pass both vectors' own storage (inner stride 1) to the kernel.
+      auto dest = hCoeffs.tail(n - i - 1);
+      dest.setZero();
+      auto corner = matA.bottomRightCorner(remainingSize, remainingSize);
+      const auto v = matA.col(i).tail(remainingSize);
+      Eigen::internal::selfadjoint_matrix_vector_product<Scalar, Index, Eigen::ColMajor, Eigen::Lower, false,
+                                                         false>::run(remainingSize, &corner.coeffRef(0, 0),
+                                                                     corner.outerStride(), v.data(), dest.data(),
+                                                                     Scalar(1) * Scalar(1) * (conj(h) * Scalar(1)));
+
+      hCoeffs.tail(n - i - 1) += (conj(h) * RealScalar(-0.5) *
+                                  (hCoeffs.tail(remainingSize).dot(matA.col(i).tail(remainingSize)))) *
+                                 matA.col(i).tail(n - i - 1);
+
+      matA.bottomRightCorner(remainingSize, remainingSize)
+          .template selfadjointView<Eigen::Lower>()
+          .rankUpdate(matA.col(i).tail(remainingSize), hCoeffs.tail(remainingSize), Scalar(-1));
+
+      matA.col(i).coeffRef(i + 1) = beta;
+      hCoeffs.coeffRef(i) = h;
     }
   }
 
