@@ -1,9 +1,9 @@
 // FixedSelfAdjointEigenSolver (core/symmetric_eigen.hpp) against Eigen::SelfAdjointEigenSolver: the
 // same bits (memcmp) for eigenvalues, eigenvectors and the convergence flag, sizes 2..8, float and
 // double, eigenvalues only and with eigenvectors, on inputs as the core passes them (an evaluated
-// J J^T as smallest_eigenvalue gets it, the expression J^T J as null_space_basis gives it) and on
-// random symmetric matrices over six orders of magnitude, plus the cases with their own branches
-// (zero matrix, diagonal, repeated eigenvalues, a zero subdiagonal). Exact equality is the
+// J J^T as smallest_eigenvalue gets it, the expression J^T J as null_space_basis gives it), on random
+// symmetric matrices with coefficient bounds from 1e-3 to 7e3, and on the cases with their own
+// branches (zero matrix, diagonal, repeated eigenvalues, a zero subdiagonal). Exact equality is the
 // requirement: the laws' outputs must not change by one bit (issue 24, item 8).
 #include <gtest/gtest.h>
 
@@ -73,7 +73,7 @@ void check_size(SplitMix64& rng) {
   const std::string size = std::to_string(N) + "x" + std::to_string(N) + " ";
   for (int s = 0; s < kSamplesPerKind; ++s) {
     const std::string sample = " #" + std::to_string(s);
-    // Random symmetric, magnitudes 1e-3 .. 1e3 (the solver scales by the largest coefficient).
+    // Random symmetric, magnitudes 1e-3 .. 7e3 (the solver scales by the largest coefficient).
     const double magnitude = 1e-3 * static_cast<double>(1 + s % 7) * (s % 3 == 0 ? 1.0 : s % 3 == 1 ? 1e3 : 1e6);
     const Mat<Scalar, N, N> B = random_matrix<Scalar, N, N>(rng, magnitude);
     const Mat<Scalar, N, N> A = B + B.transpose();

@@ -5,7 +5,8 @@
 # build-target-host), pointed at the cross build dirs; tools/scripts/target-tests drives it:
 #   cmake -S tests/target/checks -B build-target-host -DMINORCTL_M7_BUILD_DIR=$PWD/build-m7 \
 #         -DMINORCTL_M4F_BUILD_DIR=$PWD/build-m4f -DMINORCTL_R5F_BUILD_DIR=$PWD/build-r5f \
-#         -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64
+#         -DMINORCTL_AARCH64_BUILD_DIR=$PWD/build-aarch64 \
+#         -DMINORCTL_M7_SECOND_BUILD_DIR=$PWD/build-m7-release -DMINORCTL_M4F_SECOND_BUILD_DIR=$PWD/build-m4f-release
 #   cmake --build build-target-host && ctest --test-dir build-target-host -L target
 # Adding a check for a new image: give it a host reference with minorctl_add_host_reference() and
 # register run + compare tests in minorctl_add_core_checks(). compare-outputs.sh requires bit
@@ -19,6 +20,8 @@ set(MINORCTL_M7_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/co
 set(MINORCTL_M4F_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-m4f.cmake")
 set(MINORCTL_R5F_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/cortex-r5f.cmake")
 set(MINORCTL_AARCH64_BUILD_DIR "" CACHE PATH "Build dir configured with toolchains/aarch64-linux-gnu.cmake")
+set(MINORCTL_M7_SECOND_BUILD_DIR "" CACHE PATH "A Cortex-M7 build of another build type (only its experiment and Panda images)")
+set(MINORCTL_M4F_SECOND_BUILD_DIR "" CACHE PATH "A Cortex-M4F build of another build type (only its experiment and Panda images)")
 find_program(MINORCTL_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
 set(CHECKS ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -69,6 +72,11 @@ set(EXPERIMENT_FLOAT_RULES "skip:^scalar_bytes$" ${EXPERIMENT_SKIP} ${EXPERIMENT
   "abs:^proposed[.]min_abs_d:3.2e-4" "abs:^proposed[.].*task_err_m:5.4e-5"
   "skip:^(khatib|hollerbach-suh|rdc)[.]")
 
+# What a run of the experiment and of the Panda's instruction-counting image must print, in order.
+set(EXPERIMENT_RUN_LINES "^proposed[.]completed = 1$" "^proposed[.]can_frames = [1-9]" "^EXPERIMENT PASSED$")
+set(PANDA_STEPCOUNT_RUN_LINES "^stepcount_arm = panda$" "^stepcount_law = proposed$" "^last_status = [0-2]$"
+  "^proposed[.]step_stack_peak_bytes = [1-9][0-9]*$" "^stepcount_law = rdc$" "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+
 set(ALLOCATION_SYMBOLS "^(malloc|_malloc_r|calloc|_calloc_r|realloc|_realloc_r|free|_free_r|memalign|_memalign_r|aligned_alloc|_sbrk|_sbrk_r|sbrk|_Znw.*|_Zna.*)$")
 set(EXCEPTION_SYMBOLS "^(__cxa_throw|__cxa_allocate_exception|__cxa_begin_catch|__cxa_rethrow|__gxx_personality_v0|__aeabi_unwind_cpp_pr[0-9]|_Unwind_.*|__gnu_unwind_.*)$")
 # libgcc's soft-float double helpers (EABI and GNU names): their presence means double arithmetic.
@@ -108,7 +116,7 @@ function(minorctl_add_core_checks build_dir)
   set(experiment ${MINORCTL_IMAGE_minorctl_experiment})
   set(experiment_out ${image_dir}/minorctl-experiment-${MINORCTL_TARGET_CORE}.${MINORCTL_QEMU_MACHINE}.out)
   add_test(NAME ${core}.ExperimentImageRunsTheClosedLoop
-    COMMAND ${run} ${experiment} 0 "^proposed[.]completed = 1$" "^proposed[.]can_frames = [1-9]" "^EXPERIMENT PASSED$")
+    COMMAND ${run} ${experiment} 0 ${EXPERIMENT_RUN_LINES})
   set(compare ${CHECKS}/compare-results.sh)
   if(MINORCTL_TARGET_SCALAR STREQUAL "double")
     # Same scalar, different libm: not bit-identical (the torque digests differ) on any core. On the R5
@@ -157,9 +165,7 @@ function(minorctl_add_core_checks build_dir)
   endif()
   if(DEFINED MINORCTL_IMAGE_minorctl_stepcount_panda)
     add_test(NAME ${core}.PandaStepcountImageRuns
-      COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount_panda} 0 "^stepcount_arm = panda$" "^stepcount_law = proposed$"
-              "^last_status = [0-2]$" "^proposed[.]step_stack_peak_bytes = [1-9][0-9]*$" "^stepcount_law = rdc$"
-              "^last_status = [0-2]$" "^STEPCOUNT DONE$")
+      COMMAND ${run} ${MINORCTL_IMAGE_minorctl_stepcount_panda} 0 ${PANDA_STEPCOUNT_RUN_LINES})
     list(APPEND images ${MINORCTL_IMAGE_minorctl_stepcount_panda})
   endif()
   if(DEFINED MINORCTL_IMAGE_minorctl_can_master)  # the R5's CAN master (platform/zynqmp/firmware)
@@ -175,6 +181,59 @@ function(minorctl_add_core_checks build_dir)
   endif()
 endfunction()
 
+# The images with the laws in them (the 3R experiment, the Panda's step) from a Cortex-M build of a
+# second build type (tools/scripts/target-tests: CMake's Release, -O3), beside the default build:
+# "no heap" must hold at every optimisation level (docs/embedded.md). Their link is the heap guard
+# (heap_guard.ld); here no allocator, exception-handling or (M4F) soft-double symbol, both run under
+# QEMU, and both print what the default build's images print, every value to the bit
+# (-ffp-contract=off, no -ffast-math: the same IEEE operations at every level), apart from the stack
+# figures, which the code generation changes.
+function(minorctl_add_build_type_checks build_dir default_build_dir)
+  if(NOT build_dir)
+    return()
+  endif()
+  if(NOT EXISTS ${build_dir}/minorctl-target-info.cmake OR NOT EXISTS ${default_build_dir}/minorctl-target-info.cmake)
+    message(FATAL_ERROR "${build_dir} and ${default_build_dir} must be configured bare-metal builds")
+  endif()
+  include(${default_build_dir}/minorctl-target-info.cmake)
+  set(default_experiment ${MINORCTL_IMAGE_minorctl_experiment})
+  set(default_panda ${MINORCTL_IMAGE_minorctl_stepcount_panda})
+  include(${build_dir}/minorctl-target-info.cmake)
+  load_cache(${build_dir} READ_WITH_PREFIX second_ CMAKE_BUILD_TYPE)
+  string(TOUPPER ${MINORCTL_TARGET_CORE} core)
+  set(name ${core}.${second_CMAKE_BUILD_TYPE})
+  set(run ${CHECKS}/run-image.sh ${MINORCTL_QEMU_SYSTEM_ARM} ${MINORCTL_QEMU_MACHINE})
+  set(experiment ${MINORCTL_IMAGE_minorctl_experiment})
+  set(panda ${MINORCTL_IMAGE_minorctl_stepcount_panda})
+  add_test(NAME ${name}.ImagesLinkNoAllocator
+    COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "allocation symbols" "${ALLOCATION_SYMBOLS}"
+            ${experiment} ${panda})
+  add_test(NAME ${name}.ImagesLinkNoExceptionHandling
+    COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "exception-handling symbols" "${EXCEPTION_SYMBOLS}"
+            ${experiment} ${panda})
+  if(MINORCTL_TARGET_SCALAR STREQUAL "float")
+    add_test(NAME ${name}.ImagesLinkNoSoftDouble
+      COMMAND ${CHECKS}/check-symbols.sh ${MINORCTL_TARGET_NM} "soft-float double helpers" "${SOFT_DOUBLE_SYMBOLS}"
+              ${experiment} ${panda})
+  endif()
+  add_test(NAME ${name}.ExperimentImageRunsTheClosedLoop COMMAND ${run} ${experiment} 0 ${EXPERIMENT_RUN_LINES})
+  add_test(NAME ${name}.PandaStepcountImageRuns COMMAND ${run} ${panda} 0 ${PANDA_STEPCOUNT_RUN_LINES})
+  # Every line of the output but the stack figures (names containing "stack") is the same.
+  set(same_output bash -c "diff <(grep -v stack \"$1\") <(grep -v stack \"$2\") && echo \"checked: $2 prints what $1 does\"" bash)
+  foreach(image experiment panda)
+    string(REGEX REPLACE "[.]elf$" ".${MINORCTL_QEMU_MACHINE}.out" out ${${image}})
+    string(REGEX REPLACE "[.]elf$" ".${MINORCTL_QEMU_MACHINE}.out" default_out ${default_${image}})
+    set(test ${name}.ExperimentSameAsDefaultBuild)
+    set(runs "${core}.ExperimentImageRunsTheClosedLoop;${name}.ExperimentImageRunsTheClosedLoop")
+    if(image STREQUAL "panda")
+      set(test ${name}.PandaStepcountSameAsDefaultBuild)
+      set(runs "${core}.PandaStepcountImageRuns;${name}.PandaStepcountImageRuns")
+    endif()
+    add_test(NAME ${test} COMMAND ${same_output} ${default_out} ${out})
+    set_tests_properties(${test} PROPERTIES DEPENDS "${runs}")
+  endforeach()
+endfunction()
+
 foreach(scalar double float)
   add_test(NAME Host.SmokeReference${scalar}
     COMMAND sh -c "\"$1\" > \"$2\"" sh $<TARGET_FILE:smoke-${scalar}> ${CMAKE_BINARY_DIR}/smoke-${scalar}.out)
@@ -184,6 +243,8 @@ endforeach()
 minorctl_add_core_checks("${MINORCTL_M7_BUILD_DIR}")
 minorctl_add_core_checks("${MINORCTL_M4F_BUILD_DIR}")
 minorctl_add_core_checks("${MINORCTL_R5F_BUILD_DIR}")
+minorctl_add_build_type_checks("${MINORCTL_M7_SECOND_BUILD_DIR}" "${MINORCTL_M7_BUILD_DIR}")
+minorctl_add_build_type_checks("${MINORCTL_M4F_SECOND_BUILD_DIR}" "${MINORCTL_M4F_BUILD_DIR}")
 
 if(MINORCTL_AARCH64_BUILD_DIR)
   add_test(NAME Aarch64.UnitTestsPassUnderQemu
