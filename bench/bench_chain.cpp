@@ -30,7 +30,8 @@ struct Precomputed {
 };
 
 template <typename Scalar, int N>
-Precomputed<Scalar, N> precompute(const PlanarArm<N, Scalar>& arm, const std::vector<StepInput<Scalar, N, 2>>& in) {
+Precomputed<Scalar, N> precompute(const PlanarArm<N, Scalar>& arm,
+                                  const std::vector<StepInput<Scalar, N, 2>>& in) {
   Precomputed<Scalar, N> p;
   for (const auto& s : in) {
     p.J.push_back(arm.jacobian(s.q_rad));
@@ -43,13 +44,14 @@ Precomputed<Scalar, N> precompute(const PlanarArm<N, Scalar>& arm, const std::ve
 // Registers `head/<scalar>/<N>` running body(state, arm, inputs, precomputed).
 template <typename Scalar, int N, typename Body>
 void reg(const std::string& head, Body body) {
-  benchmark::RegisterBenchmark(bench_name(head, scalar_name<Scalar>(), N).c_str(), [body](benchmark::State& st) {
-    PlanarArm<N, Scalar> arm = bench_arm<N, Scalar>();
-    benchmark::DoNotOptimize(arm);  // the link parameters are data, as in a law, not constants
-    const auto in = random_inputs<Scalar, N>();
-    const auto pre = precompute(arm, in);
-    body(st, arm, in, pre);
-  });
+  benchmark::RegisterBenchmark(
+      bench_name(head, scalar_name<Scalar>(), N).c_str(), [body](benchmark::State& st) {
+        PlanarArm<N, Scalar> arm = bench_arm<N, Scalar>();
+        benchmark::DoNotOptimize(arm);  // the link parameters are data, as in a law, not constants
+        const auto in = random_inputs<Scalar, N>();
+        const auto pre = precompute(arm, in);
+        body(st, arm, in, pre);
+      });
 }
 
 template <typename Scalar, int N>
@@ -57,35 +59,46 @@ void register_queries() {
   using Arm = PlanarArm<N, Scalar>;
   using In = std::vector<StepInput<Scalar, N, 2>>;
   using Pre = Precomputed<Scalar, N>;
-  reg<Scalar, N>("ForwardKinematics", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
-    cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.forward_kinematics(in[i].q_rad)); });
-  });
+  reg<Scalar, N>("ForwardKinematics",
+                 [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
+                   cycle(st, [&](std::size_t i) {
+                     benchmark::DoNotOptimize(arm.forward_kinematics(in[i].q_rad));
+                   });
+                 });
   reg<Scalar, N>("Jacobian", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
     cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.jacobian(in[i].q_rad)); });
   });
-  reg<Scalar, N>("JacobianPartials", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
+  reg<Scalar, N>("JacobianPartials", [](benchmark::State& st, const Arm& arm, const In& in,
+                                        const Pre&) {
     cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.jacobian_partials(in[i].q_rad)); });
   });
-  reg<Scalar, N>("JacobianDotQdot", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
-    cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.jacobian_dot_qdot(in[i].q_rad, in[i].dq_radps)); });
-  });
+  reg<Scalar, N>("JacobianDotQdot",
+                 [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
+                   cycle(st, [&](std::size_t i) {
+                     benchmark::DoNotOptimize(arm.jacobian_dot_qdot(in[i].q_rad, in[i].dq_radps));
+                   });
+                 });
   // Minors, H and grad H of the arm (Eq. (7)), J and dJ/dtheta computed outside the timed call.
-  reg<Scalar, N>("MinorGradient", [](benchmark::State& st, const Arm& arm, const In& in, const Pre& pre) {
-    std::vector<std::array<Mat<Scalar, 2, N>, static_cast<std::size_t>(N)>> dJ;
-    for (const auto& s : in) dJ.push_back(arm.jacobian_partials(s.q_rad));
-    const Scalar eps = LawConfig<Scalar, N>{}.minor_epsilon;
-    cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(minor_measure_with_gradient(pre.J[i], dJ[i], eps)); });
-  });
+  reg<Scalar, N>("MinorGradient",
+                 [](benchmark::State& st, const Arm& arm, const In& in, const Pre& pre) {
+                   std::vector<std::array<Mat<Scalar, 2, N>, static_cast<std::size_t>(N)>> dJ;
+                   for (const auto& s : in) dJ.push_back(arm.jacobian_partials(s.q_rad));
+                   const Scalar eps = LawConfig<Scalar, N>{}.minor_epsilon;
+                   cycle(st, [&](std::size_t i) {
+                     benchmark::DoNotOptimize(minor_measure_with_gradient(pre.J[i], dJ[i], eps));
+                   });
+                 });
   reg<Scalar, N>("Pseudoinverse", [](benchmark::State& st, const Arm&, const In&, const Pre& pre) {
     const DampingConfig<Scalar> damping{};
     cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(pseudo_inverse(pre.J[i], damping)); });
   });
-  reg<Scalar, N>("WeightedPseudoinverse", [](benchmark::State& st, const Arm&, const In&, const Pre& pre) {
-    const DampingConfig<Scalar> damping{};
-    cycle(st, [&](std::size_t i) {
-      benchmark::DoNotOptimize(inertia_weighted_pseudo_inverse(pre.J[i], pre.mass[i], damping));
-    });
-  });
+  reg<Scalar, N>(
+      "WeightedPseudoinverse", [](benchmark::State& st, const Arm&, const In&, const Pre& pre) {
+        const DampingConfig<Scalar> damping{};
+        cycle(st, [&](std::size_t i) {
+          benchmark::DoNotOptimize(inertia_weighted_pseudo_inverse(pre.J[i], pre.mass[i], damping));
+        });
+      });
   reg<Scalar, N>("NullSpaceBasis", [](benchmark::State& st, const Arm&, const In&, const Pre& pre) {
     cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(null_space_basis(pre.J[i])); });
   });
@@ -93,10 +106,13 @@ void register_queries() {
     cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.mass_matrix(in[i].q_rad)); });
   });
   reg<Scalar, N>("BiasTorque", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
-    cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(arm.bias_torque(in[i].q_rad, in[i].dq_radps)); });
+    cycle(st, [&](std::size_t i) {
+      benchmark::DoNotOptimize(arm.bias_torque(in[i].q_rad, in[i].dq_radps));
+    });
   });
   // Eq. (10) with a given servo acceleration: M(theta) ddtheta + N(theta, dtheta), dynamics included.
-  reg<Scalar, N>("ComputedTorque", [](benchmark::State& st, const Arm& arm, const In& in, const Pre&) {
+  reg<Scalar, N>("ComputedTorque", [](benchmark::State& st, const Arm& arm, const In& in,
+                                      const Pre&) {
     cycle(st, [&](std::size_t i) {
       const Vec<Scalar, N> tau = arm.mass_matrix(in[i].q_rad) * in[(i + 1) & kStateMask].dq_radps +
                                  arm.bias_torque(in[i].q_rad, in[i].dq_radps);
@@ -104,22 +120,23 @@ void register_queries() {
     });
   });
   // One 2 ms RK4 sample of the plant (four forward dynamics: CRBA, RNEA, LDLT) at the holding torque.
-  reg<Scalar, N>("PlantStep", [](benchmark::State& st, const Arm& arm, const In& in, const Pre& pre) {
-    const Scalar dt = LawConfig<Scalar, N>{}.period_s;
-    cycle(st, [&](std::size_t i) {
-      JointState<Arm> s;
-      s.q_rad = in[i].q_rad;
-      s.dq_radps = in[i].dq_radps;
-      benchmark::DoNotOptimize(rk4_step(arm, s, pre.gravity[i], dt));
-    });
-  });
+  reg<Scalar, N>("PlantStep",
+                 [](benchmark::State& st, const Arm& arm, const In& in, const Pre& pre) {
+                   const Scalar dt = LawConfig<Scalar, N>{}.period_s;
+                   cycle(st, [&](std::size_t i) {
+                     JointState<Arm> s;
+                     s.q_rad = in[i].q_rad;
+                     s.dq_radps = in[i].dq_radps;
+                     benchmark::DoNotOptimize(rk4_step(arm, s, pre.gravity[i], dt));
+                   });
+                 });
 }
 
 template <typename Law, typename Scalar, int N>
 void register_step(const char* law_name) {
   reg<Scalar, N>(std::string("Step/") + law_name,
-                 [](benchmark::State& st, const PlanarArm<N, Scalar>& arm, const std::vector<StepInput<Scalar, N, 2>>& in,
-                    const Precomputed<Scalar, N>&) {
+                 [](benchmark::State& st, const PlanarArm<N, Scalar>& arm,
+                    const std::vector<StepInput<Scalar, N, 2>>& in, const Precomputed<Scalar, N>&) {
                    Law law(arm, LawConfig<Scalar, N>{});
                    StepOutput<Scalar, N> out;
                    cycle(st, [&](std::size_t i) {
@@ -152,7 +169,8 @@ void register_chain() {
   register_queries<Scalar, N>();
   register_steps<Scalar, N>();
   register_parts<PlanarArm<N, Scalar>>(
-      std::string(scalar_name<Scalar>()) + "/" + std::to_string(N), [] { return bench_arm<N, Scalar>(); },
+      std::string(scalar_name<Scalar>()) + "/" + std::to_string(N),
+      [] { return bench_arm<N, Scalar>(); },
       []() -> const auto& { return chain_inputs<Scalar, N>(); }, 1);
 }
 

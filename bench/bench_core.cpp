@@ -13,7 +13,8 @@ namespace {
 // minorctl::simulate; the counter is simulated seconds per second of CPU time.
 template <typename Scalar>
 void register_simulate(Method method) {
-  const std::string name = bench_name(std::string("Simulate/") + to_string(method), scalar_name<Scalar>(), 3);
+  const std::string name =
+      bench_name(std::string("Simulate/") + to_string(method), scalar_name<Scalar>(), 3);
   benchmark::RegisterBenchmark(name.c_str(), [method](benchmark::State& st) {
     const auto sc = paper_scenario<Scalar>();
     StepStatus worst_status = StepStatus::kOk;
@@ -27,7 +28,8 @@ void register_simulate(Method method) {
     }
     if (is_fault(worst_status)) st.SkipWithError("the experiment ended in a fault");
     const double simulated_s = static_cast<double>(sc.duration_s);
-    st.counters["sim_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsIterationInvariantRate);
+    st.counters["sim_s_per_s"] =
+        benchmark::Counter(simulated_s, benchmark::Counter::kIsIterationInvariantRate);
     st.counters["samples"] = static_cast<double>(sc.sample_count());
   })->Unit(benchmark::kMillisecond);
 }

@@ -19,7 +19,9 @@ void register_pair() {
   benchmark::RegisterBenchmark(("Minors" + tail).c_str(), [](benchmark::State& st) {
     const auto g = random_jacobians<Scalar, M, N>();
     const Scalar eps = Scalar(1e-6);
-    cycle(st, [&](std::size_t i) { benchmark::DoNotOptimize(minor_measure_with_gradient(g[i].J, g[i].dJ, eps)); });
+    cycle(st, [&](std::size_t i) {
+      benchmark::DoNotOptimize(minor_measure_with_gradient(g[i].J, g[i].dJ, eps));
+    });
     st.counters["minors"] = kMinors;
   });
   benchmark::RegisterBenchmark(("MinorsH" + tail).c_str(), [](benchmark::State& st) {

@@ -44,21 +44,27 @@ void register_peer(const std::string& tag, MakePeer make_peer, States states) {
     cycle_n(st, in.size(), [&](std::size_t i) { benchmark::DoNotOptimize(peer.step(in[i])); });
   });
   reg("Jacobian", [](benchmark::State& st, Peer& peer, const Inputs& in) {
-    cycle_n(st, in.size(), [&](std::size_t i) { benchmark::DoNotOptimize(peer.jacobian(in[i].q_rad)); });
+    cycle_n(st, in.size(),
+            [&](std::size_t i) { benchmark::DoNotOptimize(peer.jacobian(in[i].q_rad)); });
   });
   reg("MassMatrix", [](benchmark::State& st, Peer& peer, const Inputs& in) {
-    cycle_n(st, in.size(), [&](std::size_t i) { benchmark::DoNotOptimize(peer.mass_matrix(in[i].q_rad)); });
+    cycle_n(st, in.size(),
+            [&](std::size_t i) { benchmark::DoNotOptimize(peer.mass_matrix(in[i].q_rad)); });
   });
   reg("BiasTorque", [](benchmark::State& st, Peer& peer, const Inputs& in) {
-    cycle_n(st, in.size(), [&](std::size_t i) { benchmark::DoNotOptimize(peer.bias_torque(in[i].q_rad, in[i].dq_radps)); });
+    cycle_n(st, in.size(), [&](std::size_t i) {
+      benchmark::DoNotOptimize(peer.bias_torque(in[i].q_rad, in[i].dq_radps));
+    });
   });
   reg("Pseudoinverse", [](benchmark::State& st, Peer& peer, const Inputs& in) {
     std::vector<Eigen::MatrixXd> J;
     for (const auto& s : in) J.push_back(peer.jacobian(s.q_rad));
-    cycle_n(st, J.size(), [&](std::size_t i) { benchmark::DoNotOptimize(Peer::pseudo_inverse(J[i])); });
+    cycle_n(st, J.size(),
+            [&](std::size_t i) { benchmark::DoNotOptimize(Peer::pseudo_inverse(J[i])); });
   });
   reg("MinorGradient", [](benchmark::State& st, Peer& peer, const Inputs& in) {
-    cycle_n(st, in.size(), [&](std::size_t i) { benchmark::DoNotOptimize(peer.minor_gradient(in[i].q_rad)); });
+    cycle_n(st, in.size(),
+            [&](std::size_t i) { benchmark::DoNotOptimize(peer.minor_gradient(in[i].q_rad)); });
   });
 }
 
@@ -82,13 +88,19 @@ void register_spatial_peer() {
 bool check_peer() {
   bool ok = report("", "kdl_peer_check", check_kdl_peer());
   ok = report(" (panda)", "kdl_peer_check_panda", check_kdl_serial_peer<PandaPose>()) && ok;
-  ok = report(" (iiwa14-position)", "kdl_peer_check_iiwa14_position", check_kdl_serial_peer<Iiwa14Position>()) && ok;
+  ok = report(" (iiwa14-position)", "kdl_peer_check_iiwa14_position",
+              check_kdl_serial_peer<Iiwa14Position>()) &&
+       ok;
   return ok;
 }
 
 void register_peer_benchmarks() {
   register_peer<3, 2>(
-      "3", [] { return std::make_unique<KdlProposedPeer<3, 2>>(bench_arm<3, double>(), LawConfig<double, 3>{}); },
+      "3",
+      [] {
+        return std::make_unique<KdlProposedPeer<3, 2>>(bench_arm<3, double>(),
+                                                       LawConfig<double, 3>{});
+      },
       []() -> const auto& {
         static const auto in = random_inputs<double, 3>();
         return in;
@@ -100,7 +112,8 @@ void register_peer_benchmarks() {
 #else  // no KDL: the peer is skipped, the rest of the suite runs
 
 bool check_peer() {
-  std::fprintf(stderr, "KDL peer skipped: orocos_kdl was not found when minorctl-bench was configured\n");
+  std::fprintf(stderr,
+               "KDL peer skipped: orocos_kdl was not found when minorctl-bench was configured\n");
   benchmark::AddCustomContext("kdl_peer_check", "skipped (orocos_kdl not found)");
   return true;
 }

@@ -14,7 +14,8 @@
 #include "registry.hpp"
 
 #if !defined(MINORCTL_BENCH_SCALAR) || !defined(MINORCTL_BENCH_ARM)
-#error "compile with -DMINORCTL_BENCH_SCALAR=<double|float> -DMINORCTL_BENCH_ARM=<PandaPose|Iiwa14Position>"
+#error \
+    "compile with -DMINORCTL_BENCH_SCALAR=<double|float> -DMINORCTL_BENCH_ARM=<PandaPose|Iiwa14Position>"
 #endif
 
 namespace minorctl::bench {

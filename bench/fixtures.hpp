@@ -55,7 +55,8 @@ std::vector<StepInput<Scalar, N, 2>> random_inputs(std::uint32_t seed = 20240601
     const Vec<double, 2> x = arm.forward_kinematics(q);
     in.q_rad = q.template cast<Scalar>();
     in.dq_radps = dq.template cast<Scalar>();
-    in.target.position_m = (x + 0.01 * Vec<double, 2>(unit(gen), unit(gen))).template cast<Scalar>();
+    in.target.position_m =
+        (x + 0.01 * Vec<double, 2>(unit(gen), unit(gen))).template cast<Scalar>();
     in.target.velocity_mps = (0.5 * Vec<double, 2>(unit(gen), unit(gen))).template cast<Scalar>();
     in.target.acceleration_mps2 = Vec<double, 2>(unit(gen), unit(gen)).template cast<Scalar>();
   }
@@ -101,7 +102,8 @@ struct PandaPose {
   }
 };
 struct Iiwa14Position {
-  static constexpr const char* kName = "iiwa14-position";  // KUKA iiwa 14, position task (M = 3, 18 of 35 minors)
+  static constexpr const char* kName =
+      "iiwa14-position";  // KUKA iiwa 14, position task (M = 3, 18 of 35 minors)
   static constexpr const char* kScenarioLabel = "models::iiwa14_scenario<3>()";
   static constexpr int kJoints = 7;
   static constexpr int kTaskDim = 3;

@@ -51,7 +51,8 @@ KDL::Chain kdl_chain(const PlanarArm<N, double>& arm) {
     // Centre of mass in the tip frame: the joint frame shifted by (l, 0, 0).
     const KDL::Vector com_tip(link.com_m[0] - l, link.com_m[1], 0.0);
     const KDL::RotationalInertia inertia_com(0.0, link.inertia_kgm2, link.inertia_kgm2);
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame(KDL::Vector(l, 0.0, 0.0)),
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
+                                  KDL::Frame(KDL::Vector(l, 0.0, 0.0)),
                                   KDL::RigidBodyInertia(link.mass_kg, com_tip, inertia_com)));
   }
   return chain;
@@ -62,7 +63,8 @@ template <int N, int M>
 std::vector<std::vector<int>> kept_subsets(const MinorMask<N, M>& mask) {
   std::vector<std::vector<int>> out;
   for (int c = 0; c < MinorMask<N, M>::kCount; ++c) {
-    if (mask.kept[c]) out.emplace_back(Subsets<N, M>::kAll[c].begin(), Subsets<N, M>::kAll[c].end());
+    if (mask.kept[c])
+      out.emplace_back(Subsets<N, M>::kAll[c].begin(), Subsets<N, M>::kAll[c].end());
   }
   return out;
 }
@@ -72,8 +74,8 @@ std::vector<std::vector<int>> kept_subsets(const MinorMask<N, M>& mask) {
 // whose gradient the core's analytic grad H is. It equals the plain H to relative order
 // (eps / minor)^2; the guard matters only where a minor passes within a few eps of zero (the
 // spatial arms' scenarios do, the 3R arm's does not).
-inline double dynamic_minor_measure(const Eigen::MatrixXd& J, const std::vector<std::vector<int>>& subsets,
-                                    double eps) {
+inline double dynamic_minor_measure(const Eigen::MatrixXd& J,
+                                    const std::vector<std::vector<int>>& subsets, double eps) {
   const int m = static_cast<int>(J.rows());
   double log_sum = 0.0;
   for (const auto& subset : subsets) {
@@ -91,15 +93,15 @@ class KdlProposedPeer {
   using Config = LawConfig<double, N>;
 
   // The planar arm (M = 2): the chain built here, every minor.
-  KdlProposedPeer(const PlanarArm<N, double>& arm, const Config& cfg)
-    requires(M == 2)
-      : KdlProposedPeer(kdl_chain<N>(arm), KDL::Vector(arm.gravity_mps2[0], arm.gravity_mps2[1], 0.0),
+  KdlProposedPeer(const PlanarArm<N, double>& arm, const Config& cfg) requires(M == 2)
+      : KdlProposedPeer(kdl_chain<N>(arm),
+                        KDL::Vector(arm.gravity_mps2[0], arm.gravity_mps2[1], 0.0),
                         kept_subsets<N, M>(MinorMask<N, M>::all()), cfg) {}
   // A spatial arm: tools::kdl_chain() of its SerialChain, the minors its mask keeps. (A template, so
   // that SerialArm<N, 2> is never instantiated for the planar peer.)
   template <int TaskDim>
-    requires(TaskDim == M)
-  KdlProposedPeer(const SerialArm<N, TaskDim, double>& arm, const Config& cfg)
+  requires(TaskDim == M)
+      KdlProposedPeer(const SerialArm<N, TaskDim, double>& arm, const Config& cfg)
       : KdlProposedPeer(tools::kdl_chain<N>(arm.chain), tools::kdl_gravity<N>(arm.chain),
                         kept_subsets<N, M>(arm.minor_mask()), cfg) {}
   KdlProposedPeer(const KdlProposedPeer&) = delete;  // the solvers hold a reference to chain_
@@ -132,7 +134,9 @@ class KdlProposedPeer {
     for (Eigen::Index i = 0; i < inv.size(); ++i) inv[i] = inv[i] > 1e-12 ? 1.0 / inv[i] : 0.0;
     return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
   }
-  double minor_measure(const Eigen::MatrixXd& J) const { return dynamic_minor_measure(J, subsets_, cfg_.minor_epsilon); }
+  double minor_measure(const Eigen::MatrixXd& J) const {
+    return dynamic_minor_measure(J, subsets_, cfg_.minor_epsilon);
+  }
   // grad H by central differences of H over KDL Jacobians.
   Eigen::VectorXd minor_gradient(const Eigen::VectorXd& q) {
     Eigen::VectorXd grad(N);
@@ -160,20 +164,20 @@ class KdlProposedPeer {
     const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(N, N) - pinv * J;
     const Eigen::VectorXd dx = in.target.velocity_mps;
     const Eigen::VectorXd dq_d_next = pinv * dx + cfg_.kappa * (P * grad);  // Eq. (6)
-    const Eigen::VectorXd ddq_d =
-        started_ ? Eigen::VectorXd((dq_d_next - dq_d_) / cfg_.period_s) : Eigen::VectorXd::Zero(N);  // Eq. (9)
+    const Eigen::VectorXd ddq_d = started_ ? Eigen::VectorXd((dq_d_next - dq_d_) / cfg_.period_s)
+                                           : Eigen::VectorXd::Zero(N);  // Eq. (9)
     const Eigen::VectorXd servo =
         ddq_d + cfg_.joint.kv_per_s * (dq_d_ - dq) + cfg_.joint.kp_per_s2 * (q_d_ - q);
     const Eigen::VectorXd tau = mass_matrix(q) * servo + bias_torque(q, dq);  // Eq. (10)
-    q_d_ += dq_d_ * cfg_.period_s;  // Eq. (8)
+    q_d_ += dq_d_ * cfg_.period_s;                                            // Eq. (8)
     dq_d_ = dq_d_next;
     started_ = true;
     return tau;
   }
 
  private:
-  KdlProposedPeer(KDL::Chain chain, const KDL::Vector& gravity, std::vector<std::vector<int>> subsets,
-                  const Config& cfg)
+  KdlProposedPeer(KDL::Chain chain, const KDL::Vector& gravity,
+                  std::vector<std::vector<int>> subsets, const Config& cfg)
       : cfg_(cfg),
         subsets_(std::move(subsets)),
         chain_(std::move(chain)),
@@ -204,10 +208,11 @@ class KdlProposedPeer {
 
 struct PeerCheck {
   bool ok = false;
-  double max_mass_error = 0;  // max |M_kdl - M_core| over the states, kg m^2
-  double max_bias_error = 0;  // max |N_kdl - N_core|, N m
+  double max_mass_error = 0;      // max |M_kdl - M_core| over the states, kg m^2
+  double max_bias_error = 0;      // max |N_kdl - N_core|, N m
   double max_jacobian_error = 0;  // max |J_kdl - J_core|, m/rad (1 for the angular rows)
-  double max_torque_error = 0;  // max |tau_kdl - tau_core| / max(1, |tau_core|) over a step sequence
+  double max_torque_error =
+      0;  // max |tau_kdl - tau_core| / max(1, |tau_core|) over a step sequence
   std::string summary;
 };
 
@@ -215,28 +220,34 @@ struct PeerCheck {
 // torque along `path`, a closed-loop run away from singularities, to 1e-6 relative (finite-difference
 // vs analytic grad H, plain vs damped pseudoinverse: the core damps only below sigma_0).
 template <typename Arm>
-PeerCheck check_peer_against(const Arm& arm, const LawConfig<double, Arm::kJoints>& cfg,
-                             const std::vector<StepInput<double, Arm::kJoints, Arm::kTaskDim>>& states,
-                             const std::vector<StepInput<double, Arm::kJoints, Arm::kTaskDim>>& path,
-                             const char* states_label, const char* path_label) {
+PeerCheck check_peer_against(
+    const Arm& arm, const LawConfig<double, Arm::kJoints>& cfg,
+    const std::vector<StepInput<double, Arm::kJoints, Arm::kTaskDim>>& states,
+    const std::vector<StepInput<double, Arm::kJoints, Arm::kTaskDim>>& path,
+    const char* states_label, const char* path_label) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   PeerCheck r;
   KdlProposedPeer<N, M> peer(arm, cfg);
   ProposedLaw<Arm> core(arm, cfg);
   StepOutput<double, N> out;
-  auto diff = [](const Eigen::MatrixXd& kdl, const auto& ours) { return (kdl - ours).cwiseAbs().maxCoeff(); };
+  auto diff = [](const Eigen::MatrixXd& kdl, const auto& ours) {
+    return (kdl - ours).cwiseAbs().maxCoeff();
+  };
   for (const auto& in : states) {
-    r.max_mass_error = std::max(r.max_mass_error, diff(peer.mass_matrix(in.q_rad), arm.mass_matrix(in.q_rad)));
-    r.max_bias_error = std::max(r.max_bias_error,
-                                diff(peer.bias_torque(in.q_rad, in.dq_radps), arm.bias_torque(in.q_rad, in.dq_radps)));
-    r.max_jacobian_error = std::max(r.max_jacobian_error, diff(peer.jacobian(in.q_rad), arm.jacobian(in.q_rad)));
+    r.max_mass_error =
+        std::max(r.max_mass_error, diff(peer.mass_matrix(in.q_rad), arm.mass_matrix(in.q_rad)));
+    r.max_bias_error = std::max(r.max_bias_error, diff(peer.bias_torque(in.q_rad, in.dq_radps),
+                                                       arm.bias_torque(in.q_rad, in.dq_radps)));
+    r.max_jacobian_error =
+        std::max(r.max_jacobian_error, diff(peer.jacobian(in.q_rad), arm.jacobian(in.q_rad)));
   }
   for (const auto& in : path) {
     const Eigen::VectorXd tau = peer.step(in);
     core.step(in, out);
     const double scale = std::max(1.0, out.torque_Nm.cwiseAbs().maxCoeff());
-    r.max_torque_error = std::max(r.max_torque_error, (tau - out.torque_Nm).cwiseAbs().maxCoeff() / scale);
+    r.max_torque_error =
+        std::max(r.max_torque_error, (tau - out.torque_Nm).cwiseAbs().maxCoeff() / scale);
   }
   r.ok = r.max_mass_error < 1e-9 && r.max_bias_error < 1e-9 && r.max_jacobian_error < 1e-9 &&
          r.max_torque_error < 1e-6 && !path.empty() && !states.empty();
@@ -244,8 +255,9 @@ PeerCheck check_peer_against(const Arm& arm, const LawConfig<double, Arm::kJoint
   std::snprintf(buf, sizeof buf,
                 "%s: max|dM| %.2e, max|dN| %.2e, max|dJ| %.2e over %zu %s; "
                 "step torque rel. %.2e over the %zu samples of %s",
-                r.ok ? "agree" : "DISAGREE", r.max_mass_error, r.max_bias_error, r.max_jacobian_error,
-                states.size(), states_label, r.max_torque_error, path.size(), path_label);
+                r.ok ? "agree" : "DISAGREE", r.max_mass_error, r.max_bias_error,
+                r.max_jacobian_error, states.size(), states_label, r.max_torque_error, path.size(),
+                path_label);
   r.summary = buf;
   return r;
 }
@@ -259,8 +271,9 @@ inline PeerCheck check_kdl_peer() {
     path.push_back(s.input);
     return true;
   });
-  return check_peer_against(bench_arm<N, double>(), LawConfig<double, N>{}, random_inputs<double, N>(12345u), path,
-                            "random states", "the paper's experiment");
+  return check_peer_against(bench_arm<N, double>(), LawConfig<double, N>{},
+                            random_inputs<double, N>(12345u), path, "random states",
+                            "the paper's experiment");
 }
 
 // A spatial arm (bench::PandaPose, bench::Iiwa14Position): the states and the step sequence of its
@@ -269,7 +282,8 @@ template <typename ArmTag>
 PeerCheck check_kdl_serial_peer() {
   const auto sc = ArmTag::template scenario<double>();
   const auto path = closed_loop_inputs<ArmTag, double>();
-  return check_peer_against(sc.arm, sc.law, path, path, "closed-loop states", ArmTag::kScenarioLabel);
+  return check_peer_against(sc.arm, sc.law, path, path, "closed-loop states",
+                            ArmTag::kScenarioLabel);
 }
 
 }  // namespace minorctl::bench

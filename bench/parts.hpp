@@ -26,11 +26,19 @@
 
 namespace minorctl::bench {
 
-enum class Part { kFrames, kKinematics, kPartials, kMinorGradient, kPseudoinverse, kDynamics, kRnea };
+enum class Part {
+  kFrames,
+  kKinematics,
+  kPartials,
+  kMinorGradient,
+  kPseudoinverse,
+  kDynamics,
+  kRnea
+};
 
-inline constexpr std::array<Part, 7> kAllParts = {Part::kFrames,        Part::kKinematics,    Part::kPartials,
-                                                  Part::kMinorGradient, Part::kPseudoinverse, Part::kDynamics,
-                                                  Part::kRnea};
+inline constexpr std::array<Part, 7> kAllParts = {
+    Part::kFrames,        Part::kKinematics, Part::kPartials, Part::kMinorGradient,
+    Part::kPseudoinverse, Part::kDynamics,   Part::kRnea};
 
 constexpr const char* part_name(Part p) {
   switch (p) {
@@ -101,7 +109,8 @@ class PartRunner {
         escape(&data_[i]);
         return;
       case Part::kMinorGradient:
-        measure_ = minor_measure_with_gradient(data_[i].J, data_[i].dJ, cfg_.minor_epsilon, arm_.minor_mask());
+        measure_ = minor_measure_with_gradient(data_[i].J, data_[i].dJ, cfg_.minor_epsilon,
+                                               arm_.minor_mask());
         escape(&measure_);
         return;
       case Part::kPseudoinverse:
@@ -113,7 +122,8 @@ class PartRunner {
         escape(&data_[i]);
         return;
       case Part::kRnea:
-        tau_ = arm_.inverse_dynamics(data_[i], states_[i * stride_].dq_radps, Arm::JointVector::Zero());
+        tau_ = arm_.inverse_dynamics(data_[i], states_[i * stride_].dq_radps,
+                                     Arm::JointVector::Zero());
         escape(&tau_);
         return;
     }
@@ -121,7 +131,8 @@ class PartRunner {
 
   // A number that depends on the last results (the driver prints it).
   double checksum() const {
-    return static_cast<double>(work_.x[0] + measure_.measure + pinv_.sigma_min + tau_[0] + data_.front().mass(0, 0));
+    return static_cast<double>(work_.x[0] + measure_.measure + pinv_.sigma_min + tau_[0] +
+                               data_.front().mass(0, 0));
   }
 
  private:

@@ -18,7 +18,7 @@
 
 namespace minorctl::bench {
 
-void register_core_benchmarks();   // bench_core.cpp: every chain below, and the whole experiment
+void register_core_benchmarks();  // bench_core.cpp: every chain below, and the whole experiment
 // bench_chain.cpp: the parts, the four steps and the plant step of one planar chain.
 // Defined there and explicitly instantiated once per (Scalar, N) of bench/benchmarks.cmake.
 template <typename Scalar, int N>
@@ -62,7 +62,8 @@ void cycle_n(benchmark::State& st, std::size_t n, F&& f) {
 // (inside the benchmark, so that its parameters are data), states() returns the inputs (a reference
 // that outlives the run), stride picks the states whose workspaces the later parts start from.
 template <typename Arm, typename MakeArm, typename States>
-void register_parts(const std::string& scalar_and_tag, MakeArm make_arm, States states, std::size_t stride) {
+void register_parts(const std::string& scalar_and_tag, MakeArm make_arm, States states,
+                    std::size_t stride) {
   for (Part p : kAllParts) {
     const std::string name = std::string("Part/") + part_name(p) + "/" + scalar_and_tag;
     benchmark::RegisterBenchmark(name.c_str(), [p, make_arm, states, stride](benchmark::State& st) {

@@ -64,7 +64,8 @@ bool run_peer_of(std::string_view scalar, std::string_view arm, long iterations,
 
 // The arms of bench/benchmarks.cmake: double for N = 3..8 and the spatial arms, float for the 3R
 // arm and the Panda.
-bool run_arm(std::string_view what, std::string_view scalar, std::string_view arm, long iterations, double& sum) {
+bool run_arm(std::string_view what, std::string_view scalar, std::string_view arm, long iterations,
+             double& sum) {
   if (scalar == "float") {
     if (arm == "3") return run_steps<float, 3>(what, iterations, sum);
     if (arm == PandaPose::kName) return run_spatial_steps<float, PandaPose>(what, iterations, sum);
@@ -72,7 +73,8 @@ bool run_arm(std::string_view what, std::string_view scalar, std::string_view ar
   }
   if (scalar != "double") return false;
   if (arm == PandaPose::kName) return run_spatial_steps<double, PandaPose>(what, iterations, sum);
-  if (arm == Iiwa14Position::kName) return run_spatial_steps<double, Iiwa14Position>(what, iterations, sum);
+  if (arm == Iiwa14Position::kName)
+    return run_spatial_steps<double, Iiwa14Position>(what, iterations, sum);
   if (arm.size() != 1) return false;
   switch (arm[0]) {
     case '3': return run_steps<double, 3>(what, iterations, sum);
@@ -87,7 +89,8 @@ bool run_arm(std::string_view what, std::string_view scalar, std::string_view ar
 
 int usage() {
   std::fputs(
-      "usage: minorctl-bench-steps <proposed|khatib|hollerbach-suh|rdc|plant|part:<Part>|peer-kdl> <double|float> "
+      "usage: minorctl-bench-steps <proposed|khatib|hollerbach-suh|rdc|plant|part:<Part>|peer-kdl> "
+      "<double|float> "
       "<3..8|panda|iiwa14-position> <iterations>\n",
       stderr);
   return 2;

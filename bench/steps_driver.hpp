@@ -18,7 +18,7 @@ bool run_spatial_steps(std::string_view what, long iterations, double& sum);
 
 // The part named by what = "part:<Part>" (parts.hpp) on the given states; false if what names none.
 template <typename Arm, typename Inputs>
-bool run_part(const Arm& arm, const Inputs& states, std::size_t stride, std::string_view what, long iterations,
-              double& sum);
+bool run_part(const Arm& arm, const Inputs& states, std::size_t stride, std::string_view what,
+              long iterations, double& sum);
 
 }  // namespace minorctl::bench

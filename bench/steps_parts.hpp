@@ -9,11 +9,12 @@
 namespace minorctl::bench {
 
 template <typename Arm, typename Inputs>
-bool run_part(const Arm& arm, const Inputs& states, std::size_t stride, std::string_view what, long iterations,
-              double& sum) {
+bool run_part(const Arm& arm, const Inputs& states, std::size_t stride, std::string_view what,
+              long iterations, double& sum) {
   constexpr std::string_view prefix = "part:";
   Part p{};
-  if (what.substr(0, prefix.size()) != prefix || !parse_part(what.substr(prefix.size()), p)) return false;
+  if (what.substr(0, prefix.size()) != prefix || !parse_part(what.substr(prefix.size()), p))
+    return false;
   PartRunner<Arm> runner(arm, states, stride);
   const std::size_t n = runner.count(p);
   std::size_t i = 0;

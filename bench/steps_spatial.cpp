@@ -10,7 +10,8 @@
 #include "steps_parts.hpp"
 
 #if !defined(MINORCTL_BENCH_SCALAR) || !defined(MINORCTL_BENCH_ARM)
-#error "compile with -DMINORCTL_BENCH_SCALAR=<double|float> -DMINORCTL_BENCH_ARM=<PandaPose|Iiwa14Position>"
+#error \
+    "compile with -DMINORCTL_BENCH_SCALAR=<double|float> -DMINORCTL_BENCH_ARM=<PandaPose|Iiwa14Position>"
 #endif
 
 namespace minorctl::bench {
@@ -71,11 +72,13 @@ bool run_spatial_steps(std::string_view what, long iterations, double& sum) {
     sum = run_plant<ArmTag, Scalar>(iterations);
   } else {
     const auto sc = ArmTag::template scenario<Scalar>();
-    return run_part(sc.arm, closed_loop_inputs<ArmTag, Scalar>(), kDataStride, what, iterations, sum);
+    return run_part(sc.arm, closed_loop_inputs<ArmTag, Scalar>(), kDataStride, what, iterations,
+                    sum);
   }
   return true;
 }
 
-template bool run_spatial_steps<MINORCTL_BENCH_SCALAR, MINORCTL_BENCH_ARM>(std::string_view, long, double&);
+template bool run_spatial_steps<MINORCTL_BENCH_SCALAR, MINORCTL_BENCH_ARM>(std::string_view, long,
+                                                                           double&);
 
 }  // namespace minorctl::bench

@@ -131,7 +131,8 @@ TEST(BusGroup, AFaultOnTheSecondBusStopsTheRunAndNamesThatBus) {
   V q, dq;
   (void)seq.end_collection(now, q, dq);
   (void)seq.command(V::Zero(), now);
-  r.b.fault = bus::DriveFault{bus::FaultKind::kFeedbackLost, bus::Protocol::kMit, 1, 0, 0, 3, "feedback lost"};
+  r.b.fault = bus::DriveFault{
+      bus::FaultKind::kFeedbackLost, bus::Protocol::kMit, 1, 0, 0, 3, "feedback lost"};
   EXPECT_EQ(seq.end_collection(now, q, dq), bus::Duty::kStop);
   EXPECT_TRUE(seq.faulted());
   EXPECT_EQ(seq.fault().kind, bus::FaultKind::kFeedbackLost);
@@ -200,7 +201,8 @@ using Wire = can::LoopbackBus<64, 2>;
 
 struct MitRig {
   // bus_of_joint and the motor id of each joint (ids may repeat across buses).
-  MitRig(std::vector<std::uint8_t> bus_of_joint, std::vector<std::uint8_t> ids) : wires(bus_of_joint.size()) {
+  MitRig(std::vector<std::uint8_t> bus_of_joint, std::vector<std::uint8_t> ids)
+      : wires(bus_of_joint.size()) {
     std::size_t buses = 0;
     for (auto b : bus_of_joint) buses = std::max<std::size_t>(buses, b + 1u);
     std::vector<std::vector<mit::JointConfig>> cfgs(buses);
@@ -276,7 +278,8 @@ struct MitRig {
         (void)mout[b].flush(sd);
         can::Received rx;
         auto h = host(b);
-        while (host_reads && h.receive(rx, 0) == can::IoStatus::kOk) s().on_frame(b, rx.frame, now_us);
+        while (host_reads && h.receive(rx, 0) == can::IoStatus::kOk)
+          s().on_frame(b, rx.frame, now_us);
       }
     }
   }
@@ -352,8 +355,10 @@ TEST(BusGroup, MitMotorsOnTwoBusesDriveTheArmExactlyAsOnOne) {
   ASSERT_GT(one.applied.size(), 200u);
   ASSERT_EQ(one.applied.size(), two.applied.size());
   ASSERT_EQ(one.measured.size(), two.measured.size());
-  for (std::size_t k = 0; k < one.applied.size(); ++k) ASSERT_EQ(one.applied[k], two.applied[k]) << "step " << k;
-  for (std::size_t k = 0; k < one.measured.size(); ++k) ASSERT_EQ(one.measured[k], two.measured[k]) << "cycle " << k;
+  for (std::size_t k = 0; k < one.applied.size(); ++k)
+    ASSERT_EQ(one.applied[k], two.applied[k]) << "step " << k;
+  for (std::size_t k = 0; k < one.measured.size(); ++k)
+    ASSERT_EQ(one.measured[k], two.measured[k]) << "cycle " << k;
   // The law moved the arm towards its target, so the equality is not that of two idle runs.
   EXPECT_NEAR(two.q[0], 0.3, 0.05);
   EXPECT_NEAR(two.q[1], -0.2, 0.05);

@@ -63,8 +63,9 @@ TEST(ControllerSequence, RunsBringUpEnablingRunRampDisableReleaseInThatOrder) {
   EXPECT_EQ(seq.phase(), bus::Phase::kDone);
   using D = bus::Duty;
   // 3 cycles to enable (the third send enables), 4 law cycles, 2 ramp, 2 disable.
-  EXPECT_EQ(duties, (std::vector<D>{D::kHold, D::kHold, D::kHold, D::kRun, D::kRun, D::kRun, D::kRun, D::kSequence, D::kSequence,
-                                     D::kSequence, D::kSequence}));
+  EXPECT_EQ(duties,
+            (std::vector<D>{D::kHold, D::kHold, D::kHold, D::kRun, D::kRun, D::kRun, D::kRun,
+                            D::kSequence, D::kSequence, D::kSequence, D::kSequence}));
   EXPECT_EQ(seq.enable_cycles(), 3);
   EXPECT_EQ(seq.run_index(), 4);
   // Enabling comes once, before the first cycle; release once, after the last disable.
@@ -88,7 +89,9 @@ TEST(ControllerSequence, RampScalesTheLastLawTorqueLinearlyToZero) {
   ASSERT_EQ(b.torques.size(), 8u);
   EXPECT_DOUBLE_EQ(b.torques[3][0], 3.0);
   const double expected[] = {2.25, 1.5, 0.75, 0.0};
-  for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(b.torques[4 + static_cast<std::size_t>(k)][0], expected[k]) << "ramp cycle " << k + 1;
+  for (int k = 0; k < 4; ++k)
+    EXPECT_DOUBLE_EQ(b.torques[4 + static_cast<std::size_t>(k)][0], expected[k])
+        << "ramp cycle " << k + 1;
 }
 
 TEST(ControllerSequence, HoldPositionIsTheFirstMeasuredState) {
@@ -164,7 +167,8 @@ TEST(ControllerSequence, ABusFaultWhileRunningStopsBeforeTheTorqueIsSent) {
   seq.begin_cycle(now);
   V q, dq;
   EXPECT_EQ(seq.end_collection(now, q, dq), bus::Duty::kStop);
-  EXPECT_EQ(seq.phase(), bus::Phase::kRunning);  // the phase stays: the drives may still hold torque
+  EXPECT_EQ(seq.phase(),
+            bus::Phase::kRunning);  // the phase stays: the drives may still hold torque
   EXPECT_EQ(b.torques.size(), sends);
   while (!seq.safe_stop(now)) {
   }

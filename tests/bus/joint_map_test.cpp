@@ -14,7 +14,9 @@ using namespace minorctl;
 using Map = bus::JointMap<8, 4, 3>;
 using bus::JointMapStatus;
 
-JointMapStatus assign(Map& m, std::vector<std::uint8_t> buses) { return m.assign(std::span<const std::uint8_t>(buses)); }
+JointMapStatus assign(Map& m, std::vector<std::uint8_t> buses) {
+  return m.assign(std::span<const std::uint8_t>(buses));
+}
 
 TEST(JointMap, EachBusKeepsTheArmsOrderOfItsJoints) {
   Map m;
@@ -30,7 +32,8 @@ TEST(JointMap, EachBusKeepsTheArmsOrderOfItsJoints) {
   EXPECT_EQ(m.joint(1, 0), 0u);
   EXPECT_EQ(m.joint(1, 1), 2u);
   EXPECT_EQ(m.joint(2, 0), 4u);
-  for (std::size_t j = 0; j < m.joints(); ++j) EXPECT_EQ(m.joint(m.bus_of(j), m.local(j)), j) << "joint " << j;
+  for (std::size_t j = 0; j < m.joints(); ++j)
+    EXPECT_EQ(m.joint(m.bus_of(j), m.local(j)), j) << "joint " << j;
 }
 
 TEST(JointMap, GatherThenScatterGivesTheArmVectorBack) {
@@ -42,7 +45,8 @@ TEST(JointMap, GatherThenScatterGivesTheArmVectorBack) {
   for (std::size_t b = 0; b < m.buses(); ++b) {
     Eigen::Matrix<double, 5, 1> on_bus = Eigen::Matrix<double, 5, 1>::Zero();
     m.gather(b, arm, on_bus);
-    for (std::size_t l = 0; l < m.joints_on(b); ++l) EXPECT_EQ(on_bus[static_cast<int>(l)], 10.0 + static_cast<double>(m.joint(b, l)));
+    for (std::size_t l = 0; l < m.joints_on(b); ++l)
+      EXPECT_EQ(on_bus[static_cast<int>(l)], 10.0 + static_cast<double>(m.joint(b, l)));
     m.scatter(b, on_bus, back);
   }
   EXPECT_EQ(back, arm);

@@ -15,7 +15,7 @@ using V = Eigen::Vector3d;
 struct ScriptedBus {
   static constexpr bus::Protocol kProtocol = bus::Protocol::kMit;
   std::vector<std::string> calls;
-  std::vector<V> torques;  // every send_torques()
+  std::vector<V> torques;     // every send_torques()
   int polls_until_ready = 2;  // -1: never ready
   int sends_until_enabled = 3;
   int safe_stop_steps = 2;
@@ -35,9 +35,12 @@ struct ScriptedBus {
   void start(std::uint32_t, bus::BusOutbox&) { calls.push_back("start"); }
   bus::BringUp bring_up() const {
     if (fault.kind != bus::FaultKind::kNone) return bus::BringUp::kFailed;
-    return polls_until_ready >= 0 && polls >= polls_until_ready ? bus::BringUp::kReady : bus::BringUp::kWaiting;
+    return polls_until_ready >= 0 && polls >= polls_until_ready ? bus::BringUp::kReady
+                                                                : bus::BringUp::kWaiting;
   }
-  std::uint8_t first_silent_node() const { return bring_up() == bus::BringUp::kReady ? 0 : silent_node; }
+  std::uint8_t first_silent_node() const {
+    return bring_up() == bus::BringUp::kReady ? 0 : silent_node;
+  }
   void on_frame(const can::Frame&, std::uint32_t, bus::BusOutbox&) { calls.push_back("frame"); }
   void on_bus_event(can::BusEvent) {}
   void poll(std::uint32_t, bus::BusOutbox&) { ++polls; }

@@ -10,15 +10,18 @@ using minorctl::can::Payload;
 // Reference: bit b of the payload is bit (7 - b % 8) of byte b / 8; a field's MSB comes first.
 std::uint64_t naive_get(const Payload& d, std::size_t first, std::size_t width) {
   std::uint64_t v = 0;
-  for (std::size_t b = first; b < first + width; ++b) v = (v << 1) | ((d[b / 8] >> (7 - b % 8)) & 1u);
+  for (std::size_t b = first; b < first + width; ++b)
+    v = (v << 1) | ((d[b / 8] >> (7 - b % 8)) & 1u);
   return v;
 }
 void naive_put(Payload& d, std::size_t first, std::size_t width, std::uint64_t value) {
   for (std::size_t k = 0; k < width; ++k) {
     const std::size_t b = first + width - 1 - k;  // value bit k, from the least significant
     const auto bit = static_cast<std::uint8_t>(1u << (7 - b % 8));
-    if ((value >> k) & 1u) d[b / 8] = static_cast<std::uint8_t>(d[b / 8] | bit);
-    else d[b / 8] = static_cast<std::uint8_t>(d[b / 8] & ~bit);
+    if ((value >> k) & 1u)
+      d[b / 8] = static_cast<std::uint8_t>(d[b / 8] | bit);
+    else
+      d[b / 8] = static_cast<std::uint8_t>(d[b / 8] & ~bit);
   }
 }
 
@@ -54,7 +57,8 @@ TEST(BitField, ReadsHandWrittenPatterns) {
   const Payload d{0x12, 0x34, 0x56, 0x78, 0x9A, 0xBC, 0xDE, 0xF0};
   EXPECT_EQ((minorctl::can::get_be<0, 8>(d)), 0x12u);
   EXPECT_EQ((minorctl::can::get_be<0, 16>(d)), 0x1234u);
-  EXPECT_EQ((minorctl::can::get_be<4, 8>(d)), 0x23u);    // low nibble of byte 0, high nibble of byte 1
+  EXPECT_EQ((minorctl::can::get_be<4, 8>(d)),
+            0x23u);  // low nibble of byte 0, high nibble of byte 1
   EXPECT_EQ((minorctl::can::get_be<16, 12>(d)), 0x567u);  // MIT velocity position
   EXPECT_EQ((minorctl::can::get_be<28, 12>(d)), 0x89Au);  // MIT kp position
   EXPECT_EQ((minorctl::can::get_be<0, 1>(d)), 0u);        // 0x12 = 0b0001'0010
@@ -90,7 +94,8 @@ TEST(BitField, RefusesFieldsBeyondThePayloadAndWritesNothing) {
   EXPECT_FALSE(minorctl::can::get_be_bits(d, 0, 65, out));
   EXPECT_FALSE(minorctl::can::get_be_bits(d, 0, 0, out));
   EXPECT_FALSE(minorctl::can::get_be_bits(d, 64, 1, out));
-  EXPECT_FALSE(minorctl::can::get_be_bits(d, ~std::size_t{0}, 2, out));  // no wrap-around of first + width
+  EXPECT_FALSE(
+      minorctl::can::get_be_bits(d, ~std::size_t{0}, 2, out));  // no wrap-around of first + width
   EXPECT_EQ(out, 77u);
   EXPECT_FALSE(minorctl::can::put_be_bits(d, 57, 8, 0));
   EXPECT_FALSE(minorctl::can::put_be_bits(d, 1, ~std::size_t{0}, 0));

@@ -14,11 +14,14 @@ using namespace minorctl;
 
 // SOF 1, identifier 11, RTR 1, IDE 1, r0 1, DLC 4, data 8n, CRC 15, CRC delimiter 1, ACK slot 1,
 // ACK delimiter 1, EOF 7, interframe space 3.
-std::uint32_t field_count(std::uint32_t n) { return 1 + 11 + 1 + 1 + 1 + 4 + 8 * n + 15 + 1 + 1 + 1 + 7 + 3; }
+std::uint32_t field_count(std::uint32_t n) {
+  return 1 + 11 + 1 + 1 + 1 + 4 + 8 * n + 15 + 1 + 1 + 1 + 7 + 3;
+}
 std::uint32_t stuffed_region(std::uint32_t n) { return 1 + 11 + 1 + 1 + 1 + 4 + 8 * n + 15; }
 
 TEST(FrameBits, NominalIsTheSumOfTheFields) {
-  for (std::uint8_t n = 0; n <= 8; ++n) EXPECT_EQ(can::nominal_bits(n), field_count(n)) << int(n) << " bytes";
+  for (std::uint8_t n = 0; n <= 8; ++n)
+    EXPECT_EQ(can::nominal_bits(n), field_count(n)) << int(n) << " bytes";
 }
 
 // A real bit stuffer: after five equal bits (stuff bits count) the complement is inserted.

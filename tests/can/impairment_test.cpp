@@ -20,7 +20,8 @@ Frame numbered(std::uint32_t k) {
   Frame f;
   f.id = 0x180 + (k % 3);
   f.dlc = 4;
-  for (int b = 0; b < 4; ++b) f.data[static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(k >> (8 * b));
+  for (int b = 0; b < 4; ++b)
+    f.data[static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(k >> (8 * b));
   return f;
 }
 std::uint32_t number_of(const Frame& f) {
@@ -33,7 +34,8 @@ TEST(Impairment, NoImpairmentForwardsEveryFrameAtOnceInOrder) {
   Impairment<> imp;
   std::vector<Frame> out;
   for (std::uint32_t k = 0; k < 1000; ++k) {
-    EXPECT_EQ(imp.on_frame(numbered(k), [&](const Frame& f) { out.push_back(f); }), Impaired::kPassed);
+    EXPECT_EQ(imp.on_frame(numbered(k), [&](const Frame& f) { out.push_back(f); }),
+              Impaired::kPassed);
     ASSERT_EQ(out.size(), k + 1);
     EXPECT_EQ(out.back(), numbered(k));
   }
@@ -61,7 +63,9 @@ TEST(Impairment, EachKindHappensAtItsRateAndDoesWhatItSays) {
         imp.tick([&](const Frame& f) { out.emplace_back(f, tick + 1); });
         ++tick;
       }
-      if (imp.on_frame(numbered(k), [&](const Frame& f) { out.emplace_back(f, tick); }) != Impaired::kPassed) ++hits;
+      if (imp.on_frame(numbered(k), [&](const Frame& f) { out.emplace_back(f, tick); }) !=
+          Impaired::kPassed)
+        ++hits;
     }
     SCOPED_TRACE(kind);
     EXPECT_NEAR(static_cast<double>(hits), kFrames * p, 5 * sigma);
@@ -70,11 +74,13 @@ TEST(Impairment, EachKindHappensAtItsRateAndDoesWhatItSays) {
     EXPECT_EQ(n.passed + n.dropped + n.duplicated + n.reordered + n.corrupted + n.delayed, kFrames);
     if (kind == 0) {  // drop: the frames out are the frames in less the dropped, in order
       EXPECT_EQ(out.size(), kFrames - n.dropped);
-      for (std::size_t i = 1; i < out.size(); ++i) EXPECT_LT(number_of(out[i - 1].first), number_of(out[i].first));
+      for (std::size_t i = 1; i < out.size(); ++i)
+        EXPECT_LT(number_of(out[i - 1].first), number_of(out[i].first));
     } else if (kind == 1) {  // duplicate: a copy right behind the original
       EXPECT_EQ(out.size(), kFrames + n.duplicated);
       std::uint64_t pairs = 0;
-      for (std::size_t i = 1; i < out.size(); ++i) pairs += out[i].first == out[i - 1].first ? 1 : 0;
+      for (std::size_t i = 1; i < out.size(); ++i)
+        pairs += out[i].first == out[i - 1].first ? 1 : 0;
       EXPECT_EQ(pairs, n.duplicated);
     } else if (kind == 2) {  // reorder: every frame out once; each displaced by at most one place
       EXPECT_EQ(out.size(), kFrames);

@@ -26,7 +26,7 @@ struct Bench {
   bus::BusOutbox from_master;
   can::Outbox<> from_drives;
   std::uint32_t now = 1000;
-  std::vector<can::Frame> wire;  // every frame that crossed the bus
+  std::vector<can::Frame> wire;   // every frame that crossed the bus
   std::vector<int> tpdo1_frames;  // TPDO1s each drive sends per SYNC in cycle() (empty: one each)
   std::size_t missing_last_cycle = 0;  // what end_collection() returned in the last cycle()
 
@@ -35,7 +35,8 @@ struct Bench {
     for (int id : ids) EXPECT_EQ(l.add(static_cast<std::uint8_t>(id)), canopen::Status::kOk);
     return l;
   }
-  Bench(std::initializer_list<int> ids, std::vector<canopen::SimulatedDriveConfig> cfgs, canopen::Cia402BusConfig mc = {})
+  Bench(std::initializer_list<int> ids, std::vector<canopen::SimulatedDriveConfig> cfgs,
+        canopen::Cia402BusConfig mc = {})
       : nodes(make_nodes(ids)), master(nodes, mc) {
     for (const auto& c : cfgs) drives.emplace_back(c);
   }
@@ -87,8 +88,8 @@ struct Bench {
   }
 };
 
-canopen::SimulatedDriveConfig drive(std::uint8_t node, std::uint32_t rated_mNm = 200'000, std::uint32_t inc = 1u << 20,
-                                std::uint32_t revs = 1) {
+canopen::SimulatedDriveConfig drive(std::uint8_t node, std::uint32_t rated_mNm = 200'000,
+                                    std::uint32_t inc = 1u << 20, std::uint32_t revs = 1) {
   canopen::SimulatedDriveConfig c;
   c.node = node;
   c.rated_torque_mNm = rated_mNm;
@@ -137,7 +138,8 @@ TEST(Cia402Bus, StartUpSendsTheDocumentedSdoSequenceToEachDrive) {
   std::vector<canopen::SdoRequest> sent;
   for (const auto& f : b.wire) {
     canopen::SdoRequest r;
-    if (f.id == 0x605 && canopen::decode_sdo_request(f, r) == canopen::Status::kOk) sent.push_back(r);
+    if (f.id == 0x605 && canopen::decode_sdo_request(f, r) == canopen::Status::kOk)
+      sent.push_back(r);
   }
   ASSERT_EQ(sent.size(), std::size(expected));
   for (std::size_t i = 0; i < sent.size(); ++i) {
@@ -210,7 +212,8 @@ TEST(Cia402Bus, DriveFaultsOnRpdoTimeoutWithEmcy8250AndTheMasterStops) {
   EXPECT_EQ(b.drives[1].state(), canopen::DriveState::kFault);
   EXPECT_EQ(b.drives[1].applied_torque_permille(), 0);
   EXPECT_TRUE(b.drives[1].brake_engaged());
-  EXPECT_EQ(b.drives[1].last_fault_code(), canopen::emcy_code::kRpdoTimeout);  // the plant reports it
+  EXPECT_EQ(b.drives[1].last_fault_code(),
+            canopen::emcy_code::kRpdoTimeout);  // the plant reports it
   EXPECT_EQ(b.drives[0].last_fault_code(), 0);
   ASSERT_GE(b.count_id(0x082), 1);
   // EMCY bytes: 0x8250 little endian, error register with the communication bit.
@@ -223,7 +226,8 @@ TEST(Cia402Bus, DriveFaultsOnRpdoTimeoutWithEmcy8250AndTheMasterStops) {
   }
   EXPECT_TRUE(b.master.faulted());
   EXPECT_EQ(b.master.fault().node, 2);
-  EXPECT_TRUE(b.master.fault().fault == canopen::BusFault::kEmergency || b.master.fault().fault == canopen::BusFault::kDriveFault);
+  EXPECT_TRUE(b.master.fault().fault == canopen::BusFault::kEmergency ||
+              b.master.fault().fault == canopen::BusFault::kDriveFault);
 }
 
 TEST(Cia402Bus, HeartbeatLossIsDetected) {
@@ -358,7 +362,8 @@ TEST(Cia402Bus, TorqueBeyondTheFrameRangeIsReportedAsSaturated) {
   Bench b({1, 2, 3}, {drive(1, 100), drive(2), drive(3)});  // 0.1 N m rated: 3.2767 N m at most
   b.boot_and_configure();
   b.master.start_enabling(b.now);
-  const std::uint32_t mask = b.master.send_torques(Eigen::Vector3d(10.0, 1.0, 0.0), b.now, b.from_master);
+  const std::uint32_t mask =
+      b.master.send_torques(Eigen::Vector3d(10.0, 1.0, 0.0), b.now, b.from_master);
   EXPECT_EQ(mask, 1u);
   EXPECT_EQ(b.master.node(0).torque_saturations, 1u);
 }
@@ -387,7 +392,8 @@ TEST(Cia402Bus, MoreFeedbackFramesThanSyncsFromOneNodeAreADuplicateNodeId) {
       b.tpdo1_frames = {1, p.frames_of_node_2(k), 1};
       b.cycle(zero);
     }
-    EXPECT_FALSE(b.master.faulted()) << p.name << ": " << canopen::to_string(b.master.fault().fault);
+    EXPECT_FALSE(b.master.faulted())
+        << p.name << ": " << canopen::to_string(b.master.fault().fault);
   }
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
   b.boot_and_configure();
@@ -413,7 +419,8 @@ static_assert(bus::DriveBus<Master, Eigen::Vector3d>);
 struct SequenceBench {
   using Sequence = bus::ControllerSequence<Master, Eigen::Vector3d>;
   canopen::NodeList<8> nodes = Bench::make_nodes({1, 2, 3});
-  std::vector<canopen::SimulatedDrive> drives{canopen::SimulatedDrive(drive(1)), canopen::SimulatedDrive(drive(2)),
+  std::vector<canopen::SimulatedDrive> drives{canopen::SimulatedDrive(drive(1)),
+                                              canopen::SimulatedDrive(drive(2)),
                                               canopen::SimulatedDrive(drive(3))};
   Master master;
   Sequence seq;
@@ -421,7 +428,8 @@ struct SequenceBench {
   std::uint32_t now = 1000;
   std::vector<can::Frame> wire;
 
-  explicit SequenceBench(const bus::SequenceConfig& c, canopen::Cia402BusConfig mc = {}) : master(nodes, mc), seq(master, c) {}
+  explicit SequenceBench(const bus::SequenceConfig& c, canopen::Cia402BusConfig mc = {})
+      : master(nodes, mc), seq(master, c) {}
   // Everything queued on either side crosses the bus; RPDO1s take effect at once (lockstep).
   void deliver() {
     for (int guard = 0; guard < 64 && seq.out().size() + from_drives.size() > 0; ++guard) {
@@ -486,7 +494,8 @@ TEST(Cia402Bus, SeamBringUpConfiguresEveryDriveThenStartsThemAll) {
   std::size_t last_sdo = 0, first_start = b.wire.size();
   for (std::size_t i = 0; i < b.wire.size(); ++i) {
     if ((b.wire[i].id & 0x780u) == 0x580u) last_sdo = i;
-    if (b.wire[i].id == 0x000 && b.wire[i].data[0] == 0x01 && first_start == b.wire.size()) first_start = i;
+    if (b.wire[i].id == 0x000 && b.wire[i].data[0] == 0x01 && first_start == b.wire.size())
+      first_start = i;
   }
   EXPECT_LT(last_sdo, first_start);
 }
@@ -536,7 +545,8 @@ TEST(Cia402Bus, SeamSafeStopIsQuickStopTwiceThenDisableVoltageTwiceEachFollowedB
       EXPECT_EQ(f.data[0] | (f.data[1] << 8), words[step]) << "step " << step;
       EXPECT_EQ(f.data[2] | (f.data[3] << 8), 0) << "zero torque, step " << step;
     }
-    EXPECT_EQ(sent[static_cast<std::size_t>(4 * step + 3)].id, 0x080u) << "SYNC after step " << step;
+    EXPECT_EQ(sent[static_cast<std::size_t>(4 * step + 3)].id, 0x080u)
+        << "SYNC after step " << step;
   }
   EXPECT_EQ(sent[16].id, 0x000u);
   EXPECT_EQ(sent[16].data[0], 0x80);
@@ -575,8 +585,8 @@ TEST(Cia402Bus, SeamFaultKeepsTheProtocolsOwnCodeAndWords) {
 
 TEST(Cia402Bus, SeamFaultsRaisedByTheSequenceStopTheBusAndKeepTheirWords) {
   // The sequence raises with the bus's protocol but no CiA 402 code (0 would read as kNone).
-  for (const bus::FaultKind k : {bus::FaultKind::kEnableFailed, bus::FaultKind::kNoAnswer, bus::FaultKind::kController,
-                                 bus::FaultKind::kConfiguration}) {
+  for (const bus::FaultKind k : {bus::FaultKind::kEnableFailed, bus::FaultKind::kNoAnswer,
+                                 bus::FaultKind::kController, bus::FaultKind::kConfiguration}) {
     Master m(Bench::make_nodes({1, 2}), {});
     m.raise(bus::DriveFault{k, bus::Protocol::kCia402, 2, 0, 0, 7, "raised by the sequence"});
     EXPECT_TRUE(m.faulted()) << bus::to_string(k);
@@ -595,15 +605,18 @@ TEST(Cia402Bus, SetLockstepAllowsOneLostHeartbeatPlusTheFeedbackWaits) {
   // max(2.5 periods, 2 periods + 2 (tolerance + 1) wait), the waits at most 4e9 us.
   for (const std::uint32_t tolerance : {0u, 1u, 3u, 1000u, 0xFFFF'FFFFu}) {
     for (const std::uint32_t wait_us : {0u, 1'000u, 20'000u, 500'000u, 60'000'000u}) {
-      for (const std::uint16_t hb_ms : {std::uint16_t{10}, std::uint16_t{100}, std::uint16_t{1000}}) {
+      for (const std::uint16_t hb_ms :
+           {std::uint16_t{10}, std::uint16_t{100}, std::uint16_t{1000}}) {
         canopen::Cia402BusConfig c;
         c.heartbeat_ms = hb_ms;
         c.feedback_tolerance_cycles = tolerance;
         canopen::set_lockstep(c, wait_us);
         const double waits = std::min(4e9, 2.0 * (std::min<double>(tolerance, 1e6) + 1) * wait_us);
-        const double expected = std::min(4294967295.0, std::max(hb_ms * 2500.0, hb_ms * 2000.0 + waits));
+        const double expected =
+            std::min(4294967295.0, std::max(hb_ms * 2500.0, hb_ms * 2000.0 + waits));
         EXPECT_EQ(c.heartbeat_timeout_us, static_cast<std::uint32_t>(expected))
-            << "tolerance " << tolerance << ", wait " << wait_us << " us, heartbeat " << hb_ms << " ms";
+            << "tolerance " << tolerance << ", wait " << wait_us << " us, heartbeat " << hb_ms
+            << " ms";
         EXPECT_EQ(c.tpdo_timeout_us, 0xFFFF'FFFFu) << "no wall-clock TPDO1 timeout in lockstep";
         EXPECT_EQ(c.feedback_tolerance_cycles, tolerance) << "the tolerance is the caller's";
       }

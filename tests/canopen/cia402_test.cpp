@@ -19,14 +19,28 @@ using DS = DriveState;
 // Controlwords labelled by hand with the CiA 402 command they carry (bits 7, 3..0).
 enum class Cmd { kShutdown, kSwitchOn, kEnable, kDisableVoltage, kQuickStop, kResetEdge };
 const std::vector<std::pair<std::uint16_t, Cmd>> kWords = {
-    {0x0000, Cmd::kDisableVoltage}, {0x0001, Cmd::kDisableVoltage}, {0x0004, Cmd::kDisableVoltage},
-    {0x0005, Cmd::kDisableVoltage}, {0x000D, Cmd::kDisableVoltage}, {0x0008, Cmd::kDisableVoltage},
-    {0x0002, Cmd::kQuickStop},      {0x0003, Cmd::kQuickStop},      {0x000A, Cmd::kQuickStop},
-    {0x000B, Cmd::kQuickStop},      {0x0006, Cmd::kShutdown},       {0x000E, Cmd::kShutdown},
-    {0x0106, Cmd::kShutdown},       {0x0007, Cmd::kSwitchOn},       {0x0077, Cmd::kSwitchOn},
-    {0x000F, Cmd::kEnable},         {0x001F, Cmd::kEnable},         {0x010F, Cmd::kEnable},
+    {0x0000, Cmd::kDisableVoltage},
+    {0x0001, Cmd::kDisableVoltage},
+    {0x0004, Cmd::kDisableVoltage},
+    {0x0005, Cmd::kDisableVoltage},
+    {0x000D, Cmd::kDisableVoltage},
+    {0x0008, Cmd::kDisableVoltage},
+    {0x0002, Cmd::kQuickStop},
+    {0x0003, Cmd::kQuickStop},
+    {0x000A, Cmd::kQuickStop},
+    {0x000B, Cmd::kQuickStop},
+    {0x0006, Cmd::kShutdown},
+    {0x000E, Cmd::kShutdown},
+    {0x0106, Cmd::kShutdown},
+    {0x0007, Cmd::kSwitchOn},
+    {0x0077, Cmd::kSwitchOn},
+    {0x000F, Cmd::kEnable},
+    {0x001F, Cmd::kEnable},
+    {0x010F, Cmd::kEnable},
     // Bit 7 rising (the drive under test has seen bit 7 low before): fault reset, nothing else.
-    {0x0080, Cmd::kResetEdge},      {0x008F, Cmd::kResetEdge},      {0x0086, Cmd::kResetEdge},
+    {0x0080, Cmd::kResetEdge},
+    {0x008F, Cmd::kResetEdge},
+    {0x0086, Cmd::kResetEdge},
 };
 
 struct Edge {
@@ -37,9 +51,10 @@ struct Edge {
 const std::map<std::pair<DS, Cmd>, Edge> kTransitions = {
     {{DS::kSwitchOnDisabled, Cmd::kShutdown}, {DS::kReadyToSwitchOn, 2}},
     {{DS::kReadyToSwitchOn, Cmd::kSwitchOn}, {DS::kSwitchedOn, 3}},
-    {{DS::kReadyToSwitchOn, Cmd::kEnable}, {DS::kOperationEnabled, 4}},  // switch on + enable: 3 then 4
+    {{DS::kReadyToSwitchOn, Cmd::kEnable},
+     {DS::kOperationEnabled, 4}},  // switch on + enable: 3 then 4
     {{DS::kSwitchedOn, Cmd::kEnable}, {DS::kOperationEnabled, 4}},
-    {{DS::kOperationEnabled, Cmd::kSwitchOn}, {DS::kSwitchedOn, 5}},     // disable operation
+    {{DS::kOperationEnabled, Cmd::kSwitchOn}, {DS::kSwitchedOn, 5}},  // disable operation
     {{DS::kSwitchedOn, Cmd::kShutdown}, {DS::kReadyToSwitchOn, 6}},
     {{DS::kReadyToSwitchOn, Cmd::kDisableVoltage}, {DS::kSwitchOnDisabled, 7}},
     {{DS::kReadyToSwitchOn, Cmd::kQuickStop}, {DS::kSwitchOnDisabled, 7}},
@@ -52,9 +67,9 @@ const std::map<std::pair<DS, Cmd>, Edge> kTransitions = {
     {{DS::kFault, Cmd::kResetEdge}, {DS::kSwitchOnDisabled, 15}},
 };
 
-const DS kAllStates[] = {DS::kNotReadyToSwitchOn, DS::kSwitchOnDisabled, DS::kReadyToSwitchOn,
-                         DS::kSwitchedOn,        DS::kOperationEnabled, DS::kQuickStopActive,
-                         DS::kFaultReactionActive, DS::kFault};
+const DS kAllStates[] = {
+    DS::kNotReadyToSwitchOn, DS::kSwitchOnDisabled, DS::kReadyToSwitchOn,     DS::kSwitchedOn,
+    DS::kOperationEnabled,   DS::kQuickStopActive,  DS::kFaultReactionActive, DS::kFault};
 
 // A drive brought into s through legal transitions only (each step checked).
 Cia402Drive drive_in(DS s) {
@@ -63,12 +78,37 @@ Cia402Drive drive_in(DS s) {
   switch (s) {
     case DS::kNotReadyToSwitchOn: break;
     case DS::kSwitchOnDisabled: d.self_test_complete(); break;
-    case DS::kReadyToSwitchOn: d.self_test_complete(); cw(0x06); break;
-    case DS::kSwitchedOn: d.self_test_complete(); cw(0x06); cw(0x07); break;
-    case DS::kOperationEnabled: d.self_test_complete(); cw(0x06); cw(0x07); cw(0x0F); break;
-    case DS::kQuickStopActive: d.self_test_complete(); cw(0x06); cw(0x07); cw(0x0F); cw(0x02); break;
-    case DS::kFaultReactionActive: d.self_test_complete(); d.fault(); break;
-    case DS::kFault: d.self_test_complete(); d.fault(); d.fault_reaction_complete(); break;
+    case DS::kReadyToSwitchOn:
+      d.self_test_complete();
+      cw(0x06);
+      break;
+    case DS::kSwitchedOn:
+      d.self_test_complete();
+      cw(0x06);
+      cw(0x07);
+      break;
+    case DS::kOperationEnabled:
+      d.self_test_complete();
+      cw(0x06);
+      cw(0x07);
+      cw(0x0F);
+      break;
+    case DS::kQuickStopActive:
+      d.self_test_complete();
+      cw(0x06);
+      cw(0x07);
+      cw(0x0F);
+      cw(0x02);
+      break;
+    case DS::kFaultReactionActive:
+      d.self_test_complete();
+      d.fault();
+      break;
+    case DS::kFault:
+      d.self_test_complete();
+      d.fault();
+      d.fault_reaction_complete();
+      break;
   }
   EXPECT_EQ(d.state(), s);
   return d;
@@ -77,11 +117,21 @@ Cia402Drive drive_in(DS s) {
 TEST(Cia402Words, StatuswordPatterns) {
   // FACTS.md / CiA 402 table: (mask, value) per state, with unrelated bits set around them.
   const std::pair<std::uint16_t, DS> cases[] = {
-      {0x0000, DS::kNotReadyToSwitchOn}, {0x0010, DS::kNotReadyToSwitchOn}, {0x0040, DS::kSwitchOnDisabled},
-      {0x0260, DS::kSwitchOnDisabled},   {0x0021, DS::kReadyToSwitchOn},    {0x0231, DS::kReadyToSwitchOn},
-      {0x0023, DS::kSwitchedOn},         {0x0633, DS::kSwitchedOn},         {0x0027, DS::kOperationEnabled},
-      {0x0637, DS::kOperationEnabled},   {0x0007, DS::kQuickStopActive},    {0x0217, DS::kQuickStopActive},
-      {0x000F, DS::kFaultReactionActive}, {0x002F, DS::kFaultReactionActive}, {0x0008, DS::kFault},
+      {0x0000, DS::kNotReadyToSwitchOn},
+      {0x0010, DS::kNotReadyToSwitchOn},
+      {0x0040, DS::kSwitchOnDisabled},
+      {0x0260, DS::kSwitchOnDisabled},
+      {0x0021, DS::kReadyToSwitchOn},
+      {0x0231, DS::kReadyToSwitchOn},
+      {0x0023, DS::kSwitchedOn},
+      {0x0633, DS::kSwitchedOn},
+      {0x0027, DS::kOperationEnabled},
+      {0x0637, DS::kOperationEnabled},
+      {0x0007, DS::kQuickStopActive},
+      {0x0217, DS::kQuickStopActive},
+      {0x000F, DS::kFaultReactionActive},
+      {0x002F, DS::kFaultReactionActive},
+      {0x0008, DS::kFault},
       {0x0228, DS::kFault},
   };
   for (const auto& [sw, expected] : cases) {
@@ -100,13 +150,15 @@ TEST(Cia402Words, StatuswordPatterns) {
 
 TEST(Cia402Drive, StatuswordOfEachStateMatchesTheStandard) {
   const std::pair<DS, std::uint16_t> expected[] = {
-      {DS::kNotReadyToSwitchOn, 0x00}, {DS::kSwitchOnDisabled, 0x40}, {DS::kReadyToSwitchOn, 0x21},
-      {DS::kSwitchedOn, 0x23},         {DS::kOperationEnabled, 0x27}, {DS::kQuickStopActive, 0x07},
+      {DS::kNotReadyToSwitchOn, 0x00},  {DS::kSwitchOnDisabled, 0x40},
+      {DS::kReadyToSwitchOn, 0x21},     {DS::kSwitchedOn, 0x23},
+      {DS::kOperationEnabled, 0x27},    {DS::kQuickStopActive, 0x07},
       {DS::kFaultReactionActive, 0x0F}, {DS::kFault, 0x08}};
   for (const auto& [s, sw] : expected) {
     Cia402Drive d = drive_in(s);
     EXPECT_EQ(d.statusword(), sw);
-    d.set_flags(statusword::kRemote | statusword::kVoltageEnabled | 0x006F);  // state bits are not flags
+    d.set_flags(statusword::kRemote | statusword::kVoltageEnabled |
+                0x006F);  // state bits are not flags
     EXPECT_EQ(d.statusword(), sw | 0x0210);
   }
 }
@@ -119,7 +171,8 @@ TEST(Cia402Drive, EveryCommandInEveryState) {
       const std::uint8_t t = d.on_controlword(word);
       if (it == kTransitions.end()) {
         EXPECT_EQ(t, 0) << "state " << int(s) << " cw 0x" << std::hex << word;
-        EXPECT_EQ(d.state(), s) << "illegal cw 0x" << std::hex << word << " changed state " << std::dec << int(s);
+        EXPECT_EQ(d.state(), s) << "illegal cw 0x" << std::hex << word << " changed state "
+                                << std::dec << int(s);
       } else {
         EXPECT_EQ(t, it->second.transition) << "state " << int(s) << " cw 0x" << std::hex << word;
         EXPECT_EQ(d.state(), it->second.next) << "state " << int(s) << " cw 0x" << std::hex << word;
@@ -134,7 +187,8 @@ TEST(Cia402Drive, EveryControlwordLowByteIsLegalOrIgnored) {
       {DS::kSwitchOnDisabled, {DS::kReadyToSwitchOn}},
       {DS::kReadyToSwitchOn, {DS::kSwitchedOn, DS::kOperationEnabled, DS::kSwitchOnDisabled}},
       {DS::kSwitchedOn, {DS::kOperationEnabled, DS::kReadyToSwitchOn, DS::kSwitchOnDisabled}},
-      {DS::kOperationEnabled, {DS::kSwitchedOn, DS::kReadyToSwitchOn, DS::kSwitchOnDisabled, DS::kQuickStopActive}},
+      {DS::kOperationEnabled,
+       {DS::kSwitchedOn, DS::kReadyToSwitchOn, DS::kSwitchOnDisabled, DS::kQuickStopActive}},
       {DS::kQuickStopActive, {DS::kSwitchOnDisabled}},
       {DS::kFault, {DS::kSwitchOnDisabled}},
       {DS::kNotReadyToSwitchOn, {}},
@@ -147,7 +201,8 @@ TEST(Cia402Drive, EveryControlwordLowByteIsLegalOrIgnored) {
       if (d.state() == s) continue;
       const auto& ok = reachable.at(s);
       EXPECT_NE(std::find(ok.begin(), ok.end(), d.state()), ok.end())
-          << "state " << int(s) << " cw 0x" << std::hex << w << " -> " << std::dec << int(d.state());
+          << "state " << int(s) << " cw 0x" << std::hex << w << " -> " << std::dec
+          << int(d.state());
     }
   }
 }

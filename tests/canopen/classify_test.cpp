@@ -72,9 +72,9 @@ TEST(Classify, Errors) {
       {frame(0x800, {}), Status::kUnknownCobId},
       {frame(0xFFFFFFFF, {}), Status::kUnknownCobId},
       {with_dlc(frame(0x181, {}), 9), Status::kWrongDlc},
-      {frame(0x100, {0, 0, 0, 0, 0, 0}), Status::kUnknownCobId},  // TIME: not used
-      {frame(0x301, {0, 0}), Status::kUnknownCobId},              // RPDO2: not mapped
-      {frame(0x381, {0, 0}), Status::kUnknownCobId},              // TPDO3
+      {frame(0x100, {0, 0, 0, 0, 0, 0}), Status::kUnknownCobId},        // TIME: not used
+      {frame(0x301, {0, 0}), Status::kUnknownCobId},                    // RPDO2: not mapped
+      {frame(0x381, {0, 0}), Status::kUnknownCobId},                    // TPDO3
       {frame(0x7E5, {0, 0, 0, 0, 0, 0, 0, 0}), Status::kUnknownCobId},  // LSS
       {frame(0x001, {}), Status::kUnknownCobId},
       {frame(0x180, {1, 2, 3, 4, 5, 6, 7, 8}), Status::kInvalidNodeId},
@@ -120,7 +120,8 @@ TEST(Decode, PayloadsOfAConfiguredNodeList) {
   ASSERT_EQ(nodes.add(10), Status::kOk);
   ASSERT_EQ(nodes.add(4), Status::kOk);
   Message m{};
-  ASSERT_EQ(decode(frame(0x184, {0x00, 0x00, 0x04, 0x00, 0xFF, 0xFF, 0xFF, 0xFF}), nodes, m), Status::kOk);
+  ASSERT_EQ(decode(frame(0x184, {0x00, 0x00, 0x04, 0x00, 0xFF, 0xFF, 0xFF, 0xFF}), nodes, m),
+            Status::kOk);
   EXPECT_EQ(m.what, (Classified{MessageType::kTpdo1, 4, 1}));
   EXPECT_EQ(m.tpdo1, (Tpdo1{4, 262144, -1}));
   ASSERT_EQ(decode(frame(0x28A, {0x27, 0x06, 0xF4, 0x01}), nodes, m), Status::kOk);

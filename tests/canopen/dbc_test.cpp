@@ -25,7 +25,8 @@ using dbc::signal;
 // The PDO signals are raw object values: factor 1, offset 0, integers (the parser reads any).
 void expect_raw_object_values(const dbc::Message& m) {
   for (const auto& s : m.signals) {
-    EXPECT_EQ(s.factor, 1.0) << m.name << "." << s.name << ": the PDO signals are raw object values";
+    EXPECT_EQ(s.factor, 1.0) << m.name << "." << s.name
+                             << ": the PDO signals are raw object values";
     EXPECT_EQ(s.offset, 0.0) << m.name << "." << s.name;
     EXPECT_EQ(s.value_type, dbc::ValueType::kInteger) << m.name << "." << s.name;
   }
@@ -41,7 +42,8 @@ void expect_range(const dbc::Signal& s) {
 
 void expect_layout(const dbc::Message& m) {
   for (const auto& s : m.signals) {
-    EXPECT_EQ(s.byte_order, dbc::ByteOrder::kIntel) << m.name << "." << s.name << " must be little-endian (@1)";
+    EXPECT_EQ(s.byte_order, dbc::ByteOrder::kIntel)
+        << m.name << "." << s.name << " must be little-endian (@1)";
   }
   EXPECT_EQ(dbc::layout_errors(m), std::vector<std::string>{}) << m.name;
   EXPECT_EQ(dbc::covered_bits(m), 8 * m.dlc) << m.name << ": signals must cover the PDO";
@@ -60,7 +62,8 @@ class Dbc : public ::testing::Test {
 TEST_F(Dbc, HoldsExactlyThePdosOfNodes1To3) {
   std::set<std::string> expected;
   for (int n = 1; n <= 3; ++n) {
-    for (const char* p : {"RPDO1", "TPDO1", "TPDO2"}) expected.insert(std::string(p) + "_Node" + std::to_string(n));
+    for (const char* p : {"RPDO1", "TPDO1", "TPDO2"})
+      expected.insert(std::string(p) + "_Node" + std::to_string(n));
   }
   std::set<std::string> found;
   for (const auto& [name, m] : messages_) found.insert(name);
@@ -71,7 +74,8 @@ TEST_F(Dbc, Rpdo1MatchesTheCodec) {
   for (std::uint8_t n = 1; n <= 3; ++n) {
     const dbc::Message& m = messages_["RPDO1_Node" + std::to_string(n)];
     EXPECT_EQ(m.transmitter, "Controller");
-    const Rpdo1 values[] = {{n, 0x000F, 500}, {n, 0x0006, -500}, {n, 0xFFFF, -32768}, {n, 0x8000, 32767}, {n, 0, -1}};
+    const Rpdo1 values[] = {
+        {n, 0x000F, 500}, {n, 0x0006, -500}, {n, 0xFFFF, -32768}, {n, 0x8000, 32767}, {n, 0, -1}};
     for (const Rpdo1& v : values) {
       can::Frame f{};
       ASSERT_EQ(encode_rpdo1(v, f), Status::kOk);
@@ -91,9 +95,10 @@ TEST_F(Dbc, Tpdo1MatchesTheCodec) {
   for (std::uint8_t n = 1; n <= 3; ++n) {
     const dbc::Message& m = messages_["TPDO1_Node" + std::to_string(n)];
     EXPECT_EQ(m.transmitter, "Drive" + std::to_string(n));
-    const Tpdo1 values[] = {{n, 0x12345678, -2},
-                            {n, std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()},
-                            {n, -1, 1048576}};
+    const Tpdo1 values[] = {
+        {n, 0x12345678, -2},
+        {n, std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()},
+        {n, -1, 1048576}};
     for (const Tpdo1& v : values) {
       can::Frame f{};
       ASSERT_EQ(encode_tpdo1(v, f), Status::kOk);

@@ -32,7 +32,8 @@ TEST(DecoderErrors, Nmt) {
   expect_rejected(dec, frame(0x001, {0x01, 0x00}), Status::kUnexpectedCobId, s);
   expect_rejected(dec, frame(0x800, {0x01, 0x00}), Status::kUnknownCobId, s);
   for (int cs : {0x00, 0x03, 0x7F, 0x83, 0xFF}) {
-    expect_rejected(dec, frame(0x000, {static_cast<std::uint8_t>(cs), 0x00}), Status::kReservedNmtCommand, s);
+    expect_rejected(dec, frame(0x000, {static_cast<std::uint8_t>(cs), 0x00}),
+                    Status::kReservedNmtCommand, s);
   }
   expect_rejected(dec, frame(0x000, {0x01, 0x80}), Status::kInvalidNodeId, s);
 }
@@ -40,7 +41,8 @@ TEST(DecoderErrors, Nmt) {
 TEST(DecoderErrors, NmtEncoderRejectsReservedCommandAndNode) {
   can::Frame f = frame(0x123, {1, 2, 3});
   const can::Frame before = f;
-  EXPECT_EQ(encode_nmt(NmtMessage{static_cast<NmtCommand>(0x03), 0}, f), Status::kReservedNmtCommand);
+  EXPECT_EQ(encode_nmt(NmtMessage{static_cast<NmtCommand>(0x03), 0}, f),
+            Status::kReservedNmtCommand);
   EXPECT_EQ(encode_nmt(NmtMessage{NmtCommand::kStart, 128}, f), Status::kInvalidNodeId);
   EXPECT_EQ(f, before);
 }
@@ -66,12 +68,14 @@ TEST(DecoderErrors, Heartbeat) {
   expect_rejected(dec, frame(0x700, {0x05}), Status::kInvalidNodeId, s);
   expect_rejected(dec, frame(0x681, {0x05}), Status::kUnexpectedCobId, s);
   for (int st : {0x01, 0x02, 0x03, 0x06, 0x7E, 0x80, 0x85, 0xFF}) {
-    expect_rejected(dec, frame(0x701, {static_cast<std::uint8_t>(st)}), Status::kReservedNmtState, s);
+    expect_rejected(dec, frame(0x701, {static_cast<std::uint8_t>(st)}), Status::kReservedNmtState,
+                    s);
   }
   can::Frame f{};
   EXPECT_EQ(encode_heartbeat(Heartbeat{0, NmtState::kOperational}, f), Status::kInvalidNodeId);
   EXPECT_EQ(encode_heartbeat(Heartbeat{128, NmtState::kOperational}, f), Status::kInvalidNodeId);
-  EXPECT_EQ(encode_heartbeat(Heartbeat{1, static_cast<NmtState>(0x06)}, f), Status::kReservedNmtState);
+  EXPECT_EQ(encode_heartbeat(Heartbeat{1, static_cast<NmtState>(0x06)}, f),
+            Status::kReservedNmtState);
 }
 
 TEST(DecoderErrors, Emcy) {
@@ -92,12 +96,15 @@ TEST(DecoderErrors, Pdos) {
   const Tpdo2 t2{5, 0xBBBB, -77};
   for (int d : {0, 1, 2, 3, 5, 6, 7, 8, 9, 255}) {
     const auto dlc = static_cast<std::uint8_t>(d);
-    expect_rejected(d1, with_dlc(frame(0x201, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc, r);
-    expect_rejected(d3, with_dlc(frame(0x281, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc, t2);
+    expect_rejected(d1, with_dlc(frame(0x201, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc,
+                    r);
+    expect_rejected(d3, with_dlc(frame(0x281, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc,
+                    t2);
   }
   for (int d : {0, 1, 4, 7, 9, 16}) {
     const auto dlc = static_cast<std::uint8_t>(d);
-    expect_rejected(d2, with_dlc(frame(0x181, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc, t1);
+    expect_rejected(d2, with_dlc(frame(0x181, {1, 2, 3, 4, 5, 6, 7, 8}), dlc), Status::kWrongDlc,
+                    t1);
   }
   expect_rejected(d1, frame(0x200, {1, 2, 3, 4}), Status::kInvalidNodeId, r);
   expect_rejected(d1, frame(0x181, {1, 2, 3, 4}), Status::kUnexpectedCobId, r);
@@ -118,7 +125,8 @@ TEST(DecoderErrors, SdoRequest) {
   const SdoRequest s{7, SdoRequestType::kAbort, 0x1111, 9, 3, 0x42, SdoAbortCode::kGeneral};
   expect_rejected(dec, frame(0x601, {0x40, 0x61, 0x60, 0x00}), Status::kWrongDlc, s);
   expect_rejected(dec, frame(0x600, {0x40, 0x61, 0x60, 0, 0, 0, 0, 0}), Status::kInvalidNodeId, s);
-  expect_rejected(dec, frame(0x581, {0x40, 0x61, 0x60, 0, 0, 0, 0, 0}), Status::kUnexpectedCobId, s);
+  expect_rejected(dec, frame(0x581, {0x40, 0x61, 0x60, 0, 0, 0, 0, 0}), Status::kUnexpectedCobId,
+                  s);
   // ccs 7: not defined.
   for (int cmd : {0xE0, 0xE2, 0xFF}) {
     expect_rejected(dec, frame(0x601, {static_cast<std::uint8_t>(cmd), 0x61, 0x60, 0, 0, 0, 0, 0}),
@@ -136,7 +144,8 @@ TEST(DecoderErrors, SdoResponse) {
   const SdoResponse s{7, SdoResponseType::kAbort, 0x1111, 9, 3, 0x42, SdoAbortCode::kGeneral};
   expect_rejected(dec, frame(0x581, {0x60, 0x60, 0x60, 0x00, 0, 0, 0}), Status::kWrongDlc, s);
   expect_rejected(dec, frame(0x580, {0x60, 0x60, 0x60, 0, 0, 0, 0, 0}), Status::kInvalidNodeId, s);
-  expect_rejected(dec, frame(0x601, {0x60, 0x60, 0x60, 0, 0, 0, 0, 0}), Status::kUnexpectedCobId, s);
+  expect_rejected(dec, frame(0x601, {0x60, 0x60, 0x60, 0, 0, 0, 0, 0}), Status::kUnexpectedCobId,
+                  s);
   for (int cmd : {0xE0, 0xFF}) {
     expect_rejected(dec, frame(0x581, {static_cast<std::uint8_t>(cmd), 0x61, 0x60, 0, 0, 0, 0, 0}),
                     Status::kBadCommandSpecifier, s);
@@ -151,23 +160,32 @@ TEST(DecoderErrors, SdoResponse) {
 TEST(DecoderErrors, SdoEncoderRejectsValueWiderThanSize) {
   can::Frame f = frame(0x123, {9});
   const can::Frame before = f;
-  EXPECT_EQ(encode_sdo_request(SdoRequest{1, SdoRequestType::kDownload, 0x6060, 0, 1, 0x100, SdoAbortCode::kNone}, f),
+  EXPECT_EQ(
+      encode_sdo_request(
+          SdoRequest{1, SdoRequestType::kDownload, 0x6060, 0, 1, 0x100, SdoAbortCode::kNone}, f),
+      Status::kOutOfRange);
+  EXPECT_EQ(encode_sdo_request(
+                SdoRequest{1, SdoRequestType::kDownload, 0x6060, 0, 5, 1, SdoAbortCode::kNone}, f),
             Status::kOutOfRange);
-  EXPECT_EQ(encode_sdo_request(SdoRequest{1, SdoRequestType::kDownload, 0x6060, 0, 5, 1, SdoAbortCode::kNone}, f),
+  EXPECT_EQ(encode_sdo_response(SdoResponse{1, SdoResponseType::kUploadData, 0x6041, 0, 2, 0x10000,
+                                            SdoAbortCode::kNone},
+                                f),
             Status::kOutOfRange);
-  EXPECT_EQ(encode_sdo_response(SdoResponse{1, SdoResponseType::kUploadData, 0x6041, 0, 2, 0x10000, SdoAbortCode::kNone}, f),
-            Status::kOutOfRange);
-  EXPECT_EQ(encode_sdo_request(SdoRequest{0, SdoRequestType::kUpload, 0x6041, 0, 0, 0, SdoAbortCode::kNone}, f),
+  EXPECT_EQ(encode_sdo_request(
+                SdoRequest{0, SdoRequestType::kUpload, 0x6041, 0, 0, 0, SdoAbortCode::kNone}, f),
             Status::kInvalidNodeId);
-  EXPECT_EQ(encode_sdo_request(SdoRequest{1, static_cast<SdoRequestType>(9), 0x6041, 0, 0, 0, SdoAbortCode::kNone}, f),
-            Status::kOutOfRange);
+  EXPECT_EQ(
+      encode_sdo_request(
+          SdoRequest{1, static_cast<SdoRequestType>(9), 0x6041, 0, 0, 0, SdoAbortCode::kNone}, f),
+      Status::kOutOfRange);
   EXPECT_EQ(f, before);
 }
 
 TEST(DecoderErrors, SdoDecodesIgnoreUnusedBytesAndTakeIndicatedSize) {
   SdoRequest r{};
   // 1 byte indicated, junk in the 3 unused bytes: value is the one byte.
-  ASSERT_EQ(decode_sdo_request(frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0xAA, 0xBB, 0xCC}), r), Status::kOk);
+  ASSERT_EQ(decode_sdo_request(frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0xAA, 0xBB, 0xCC}), r),
+            Status::kOk);
   EXPECT_EQ(r.value, 0x0Au);
   EXPECT_EQ(r.size, 1);
 }
@@ -181,7 +199,8 @@ TEST(DecoderErrors, CobIdHelpers) {
   EXPECT_EQ(id, 0x181u);
   EXPECT_EQ(make_cob_id(FunctionCode::kHeartbeat, 127, id), Status::kOk);
   EXPECT_EQ(id, 0x77Fu);
-  for (int n = 0; n < 256; ++n) EXPECT_EQ(is_valid_node_id(static_cast<std::uint8_t>(n)), n >= 1 && n <= 127);
+  for (int n = 0; n < 256; ++n)
+    EXPECT_EQ(is_valid_node_id(static_cast<std::uint8_t>(n)), n >= 1 && n <= 127);
 }
 
 }  // namespace

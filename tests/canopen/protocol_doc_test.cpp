@@ -66,24 +66,29 @@ TEST(BusLoad, DocumentNumbersAreRight) {
     std::string name;
     std::int64_t n;
   };
-  const Row rows[] = {{"SYNC", 0},   {"Heartbeat / boot-up", kHeartbeatDlc}, {"RPDO1", kRpdo1Dlc},
-                      {"TPDO2", kTpdo2Dlc}, {"TPDO1", kTpdo1Dlc},             {"SDO / EMCY", kSdoDlc}};
+  const Row rows[] = {{"SYNC", 0},          {"Heartbeat / boot-up", kHeartbeatDlc},
+                      {"RPDO1", kRpdo1Dlc}, {"TPDO2", kTpdo2Dlc},
+                      {"TPDO1", kTpdo1Dlc}, {"SDO / EMCY", kSdoDlc}};
   static_assert(kSdoDlc == kEmcyDlc);
   for (const auto& row : rows) {
     const std::string line = "| " + row.name + " | " + std::to_string(row.n) + " | " +
-                             std::to_string(bits_nominal(row.n)) + " | " + std::to_string(bits_worst(row.n)) + " |";
+                             std::to_string(bits_nominal(row.n)) + " | " +
+                             std::to_string(bits_worst(row.n)) + " |";
     EXPECT_NE(block.find(line + "\n"), std::string::npos) << "missing or wrong: " << line;
   }
-  const std::int64_t cycle_nom = bits_nominal(0) + kJoints * (bits_nominal(kRpdo1Dlc) + bits_nominal(kTpdo1Dlc));
-  const std::int64_t cycle_worst = bits_worst(0) + kJoints * (bits_worst(kRpdo1Dlc) + bits_worst(kTpdo1Dlc));
+  const std::int64_t cycle_nom =
+      bits_nominal(0) + kJoints * (bits_nominal(kRpdo1Dlc) + bits_nominal(kTpdo1Dlc));
+  const std::int64_t cycle_worst =
+      bits_worst(0) + kJoints * (bits_worst(kRpdo1Dlc) + bits_worst(kTpdo1Dlc));
   const std::int64_t hb_nom = kJoints * 1000 / kHeartbeat_ms * bits_nominal(1);
   const std::int64_t hb_worst = kJoints * 1000 / kHeartbeat_ms * bits_worst(1);
   EXPECT_EQ(cycle_nom, 617);
   EXPECT_EQ(cycle_worst, 745);
   for (std::int64_t rate : {500, 1000}) {
-    const std::string line = "| " + std::to_string(rate) + " Hz | " + std::to_string(cycle_nom) + " | " +
-                             std::to_string(cycle_worst) + " | " + std::to_string(hb_nom) + " | " +
-                             std::to_string(hb_worst) + " | " + percent(cycle_nom * rate + hb_nom) + " | " +
+    const std::string line = "| " + std::to_string(rate) + " Hz | " + std::to_string(cycle_nom) +
+                             " | " + std::to_string(cycle_worst) + " | " + std::to_string(hb_nom) +
+                             " | " + std::to_string(hb_worst) + " | " +
+                             percent(cycle_nom * rate + hb_nom) + " | " +
                              percent(cycle_worst * rate + hb_worst) + " | " +
                              std::to_string(cycle_worst * 1'000'000 / kBitrate) + " us of " +
                              std::to_string(1'000'000 / rate) + " us |";
@@ -107,12 +112,16 @@ TEST(BusLoad, ProseNumbersAreRight) {
       "but " + whole_percent(cycle_worst * 1000 + hb_worst) + " with worst-case stuffing",
       "about " + std::to_string(1000 - cycle_worst) + " bit times per cycle",
       "55 + 3 x 135 bits = " + std::to_string(bits_worst(0) + 3 * bits_worst(8)) + " us",
-      "to " + whole_percent(bits_nominal(0) * 1000 + 4 * (bits_nominal(4) + bits_nominal(8)) * 1000 + 4 * 10 * bits_nominal(1)) +
+      "to " +
+          whole_percent(bits_nominal(0) * 1000 + 4 * (bits_nominal(4) + bits_nominal(8)) * 1000 +
+                        4 * 10 * bits_nominal(1)) +
           "\nnominal and " +
-          whole_percent(bits_worst(0) * 1000 + 4 * (bits_worst(4) + bits_worst(8)) * 1000 + 4 * 10 * bits_worst(1)) +
+          whole_percent(bits_worst(0) * 1000 + 4 * (bits_worst(4) + bits_worst(8)) * 1000 +
+                        4 * 10 * bits_worst(1)) +
           " worst case",
   };
-  for (const auto& q : quoted) EXPECT_NE(text.find(q), std::string::npos) << "docs/protocol.md should say: " << q;
+  for (const auto& q : quoted)
+    EXPECT_NE(text.find(q), std::string::npos) << "docs/protocol.md should say: " << q;
 }
 
 // --- the protocol table (busload.py --table) -----------------------------------------------------
@@ -132,13 +141,23 @@ std::vector<ProtocolLoad> protocols() {
   can::Frame katz{};
   can::Frame cubemars{};
   EXPECT_EQ(mit::encode_command(1, mit::Command{}, mit::kAk80_9, command), mit::Status::kOk);
-  EXPECT_EQ(mit::encode_reply_raw({1, 0, 0, 0, mit::ReplyFormat::kKatz, 0, 0}, mit::kDefaultMasterId, katz), mit::Status::kOk);
-  EXPECT_EQ(mit::encode_reply_raw({1, 0, 0, 0, mit::ReplyFormat::kCubeMars, 0, 0}, mit::kDefaultMasterId, cubemars),
+  EXPECT_EQ(mit::encode_reply_raw({1, 0, 0, 0, mit::ReplyFormat::kKatz, 0, 0},
+                                  mit::kDefaultMasterId, katz),
+            mit::Status::kOk);
+  EXPECT_EQ(mit::encode_reply_raw({1, 0, 0, 0, mit::ReplyFormat::kCubeMars, 0, 0},
+                                  mit::kDefaultMasterId, cubemars),
             mit::Status::kOk);
   return {
-      {"CiA 402 CST", "SYNC 0 B + J x RPDO1 4 B + J x TPDO1 8 B", {0}, {kRpdo1Dlc, kTpdo1Dlc}, kHeartbeatDlc},
-      {"ODrive CAN Simple", "J x Set_Input_Torque 8 B + J x Get_Encoder_Estimates 8 B", {},
-       {odrive::kSetInputTorqueDlc, odrive::kEncoderEstimatesDlc}, odrive::kHeartbeatDlc},
+      {"CiA 402 CST",
+       "SYNC 0 B + J x RPDO1 4 B + J x TPDO1 8 B",
+       {0},
+       {kRpdo1Dlc, kTpdo1Dlc},
+       kHeartbeatDlc},
+      {"ODrive CAN Simple",
+       "J x Set_Input_Torque 8 B + J x Get_Encoder_Estimates 8 B",
+       {},
+       {odrive::kSetInputTorqueDlc, odrive::kEncoderEstimatesDlc},
+       odrive::kHeartbeatDlc},
       {"MIT, reply 6 B", "J x command 8 B + J x reply 6 B", {}, {command.dlc, katz.dlc}, -1},
       {"MIT, reply 8 B", "J x command 8 B + J x reply 8 B", {}, {command.dlc, cubemars.dlc}, -1},
   };
@@ -149,7 +168,8 @@ struct BitsPerSecond {
   std::int64_t nominal;
   std::int64_t worst;
 };
-BitsPerSecond bus_load(const ProtocolLoad& p, std::int64_t joints, std::int64_t rate, std::int64_t buses) {
+BitsPerSecond bus_load(const ProtocolLoad& p, std::int64_t joints, std::int64_t rate,
+                       std::int64_t buses) {
   const std::int64_t j = (joints + buses - 1) / buses;
   std::int64_t nom = 0;
   std::int64_t worst = 0;
@@ -186,7 +206,8 @@ TEST(BusLoad, TableMatchesScript) {
   const std::string block = block_between(doc(), "busload-table");
   ASSERT_FALSE(block.empty()) << "docs/protocol.md lacks the busload-table markers";
   if (!test::have_program("python3")) GTEST_SKIP() << "python3 not installed";
-  const auto r = test::run_command("python3 '" + test::kSourceDir + "/tools/scripts/busload.py' --table");
+  const auto r =
+      test::run_command("python3 '" + test::kSourceDir + "/tools/scripts/busload.py' --table");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_EQ(block, r.output) << "regenerate with tools/scripts/busload.py --table";
 }
@@ -198,9 +219,10 @@ TEST(BusLoad, TableNumbersAreRight) {
     std::int64_t joints, rate, buses;
     std::string head;
   };
-  const Case cases[] = {{3, 1000, 1, "3 joints 1 kHz, 1 bus"},   {7, 1000, 1, "7 joints 1 kHz, 1 bus"},
-                        {7, 1000, 2, "7 joints 1 kHz, 2 buses"}, {7, 1000, 4, "7 joints 1 kHz, 4 buses"},
-                        {7, 500, 1, "7 joints 500 Hz, 1 bus"},   {7, 500, 2, "7 joints 500 Hz, 2 buses"}};
+  const Case cases[] = {
+      {3, 1000, 1, "3 joints 1 kHz, 1 bus"},   {7, 1000, 1, "7 joints 1 kHz, 1 bus"},
+      {7, 1000, 2, "7 joints 1 kHz, 2 buses"}, {7, 1000, 4, "7 joints 1 kHz, 4 buses"},
+      {7, 500, 1, "7 joints 500 Hz, 1 bus"},   {7, 500, 2, "7 joints 500 Hz, 2 buses"}};
   std::string header = "| Protocol | Frames per cycle and bus (J joints on it) |";
   for (const Case& c : cases) header += " " + c.head + " |";
   EXPECT_NE(block.find(header + "\n"), std::string::npos) << "missing or wrong: " << header;
@@ -213,7 +235,9 @@ TEST(BusLoad, TableNumbersAreRight) {
     EXPECT_NE(block.find(line + "\n"), std::string::npos) << "missing or wrong: " << line;
   }
   // By hand (heartbeats included): CiA 402, 3 joints at 1 kHz: 617 * 1000 + 30 * 55 = 618650 bit/s.
-  EXPECT_NE(block.find("| CiA 402 CST | SYNC 0 B + J x RPDO1 4 B + J x TPDO1 8 B | 61.87 % / 74.70 % |"), std::string::npos);
+  EXPECT_NE(
+      block.find("| CiA 402 CST | SYNC 0 B + J x RPDO1 4 B + J x TPDO1 8 B | 61.87 % / 74.70 % |"),
+      std::string::npos);
   // ODrive, 7 joints at 1 kHz on 2 buses: 4 joints, 4 * 2 * 111 * 1000 + 40 * 111 = 892440 bit/s.
   EXPECT_EQ(bus_load(protocols()[1], 7, 1000, 2).nominal, 892440);
   // MIT 6 B, 7 joints at 500 Hz, 1 bus: 7 * (135 + 115) * 500 = 875000 bit/s worst.
@@ -226,17 +250,22 @@ TEST(ProtocolDoc, QuotesTheCodecsFrames) {
   can::Frame f{};
   auto quoted = [&](Status s) {
     ASSERT_EQ(s, Status::kOk);
-    EXPECT_NE(text.find(can::to_candump(f)), std::string::npos) << "docs/protocol.md lacks " << can::to_candump(f);
+    EXPECT_NE(text.find(can::to_candump(f)), std::string::npos)
+        << "docs/protocol.md lacks " << can::to_candump(f);
   };
   quoted(encode_rpdo1({1, 0x000F, 500}, f));
   quoted(encode_rpdo1({2, 0x0006, -500}, f));
   quoted(encode_tpdo1({1, 0x12345678, -2}, f));
   quoted(encode_tpdo2({1, 0x0627, -1}, f));
-  quoted(encode_sdo_request({1, SdoRequestType::kDownload, 0x6060, 0, 1, 10, SdoAbortCode::kNone}, f));
-  quoted(encode_sdo_response({1, SdoResponseType::kDownloadAck, 0x6060, 0, 0, 0, SdoAbortCode::kNone}, f));
+  quoted(
+      encode_sdo_request({1, SdoRequestType::kDownload, 0x6060, 0, 1, 10, SdoAbortCode::kNone}, f));
+  quoted(encode_sdo_response(
+      {1, SdoResponseType::kDownloadAck, 0x6060, 0, 0, 0, SdoAbortCode::kNone}, f));
   quoted(encode_sdo_request({1, SdoRequestType::kUpload, 0x6061, 0, 0, 0, SdoAbortCode::kNone}, f));
-  quoted(encode_sdo_response({1, SdoResponseType::kUploadData, 0x6061, 0, 1, 10, SdoAbortCode::kNone}, f));
-  quoted(encode_sdo_response({1, SdoResponseType::kAbort, 0x6099, 0, 0, 0, SdoAbortCode::kObjectDoesNotExist}, f));
+  quoted(encode_sdo_response(
+      {1, SdoResponseType::kUploadData, 0x6061, 0, 1, 10, SdoAbortCode::kNone}, f));
+  quoted(encode_sdo_response(
+      {1, SdoResponseType::kAbort, 0x6099, 0, 0, 0, SdoAbortCode::kObjectDoesNotExist}, f));
   quoted(encode_emcy({2, emcy_code::kHeartbeatError, 0x11, {1, 2, 3, 4, 5}}, f));
   quoted(encode_heartbeat(boot_up(1), f));
 }

@@ -9,7 +9,8 @@ using namespace minorctl;
 
 can::Frame rpdo1(std::uint8_t node, std::uint16_t controlword, std::int16_t torque_permille) {
   can::Frame f;
-  EXPECT_EQ(canopen::encode_rpdo1(canopen::Rpdo1{node, controlword, torque_permille}, f), canopen::Status::kOk);
+  EXPECT_EQ(canopen::encode_rpdo1(canopen::Rpdo1{node, controlword, torque_permille}, f),
+            canopen::Status::kOk);
   return f;
 }
 
@@ -25,11 +26,14 @@ TEST(SimulatedDrive, SdoReadInOperationDoesNotRearmTheRpdoTimeout) {
   d.boot(now_us, out);
   can::Frame sdo;
   // CST mode (the drive's only mode) and NMT start, as the master's start-up does.
-  ASSERT_EQ(canopen::encode_sdo_request(canopen::SdoRequest{1, canopen::SdoRequestType::kDownload, 0x6060, 0, 1, 10, {}}, sdo),
-            canopen::Status::kOk);
+  ASSERT_EQ(
+      canopen::encode_sdo_request(
+          canopen::SdoRequest{1, canopen::SdoRequestType::kDownload, 0x6060, 0, 1, 10, {}}, sdo),
+      canopen::Status::kOk);
   d.on_frame(sdo, now_us, out);
   can::Frame start;
-  ASSERT_EQ(canopen::encode_nmt(canopen::NmtMessage{canopen::NmtCommand::kStart, 1}, start), canopen::Status::kOk);
+  ASSERT_EQ(canopen::encode_nmt(canopen::NmtMessage{canopen::NmtCommand::kStart, 1}, start),
+            canopen::Status::kOk);
   d.on_frame(start, now_us, out);
   for (const std::uint16_t cw : {std::uint16_t{0x06}, std::uint16_t{0x07}, std::uint16_t{0x0F}}) {
     now_us += 1000;
@@ -42,7 +46,8 @@ TEST(SimulatedDrive, SdoReadInOperationDoesNotRearmTheRpdoTimeout) {
 
   // The controller goes silent; a diagnostic tool reads the statusword halfway through the timeout.
   now_us = last_rpdo_us + 15'000;
-  ASSERT_EQ(canopen::encode_sdo_request(canopen::SdoRequest{1, canopen::SdoRequestType::kUpload, 0x6041, 0, 0, 0, {}}, sdo),
+  ASSERT_EQ(canopen::encode_sdo_request(
+                canopen::SdoRequest{1, canopen::SdoRequestType::kUpload, 0x6041, 0, 0, 0, {}}, sdo),
             canopen::Status::kOk);
   EXPECT_EQ(d.on_frame(sdo, now_us, out), bus::RxVerdict::kUsed);
   d.tick(now_us, out);

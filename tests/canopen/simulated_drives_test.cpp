@@ -14,7 +14,8 @@ namespace {
 
 using namespace minorctl;
 
-canopen::SimulatedDriveConfig config(std::uint8_t node, std::uint32_t rated_mNm, std::uint32_t inc, std::uint32_t revs) {
+canopen::SimulatedDriveConfig config(std::uint8_t node, std::uint32_t rated_mNm, std::uint32_t inc,
+                                     std::uint32_t revs) {
   canopen::SimulatedDriveConfig c;
   c.node = node;
   c.rated_torque_mNm = rated_mNm;
@@ -27,8 +28,10 @@ canopen::SimulatedDriveConfig config(std::uint8_t node, std::uint32_t rated_mNm,
 void enable(canopen::SimulatedDrives<>& d, can::Outbox<64>& out) {
   d.boot(0, out);
   d.on_frame(can::Frame{0x000, 2, {0x01, 0x00}}, 0, out);  // NMT start all
-  for (std::size_t i = 0; i < d.size(); ++i) {  // SDO download 0x6060:00 = 10 (cyclic synchronous torque)
-    d.on_frame(can::Frame{0x600u + d[i].node(), 8, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0, 0, 0}}, 0, out);
+  for (std::size_t i = 0; i < d.size();
+       ++i) {  // SDO download 0x6060:00 = 10 (cyclic synchronous torque)
+    d.on_frame(can::Frame{0x600u + d[i].node(), 8, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0, 0, 0}}, 0,
+               out);
   }
   for (const std::uint16_t cw : {std::uint16_t{0x06}, std::uint16_t{0x07}, std::uint16_t{0x0F}}) {
     for (std::size_t i = 0; i < d.size(); ++i) {
@@ -47,10 +50,13 @@ TEST(SimulatedDrives, TorqueIsEachDrivesPermilleOfItsOwnRatedTorque) {
   ASSERT_TRUE(d.add(config(2, 50'000, 4096, 3)));
   can::Outbox<64> out;
   enable(d, out);
-  for (std::size_t i = 0; i < d.size(); ++i) ASSERT_EQ(d[i].state(), canopen::DriveState::kOperationEnabled);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    ASSERT_EQ(d[i].state(), canopen::DriveState::kOperationEnabled);
   for (std::size_t i = 0; i < d.size(); ++i) {
     can::Frame f;
-    ASSERT_EQ(canopen::encode_rpdo1(canopen::Rpdo1{d[i].node(), 0x0F, std::int16_t(i == 0 ? 250 : -40)}, f), canopen::Status::kOk);
+    ASSERT_EQ(canopen::encode_rpdo1(
+                  canopen::Rpdo1{d[i].node(), 0x0F, std::int16_t(i == 0 ? 250 : -40)}, f),
+              canopen::Status::kOk);
     d.on_frame(f, 0, out);
   }
   EXPECT_TRUE(d.all_commanded());
@@ -73,11 +79,12 @@ TEST(SimulatedDrives, FeedbackIsInEachDrivesIncrements) {
   ASSERT_EQ(out.size(), 2u);
   canopen::Tpdo1 t{};
   ASSERT_EQ(canopen::decode_tpdo1(out[0], t), canopen::Status::kOk);
-  EXPECT_EQ(t.position_actual_inc, 1 << 18);          // a quarter turn of 2^20 increments
-  EXPECT_EQ(t.velocity_actual_inc_per_s, 1 << 20);    // one turn per second
+  EXPECT_EQ(t.position_actual_inc, 1 << 18);        // a quarter turn of 2^20 increments
+  EXPECT_EQ(t.velocity_actual_inc_per_s, 1 << 20);  // one turn per second
   ASSERT_EQ(canopen::decode_tpdo1(out[1], t), canopen::Status::kOk);
-  EXPECT_EQ(t.position_actual_inc, -(4096 / 3 / 2) - 1);  // half a turn of 4096/3 increments per turn: -682.67 -> -683
-  EXPECT_EQ(t.velocity_actual_inc_per_s, 228);            // 4096 / 3 / 6 = 227.6 -> 228
+  EXPECT_EQ(t.position_actual_inc,
+            -(4096 / 3 / 2) - 1);  // half a turn of 4096/3 increments per turn: -682.67 -> -683
+  EXPECT_EQ(t.velocity_actual_inc_per_s, 228);  // 4096 / 3 / 6 = 227.6 -> 228
 }
 
 TEST(SimulatedDrives, ASyncIsReportedOnlyWhenNoDriveFoundItMalformed) {

@@ -16,16 +16,18 @@ class Units : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(Units, Scalars);
 
-constexpr DriveScaling kScaling{1500, 1u << 20, 1};  // 1.5 N m rated, 2^20 increments per revolution
+constexpr DriveScaling kScaling{1500, 1u << 20,
+                                1};  // 1.5 N m rated, 2^20 increments per revolution
 
 TYPED_TEST(Units, RoundSaturateTiesAwayFromZero) {
   using T = TypeParam;
   const struct {
     T x;
     std::int16_t v;
-  } cases[] = {{T(0), 0},      {T(0.49), 0},   {T(0.5), 1},     {T(-0.5), -1},  {T(1.5), 2},
-               {T(2.5), 3},    {T(-2.5), -3},  {T(-1.49), -1},  {T(32766.5), 32767}, {T(-32767.5), -32768},
-               {T(32767), 32767}, {T(-32768), -32768}, {T(-0.0), 0}};
+  } cases[] = {{T(0), 0},           {T(0.49), 0},          {T(0.5), 1},       {T(-0.5), -1},
+               {T(1.5), 2},         {T(2.5), 3},           {T(-2.5), -3},     {T(-1.49), -1},
+               {T(32766.5), 32767}, {T(-32767.5), -32768}, {T(32767), 32767}, {T(-32768), -32768},
+               {T(-0.0), 0}};
   for (const auto& c : cases) {
     const Saturating<std::int16_t> r = round_saturate<std::int16_t>(c.x);
     EXPECT_EQ(r.value, c.v) << c.x;
@@ -51,7 +53,8 @@ TYPED_TEST(Units, RoundSaturateReportsClamping) {
   EXPECT_TRUE(round_saturate<std::int32_t>(T(-4e9)).saturated);
   EXPECT_EQ(round_saturate<std::int32_t>(T(-4e9)).value, std::numeric_limits<std::int32_t>::min());
   EXPECT_FALSE(round_saturate<std::int32_t>(T(-2147483648.0)).saturated);
-  EXPECT_EQ(round_saturate<std::int32_t>(T(-2147483648.0)).value, std::numeric_limits<std::int32_t>::min());
+  EXPECT_EQ(round_saturate<std::int32_t>(T(-2147483648.0)).value,
+            std::numeric_limits<std::int32_t>::min());
 }
 
 TEST(UnitsDouble, RoundSaturateInt32Edges) {
@@ -119,12 +122,14 @@ TYPED_TEST(Units, PositionAndVelocity) {
   EXPECT_EQ(inc, (Saturating<std::int32_t>{262144, false}));
   ASSERT_EQ(rad_to_increments(-std::numbers::pi_v<T>, kScaling, inc), Status::kOk);
   EXPECT_EQ(inc, (Saturating<std::int32_t>{-524288, false}));
-  ASSERT_EQ(rad_per_s_to_increments_per_s(T(2) * std::numbers::pi_v<T>, kScaling, inc), Status::kOk);
+  ASSERT_EQ(rad_per_s_to_increments_per_s(T(2) * std::numbers::pi_v<T>, kScaling, inc),
+            Status::kOk);
   EXPECT_EQ(inc.value, 1048576);
   // 2^31 increments = 2048 revolutions: beyond it saturates.
   ASSERT_EQ(rad_to_increments(T(2) * std::numbers::pi_v<T> * T(2100), kScaling, inc), Status::kOk);
   EXPECT_EQ(inc, (Saturating<std::int32_t>{std::numeric_limits<std::int32_t>::max(), true}));
-  ASSERT_EQ(rad_per_s_to_increments_per_s(-T(2) * std::numbers::pi_v<T> * T(2100), kScaling, inc), Status::kOk);
+  ASSERT_EQ(rad_per_s_to_increments_per_s(-T(2) * std::numbers::pi_v<T> * T(2100), kScaling, inc),
+            Status::kOk);
   EXPECT_EQ(inc, (Saturating<std::int32_t>{std::numeric_limits<std::int32_t>::min(), true}));
 
   T q = 0;
@@ -160,7 +165,8 @@ TYPED_TEST(Units, InvalidScalingAndNaNAreTypedErrorsAndLeaveTheOutput) {
   T x = T(7);
   EXPECT_EQ(torque_Nm_to_permille(T(1), DriveScaling{0, 1, 1}, p), Status::kInvalidScaling);
   EXPECT_EQ(torque_Nm_to_permille(nan, kScaling, p), Status::kNotFinite);
-  EXPECT_EQ(permille_to_torque_Nm(std::int16_t{1}, DriveScaling{0, 1, 1}, x), Status::kInvalidScaling);
+  EXPECT_EQ(permille_to_torque_Nm(std::int16_t{1}, DriveScaling{0, 1, 1}, x),
+            Status::kInvalidScaling);
   EXPECT_EQ(rad_to_increments(T(1), DriveScaling{1, 0, 1}, i), Status::kInvalidScaling);
   EXPECT_EQ(rad_to_increments(T(1), DriveScaling{1, 1, 0}, i), Status::kInvalidScaling);
   EXPECT_EQ(rad_to_increments(nan, kScaling, i), Status::kNotFinite);

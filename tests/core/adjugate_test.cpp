@@ -107,8 +107,8 @@ struct AdjCase {
   using Scalar = Scalar_;
   static constexpr int M = M_;
 };
-using AdjCases = ::testing::Types<AdjCase<double, 4>, AdjCase<double, 5>, AdjCase<double, 6>, AdjCase<float, 4>,
-                                  AdjCase<float, 5>, AdjCase<float, 6>>;
+using AdjCases = ::testing::Types<AdjCase<double, 4>, AdjCase<double, 5>, AdjCase<double, 6>,
+                                  AdjCase<float, 4>, AdjCase<float, 5>, AdjCase<float, 6>>;
 TYPED_TEST_SUITE(Adjugate, AdjCases);
 
 template <typename Scalar>
@@ -139,15 +139,20 @@ TYPED_TEST(Adjugate, LuMatchesTheCofactorExpansionAtFullRank) {
     const Eigen::MatrixXd ref = adj_ref.template cast<double>();
     const double tol = tolerance<Scalar>() * std::max(1.0, cond / 100);
     EXPECT_TRUE(near_matrix(got.adj, ref, tol, bound)) << "cond " << cond;
-    EXPECT_NEAR(static_cast<double>(got.det), det_ref, tol * bound * A.col(0).norm() * 4) << "cond " << cond;
-    worst_adj = std::max(worst_adj, max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
-    worst_det = std::max(worst_det, std::abs(static_cast<double>(got.det) - det_ref) / std::abs(det_ref));
+    EXPECT_NEAR(static_cast<double>(got.det), det_ref, tol * bound * A.col(0).norm() * 4)
+        << "cond " << cond;
+    worst_adj = std::max(worst_adj,
+                         max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
+    worst_det =
+        std::max(worst_det, std::abs(static_cast<double>(got.det) - det_ref) / std::abs(det_ref));
     // A adj(A) = adj(A) A = det(A) I.
     const Mat<double, M, M> Ad = A.template cast<double>();
     const Mat<double, M, M> I_det = det_ref * Mat<double, M, M>::Identity();
     const double scale = bound * Ad.cwiseAbs().maxCoeff() * M;
-    EXPECT_TRUE(near_matrix(Mat<double, M, M>(Ad * got.adj.template cast<double>()), I_det, tol, scale));
-    EXPECT_TRUE(near_matrix(Mat<double, M, M>(got.adj.template cast<double>() * Ad), I_det, tol, scale));
+    EXPECT_TRUE(
+        near_matrix(Mat<double, M, M>(Ad * got.adj.template cast<double>()), I_det, tol, scale));
+    EXPECT_TRUE(
+        near_matrix(Mat<double, M, M>(got.adj.template cast<double>() * Ad), I_det, tol, scale));
     // det_adj dispatches to the LU for M >= 4.
     EXPECT_TRUE(near_matrix(det_adj<Scalar, M>(A).adj, got.adj, 0.0));
   }
@@ -181,7 +186,8 @@ TYPED_TEST(Adjugate, IsNonZeroAndMatchesTheCofactorsAtRankMMinusOne) {
     EXPECT_TRUE(near_matrix(got.adj, analytic, 10 * tolerance<Scalar>(), bound));
     EXPECT_GT(max_abs(got.adj), 0.01 * bound) << "adj must not vanish at rank M - 1";
     EXPECT_LE(std::abs(static_cast<double>(got.det)), 10 * tolerance<Scalar>() * bound * M);
-    worst = std::max(worst, max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
+    worst =
+        std::max(worst, max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
   }
   std::uniform_int_distribution<int> small(-5, 5);
   for (int t = 0; t < 30; ++t) {
@@ -194,10 +200,12 @@ TYPED_TEST(Adjugate, IsNonZeroAndMatchesTheCofactorsAtRankMMinusOne) {
     if (max_abs(ref) == 0) continue;  // the other M - 1 columns happened to be dependent too
     const DetAdj<Scalar, M> got = lu_det_adj<Scalar, M>(A);
     const double bound = cofactor_bound<Scalar, M>(A);
-    const double cond = condition<Scalar, M>(Mat<Scalar, M, M>(A + Mat<Scalar, M, M>::Identity() * Scalar(1e-3)));
+    const double cond =
+        condition<Scalar, M>(Mat<Scalar, M, M>(A + Mat<Scalar, M, M>::Identity() * Scalar(1e-3)));
     EXPECT_TRUE(near_matrix(got.adj, ref, tolerance<Scalar>() * std::max(1.0, cond / 100), bound));
     EXPECT_EQ(laplace_det(as_long<Scalar, M>(A)), 0.0L);
-    worst = std::max(worst, max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
+    worst =
+        std::max(worst, max_abs(Eigen::MatrixXd(got.adj.template cast<double>() - ref)) / bound);
   }
   this->RecordProperty("max_adj_error_over_hadamard_bound", sci(worst));
 }
@@ -222,8 +230,9 @@ TYPED_TEST(Adjugate, IsZeroAtRankMMinusTwo) {
     B.col(M - 2) = B.col(0) - Scalar(0.5) * B.col(1);
     const DetAdj<Scalar, M> got = lu_det_adj<Scalar, M>(B);
     // B itself is rank M - 2 only to the rounding of its combined columns in Scalar.
-    EXPECT_TRUE(laplace_adj(as_long<Scalar, M>(B))
-                    .isZero(static_cast<long double>(tolerance<Scalar>() * cofactor_bound<Scalar, M>(B))));
+    EXPECT_TRUE(
+        laplace_adj(as_long<Scalar, M>(B))
+            .isZero(static_cast<long double>(tolerance<Scalar>() * cofactor_bound<Scalar, M>(B))));
     const double bound = cofactor_bound<Scalar, M>(B);
     EXPECT_TRUE(near_matrix(got.adj, Mat<Scalar, M, M>::Zero(), 10 * tolerance<Scalar>(), bound));
     worst = std::max(worst, max_abs(got.adj) / bound);
@@ -245,9 +254,11 @@ TYPED_TEST(Adjugate, SatisfiesJacobisFormula) {
     if (t % 2 == 1) A.col(M - 1) = A.col(0) - A.col(2);  // rank M - 1 (to the rounding of the sum)
     const Mat<Scalar, M, M> B = random_matrix<Scalar, M>(rng);
     const auto Al = as_long<Scalar, M>(A), Bl = as_long<Scalar, M>(B);
-    const double fd = static_cast<double>((laplace_det(Al + h * Bl) - laplace_det(Al - h * Bl)) / (2 * h));
+    const double fd =
+        static_cast<double>((laplace_det(Al + h * Bl) - laplace_det(Al - h * Bl)) / (2 * h));
     const DetAdj<Scalar, M> got = lu_det_adj<Scalar, M>(A);
-    const double jacobi = static_cast<double>((got.adj.template cast<double>() * B.template cast<double>()).trace());
+    const double jacobi =
+        static_cast<double>((got.adj.template cast<double>() * B.template cast<double>()).trace());
     const double scale = cofactor_bound<Scalar, M>(A) * B.norm() * M;
     EXPECT_NEAR(jacobi, fd, (std::is_same_v<Scalar, float> ? 1e-4 : 1e-7) * scale) << "trial " << t;
     if (t % 2 == 1) {
@@ -281,7 +292,8 @@ TYPED_TEST(Adjugate, BothPivotingsAndTheDeterminantMatchTheCofactors) {
     A.col(1) = Scalar(2) * A.col(0);
     const Eigen::MatrixXd ref = laplace_adj(as_long<Scalar, M>(A)).template cast<double>();
     const double bound = cofactor_bound<Scalar, M>(A);
-    const double cond = condition<Scalar, M>(Mat<Scalar, M, M>(A + Mat<Scalar, M, M>::Identity() * Scalar(1e-3)));
+    const double cond =
+        condition<Scalar, M>(Mat<Scalar, M, M>(A + Mat<Scalar, M, M>::Identity() * Scalar(1e-3)));
     const double tol = tolerance<Scalar>() * std::max(1.0, cond / 100);
     EXPECT_TRUE(near_matrix(lu_det_adj<Scalar, M>(A).adj, ref, tol, bound));
     EXPECT_TRUE(near_matrix(full_pivot_det_adj<Scalar, M>(A).adj, ref, tol, bound));
@@ -366,16 +378,20 @@ double check_measure_gradient(const SerialArm<7, M>& arm, unsigned seed, const c
                ref_measure<M>(arm.jacobian(q - e), arm.minor_mask())) /
               (2 * h);
     }
-    EXPECT_TRUE(near_matrix(got.gradient, fd, 1e-6, max_abs(fd))) << name << " M = " << M << " trial " << t;
+    EXPECT_TRUE(near_matrix(got.gradient, fd, 1e-6, max_abs(fd)))
+        << name << " M = " << M << " trial " << t;
     worst = std::max(worst, relative_error(got.gradient, fd));
     // With the guard eps of the laws (1e-6 m^M): the gradient changes by (eps / min |minor|)^2 only.
-    const auto guarded = minor_measure_with_gradient<double, M, 7>(d.J, d.dJ, 1e-6, arm.minor_mask());
+    const auto guarded =
+        minor_measure_with_gradient<double, M, 7>(d.J, d.dJ, 1e-6, arm.minor_mask());
     const double r = 1e-6 / got.smallest_abs_minor;
-    EXPECT_TRUE(near_matrix(guarded.gradient, got.gradient, 4 * r * r * static_cast<double>(got.minors.size()),
+    EXPECT_TRUE(near_matrix(guarded.gradient, got.gradient,
+                            4 * r * r * static_cast<double>(got.minors.size()),
                             max_abs(got.gradient)));
   }
   EXPECT_GE(checked, 32) << name << ": too many near-singular poses skipped";
-  std::printf("grad H, %s M = %d: %d of 128 poses checked, worst relative error %.2e\n", name, M, checked, worst);
+  std::printf("grad H, %s M = %d: %d of 128 poses checked, worst relative error %.2e\n", name, M,
+              checked, worst);
   return worst;
 }
 

@@ -23,9 +23,10 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
     std::fprintf(stderr, "eigen_assert failed: %s (%s:%d)\n", expr, file, line);
 }
 }  // namespace minorctl_alloc_probe
-#define eigen_assert(x)                                                                             \
-  do {                                                                                              \
-    if (!static_cast<bool>(x)) ::minorctl_alloc_probe::eigen_assert_failed(#x, __FILE__, __LINE__); \
+#define eigen_assert(x)                                                    \
+  do {                                                                     \
+    if (!static_cast<bool>(x))                                             \
+      ::minorctl_alloc_probe::eigen_assert_failed(#x, __FILE__, __LINE__); \
   } while (false)
 
 #include <Eigen/Core>
@@ -47,13 +48,16 @@ inline std::atomic<bool> g_counting{false};
 inline std::atomic<long> g_new_calls{0};
 
 inline void* counted_alloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_new_calls.fetch_add(1, std::memory_order_relaxed);
   return std::malloc(n == 0 ? 1 : n);
 }
 inline void* counted_aligned_alloc(std::size_t n, std::size_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_new_calls.fetch_add(1, std::memory_order_relaxed);
   void* p = nullptr;
-  if (posix_memalign(&p, align < sizeof(void*) ? sizeof(void*) : align, n == 0 ? 1 : n) != 0) return nullptr;
+  if (posix_memalign(&p, align < sizeof(void*) ? sizeof(void*) : align, n == 0 ? 1 : n) != 0)
+    return nullptr;
   return p;
 }
 }  // namespace minorctl_alloc_probe
@@ -66,14 +70,20 @@ void* operator new[](std::size_t n) {
   if (void* p = minorctl_alloc_probe::counted_alloc(n)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return minorctl_alloc_probe::counted_alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return minorctl_alloc_probe::counted_alloc(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return minorctl_alloc_probe::counted_alloc(n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return minorctl_alloc_probe::counted_alloc(n);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
-  if (void* p = minorctl_alloc_probe::counted_aligned_alloc(n, static_cast<std::size_t>(a))) return p;
+  if (void* p = minorctl_alloc_probe::counted_aligned_alloc(n, static_cast<std::size_t>(a)))
+    return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n, std::align_val_t a) {
-  if (void* p = minorctl_alloc_probe::counted_aligned_alloc(n, static_cast<std::size_t>(a))) return p;
+  if (void* p = minorctl_alloc_probe::counted_aligned_alloc(n, static_cast<std::size_t>(a)))
+    return p;
   throw std::bad_alloc();
 }
 void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
@@ -112,7 +122,9 @@ class AllocationProbe {
     running_ = false;
   }
   long new_calls() const { return minorctl_alloc_probe::g_new_calls.load() - new_before_; }
-  long eigen_heap() const { return minorctl_alloc_probe::eigen_assert_failures.load() - eigen_before_; }
+  long eigen_heap() const {
+    return minorctl_alloc_probe::eigen_assert_failures.load() - eigen_before_;
+  }
 
  private:
   long new_before_ = 0;

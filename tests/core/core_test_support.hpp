@@ -28,7 +28,8 @@ template <typename A, typename B>
 ::testing::AssertionResult near_matrix(const A& a, const B& b, double tol, double scale = 1.0) {
   const Eigen::MatrixXd da = a.template cast<double>();
   const Eigen::MatrixXd db = b.template cast<double>();
-  if (da.rows() != db.rows() || da.cols() != db.cols()) return ::testing::AssertionFailure() << "size mismatch";
+  if (da.rows() != db.rows() || da.cols() != db.cols())
+    return ::testing::AssertionFailure() << "size mismatch";
   const double err = (da - db).cwiseAbs().maxCoeff();
   const double bound = tol * std::max(1.0, scale);
   if (err <= bound && std::isfinite(err)) return ::testing::AssertionSuccess();
@@ -113,7 +114,8 @@ std::array<double, N> link_angles(const Vec<double, N>& q) {
 
 // Position of joint i (i = 0 the base, i = N the end effector).
 template <int N>
-std::array<Eigen::Vector2d, N + 1> joint_positions(const PlanarArm<N, double>& arm, const Vec<double, N>& q) {
+std::array<Eigen::Vector2d, N + 1> joint_positions(const PlanarArm<N, double>& arm,
+                                                   const Vec<double, N>& q) {
   const auto phi = link_angles<N>(q);
   std::array<Eigen::Vector2d, N + 1> p{};
   p[0].setZero();
@@ -123,7 +125,8 @@ std::array<Eigen::Vector2d, N + 1> joint_positions(const PlanarArm<N, double>& a
 }
 
 template <int N>
-std::array<Eigen::Vector2d, N> com_positions(const PlanarArm<N, double>& arm, const Vec<double, N>& q) {
+std::array<Eigen::Vector2d, N> com_positions(const PlanarArm<N, double>& arm,
+                                             const Vec<double, N>& q) {
   const auto phi = link_angles<N>(q);
   const auto p = joint_positions<N>(arm, q);
   std::array<Eigen::Vector2d, N> c{};
@@ -137,8 +140,8 @@ std::array<Eigen::Vector2d, N> com_positions(const PlanarArm<N, double>& arm, co
 // Velocity of the centre of mass of link i: the sum over joints k <= i of
 // dtheta_k * z x (c_i - p_k), the rigid-body velocity field of each joint's rotation.
 template <int N>
-std::array<Eigen::Vector2d, N> com_velocities(const PlanarArm<N, double>& arm, const Vec<double, N>& q,
-                                              const Vec<double, N>& dq) {
+std::array<Eigen::Vector2d, N> com_velocities(const PlanarArm<N, double>& arm,
+                                              const Vec<double, N>& q, const Vec<double, N>& dq) {
   const auto p = joint_positions<N>(arm, q);
   const auto c = com_positions<N>(arm, q);
   std::array<Eigen::Vector2d, N> v{};
@@ -154,13 +157,15 @@ std::array<Eigen::Vector2d, N> com_velocities(const PlanarArm<N, double>& arm, c
 
 // T = sum_i 1/2 m_i |v_ci|^2 + 1/2 I_i dphi_i^2.
 template <int N>
-double kinetic_energy(const PlanarArm<N, double>& arm, const Vec<double, N>& q, const Vec<double, N>& dq) {
+double kinetic_energy(const PlanarArm<N, double>& arm, const Vec<double, N>& q,
+                      const Vec<double, N>& dq) {
   const auto v = com_velocities<N>(arm, q, dq);
   double T = 0;
   double dphi = 0;
   for (int i = 0; i < N; ++i) {
     dphi += dq[i];
-    T += 0.5 * arm.links[i].mass_kg * v[i].squaredNorm() + 0.5 * arm.links[i].inertia_kgm2 * dphi * dphi;
+    T += 0.5 * arm.links[i].mass_kg * v[i].squaredNorm() +
+         0.5 * arm.links[i].inertia_kgm2 * dphi * dphi;
   }
   return T;
 }

@@ -55,7 +55,8 @@ double H_of(const PlanarArm<N, double>& arm, const Vec<double, N>& q) {
   double log_sum = 0;
   int p = 0;
   for (int i = 0; i < N; ++i)
-    for (int j = i + 1; j < N; ++j, ++p) log_sum += std::log(std::abs(J(0, i) * J(1, j) - J(0, j) * J(1, i)));
+    for (int j = i + 1; j < N; ++j, ++p)
+      log_sum += std::log(std::abs(J(0, i) * J(1, j) - J(0, j) * J(1, i)));
   return std::exp(log_sum / p);
 }
 template <int N>
@@ -100,10 +101,11 @@ class LawEquations : public ::testing::Test {
       bool small_minor = false;
       for (int i = 0; i < kN; ++i)
         for (int j = i + 1; j < kN; ++j)
-          small_minor = small_minor || std::abs(J(0, i) * J(1, j) - J(0, j) * J(1, i)) < 0.05 * L * L;
+          small_minor =
+              small_minor || std::abs(J(0, i) * J(1, j) - J(0, j) * J(1, i)) < 0.05 * L * L;
       if (small_minor) continue;
-      s.target.position_m =
-          representable<ScalarT>(Vec<double, 2>(s.arm_d.forward_kinematics(s.q) + random_vector<2>(rng_, -0.05, 0.05)));
+      s.target.position_m = representable<ScalarT>(
+          Vec<double, 2>(s.arm_d.forward_kinematics(s.q) + random_vector<2>(rng_, -0.05, 0.05)));
       s.target.velocity_mps = representable<ScalarT>(random_vector<2>(rng_, -0.5, 0.5));
       s.target.acceleration_mps2 = representable<ScalarT>(random_vector<2>(rng_, -1.0, 1.0));
       s.in.q_rad = s.q.template cast<ScalarT>();
@@ -137,13 +139,15 @@ TYPED_TEST(LawEquations, KhatibMatchesEquations2And3) {
     const auto s = this->random_state();
     const auto m = model<N>(s.arm_d, s.q, s.dq, s.target, this->task_gains());
     const Eigen::MatrixXd Minv = m.M.inverse();
-    const Eigen::VectorXd ddq = Minv * m.J.transpose() * (m.J * Minv * m.J.transpose()).inverse() * m.ddx_star;
+    const Eigen::VectorXd ddq =
+        Minv * m.J.transpose() * (m.J * Minv * m.J.transpose()).inverse() * m.ddx_star;
     const Eigen::VectorXd tau = m.M * ddq + m.bias;
     KhatibLaw<PlanarArm<N, Scalar>> law(s.arm, this->config());
     StepOutput<Scalar, N> out;
     EXPECT_EQ(law.step(s.in, out), StepStatus::kOk);
     EXPECT_TRUE(near_matrix(out.torque_Nm, tau, this->base_tol(), tau.norm()));
-    EXPECT_TRUE(near_matrix(out.ddq_command_radps2, ddq, this->base_tol(), tau.norm() / m.M.norm()));
+    EXPECT_TRUE(
+        near_matrix(out.ddq_command_radps2, ddq, this->base_tol(), tau.norm() / m.M.norm()));
   }
 }
 
@@ -175,10 +179,11 @@ TYPED_TEST(LawEquations, HollerbachSuhMatchesEquations4And5) {
     const Eigen::VectorXd ddq = m.M.ldlt().solve(t - m.bias);
     EXPECT_TRUE(near_matrix(m.J * ddq, m.ddx_star, this->base_tol() * 10, m.ddx_star.norm()));
     const Eigen::MatrixXd Z = m.J.fullPivLu().kernel();
-    EXPECT_TRUE(near_matrix((m.M * Z).transpose() * t, Eigen::VectorXd::Zero(N - 2), this->base_tol() * 10,
-                            (m.M * Z).norm() * t.norm()));
+    EXPECT_TRUE(near_matrix((m.M * Z).transpose() * t, Eigen::VectorXd::Zero(N - 2),
+                            this->base_tol() * 10, (m.M * Z).norm() * t.norm()));
     // The law's reported acceleration is the one its torque produces.
-    EXPECT_TRUE(near_matrix(m.M * out.ddq_command_radps2.template cast<double>() + m.bias, t, this->base_tol(), t.norm()));
+    EXPECT_TRUE(near_matrix(m.M * out.ddq_command_radps2.template cast<double>() + m.bias, t,
+                            this->base_tol(), t.norm()));
 
     // Observation, not an assertion: the same Eq. (4) with a pseudoinverse that keeps every
     // nonzero singular value (JacobiSVD with a 1e-300 relative threshold).
@@ -186,8 +191,9 @@ TYPED_TEST(LawEquations, HollerbachSuhMatchesEquations4And5) {
     naive_worst = std::max(naive_worst, (naive - tau).norm() / tau.norm());
   }
   this->RecordProperty("naive_pinv_max_relative_error", sci(naive_worst));
-  std::printf("[ observation ] Eq. (4) with an uncut SVD pseudoinverse: max relative torque error %.3g\n",
-              naive_worst);
+  std::printf(
+      "[ observation ] Eq. (4) with an uncut SVD pseudoinverse: max relative torque error %.3g\n",
+      naive_worst);
 }
 
 // RDC by brute force over the C(N, 2) subsets: the subset's joints solve J_s dds = ddx*, the others
@@ -222,7 +228,8 @@ TYPED_TEST(LawEquations, RdcPicksTheSubsetOfSmallestTorque) {
         }
       }
     }
-    if (second - best < 10 * this->base_tol() * best) continue;  // a near tie: either answer is right
+    if (second - best < 10 * this->base_tol() * best)
+      continue;  // a near tie: either answer is right
     RdcLaw<PlanarArm<N, Scalar>> law(s.arm, this->config());
     StepOutput<Scalar, N> out;
     EXPECT_EQ(law.step(s.in, out), StepStatus::kOk);
@@ -257,10 +264,14 @@ TYPED_TEST(LawEquations, ProposedMatchesEquations6To10OverTwoSteps) {
       const auto s0 = this->random_state();
       // The second measurement: near the first (as after one sample), same arm.
       auto s1 = s0;
-      s1.q = representable<Scalar>(Vec<double, N>(s0.q + dt * s0.dq + random_vector<N>(this->rng_, -1e-3, 1e-3)));
-      s1.dq = representable<Scalar>(Vec<double, N>(s0.dq + random_vector<N>(this->rng_, -0.05, 0.05)));
-      s1.target.position_m = representable<Scalar>(Vec<double, 2>(s0.target.position_m + dt * s0.target.velocity_mps));
-      s1.target.velocity_mps = representable<Scalar>(Vec<double, 2>(s0.target.velocity_mps + random_vector<2>(this->rng_, -0.01, 0.01)));
+      s1.q = representable<Scalar>(
+          Vec<double, N>(s0.q + dt * s0.dq + random_vector<N>(this->rng_, -1e-3, 1e-3)));
+      s1.dq =
+          representable<Scalar>(Vec<double, N>(s0.dq + random_vector<N>(this->rng_, -0.05, 0.05)));
+      s1.target.position_m =
+          representable<Scalar>(Vec<double, 2>(s0.target.position_m + dt * s0.target.velocity_mps));
+      s1.target.velocity_mps = representable<Scalar>(
+          Vec<double, 2>(s0.target.velocity_mps + random_vector<2>(this->rng_, -0.01, 0.01)));
       s1.in.q_rad = s1.q.template cast<Scalar>();
       s1.in.dq_radps = s1.dq.template cast<Scalar>();
       s1.in.target.position_m = s1.target.position_m.template cast<Scalar>();
@@ -271,7 +282,8 @@ TYPED_TEST(LawEquations, ProposedMatchesEquations6To10OverTwoSteps) {
         const Eigen::MatrixXd Jp = svd_pinv_rank(J, 2);
         const Eigen::Vector2d dx =
             s.target.velocity_mps + clik * (s.target.position_m - s.arm_d.forward_kinematics(s.q));
-        return Eigen::VectorXd(Jp * dx + kappa * (Eigen::MatrixXd::Identity(N, N) - Jp * J) * grad_H<N>(s.arm_d, s.q));
+        return Eigen::VectorXd(Jp * dx + kappa * (Eigen::MatrixXd::Identity(N, N) - Jp * J) *
+                                             grad_H<N>(s.arm_d, s.q));
       };
       const Eigen::VectorXd q0 = s0.q, dq0 = s0.dq, q1 = s1.q, dq1 = s1.dq;
       const Eigen::VectorXd tau0 = s0.arm_d.bias_torque(s0.q, s0.dq);
@@ -280,21 +292,25 @@ TYPED_TEST(LawEquations, ProposedMatchesEquations6To10OverTwoSteps) {
       const Eigen::VectorXd dqd2 = eq6(s1);
       const Eigen::VectorXd ddqd1 = (dqd2 - dqd1) / dt;
       const Eigen::MatrixXd M1 = s1.arm_d.mass_matrix(s1.q);
-      const Eigen::VectorXd tau1 =
-          M1 * (ddqd1 + kv * (dqd1 - dq1) + kp * (qd1 - q1)) + Eigen::VectorXd(s1.arm_d.bias_torque(s1.q, s1.dq));
+      const Eigen::VectorXd tau1 = M1 * (ddqd1 + kv * (dqd1 - dq1) + kp * (qd1 - q1)) +
+                                   Eigen::VectorXd(s1.arm_d.bias_torque(s1.q, s1.dq));
 
       ProposedLaw<PlanarArm<N, Scalar>> law(s0.arm, cfg);
       StepOutput<Scalar, N> out;
       EXPECT_EQ(law.step(s0.in, out), StepStatus::kOk);
       EXPECT_TRUE(near_matrix(out.torque_Nm, tau0, this->base_tol(), tau0.norm())) << "step 0";
-      EXPECT_TRUE(near_matrix(out.ddq_command_radps2, Eigen::VectorXd::Zero(N), 0.0)) << "ddtheta_d^0 = 0";
+      EXPECT_TRUE(near_matrix(out.ddq_command_radps2, Eigen::VectorXd::Zero(N), 0.0))
+          << "ddtheta_d^0 = 0";
       EXPECT_TRUE(near_matrix(law.desired_position_rad(), qd1, this->base_tol())) << "Eq. (8)";
-      EXPECT_TRUE(near_matrix(law.desired_velocity_radps(), dqd1, tol * 1e-2, dqd1.norm())) << "Eq. (6)";
+      EXPECT_TRUE(near_matrix(law.desired_velocity_radps(), dqd1, tol * 1e-2, dqd1.norm()))
+          << "Eq. (6)";
 
       EXPECT_EQ(law.step(s1.in, out), StepStatus::kOk);
-      EXPECT_TRUE(near_matrix(out.ddq_command_radps2, ddqd1, tol, tau1.norm() / M1.norm())) << "Eq. (9)";
+      EXPECT_TRUE(near_matrix(out.ddq_command_radps2, ddqd1, tol, tau1.norm() / M1.norm()))
+          << "Eq. (9)";
       EXPECT_TRUE(near_matrix(out.torque_Nm, tau1, tol, tau1.norm())) << "Eq. (10), clik " << clik;
-      EXPECT_TRUE(near_matrix(law.desired_position_rad(), Eigen::VectorXd(qd1 + dqd1 * dt), this->base_tol()));
+      EXPECT_TRUE(near_matrix(law.desired_position_rad(), Eigen::VectorXd(qd1 + dqd1 * dt),
+                              this->base_tol()));
       EXPECT_TRUE(near_matrix(law.desired_velocity_radps(), dqd2, tol * 1e-2, dqd2.norm()));
     }
   }
@@ -315,7 +331,8 @@ TYPED_TEST(LawEquations, ProposedResetRestartsFromTheMeasurement) {
   in.q_rad = s1.in.q_rad;
   in.dq_radps = s1.in.dq_radps;
   law.step(in, out);
-  const Eigen::VectorXd tau = s0.arm_d.bias_torque(s1.q, s1.dq);  // theta_d = theta, dtheta_d = dtheta, ddtheta_d = 0
+  const Eigen::VectorXd tau =
+      s0.arm_d.bias_torque(s1.q, s1.dq);  // theta_d = theta, dtheta_d = dtheta, ddtheta_d = 0
   EXPECT_TRUE(near_matrix(out.torque_Nm, tau, this->base_tol(), tau.norm()));
 }
 
@@ -344,7 +361,8 @@ TEST(ProposedNullSpaceForm, ScaleFreeFormsDoNotDependOnTheArmsSize) {
     return Vec<double, 3>(law.desired_velocity_radps());
   };
   const Vec<double, 3> min_norm = desired_velocity(small, 1, NullSpaceForm::kMeasure, 0);
-  EXPECT_TRUE(near_matrix(desired_velocity(large, 2, NullSpaceForm::kMeasure, 0), min_norm, 1e-12, min_norm.norm()));
+  EXPECT_TRUE(near_matrix(desired_velocity(large, 2, NullSpaceForm::kMeasure, 0), min_norm, 1e-12,
+                          min_norm.norm()));
   for (double kappa : {0.1, 1.0}) {
     const Vec<double, 3> log_small = desired_velocity(small, 1, NullSpaceForm::kLogMeasure, kappa);
     const Vec<double, 3> log_large = desired_velocity(large, 2, NullSpaceForm::kLogMeasure, kappa);
@@ -353,16 +371,22 @@ TEST(ProposedNullSpaceForm, ScaleFreeFormsDoNotDependOnTheArmsSize) {
     const Vec<double, 3> paper_small = desired_velocity(small, 1, NullSpaceForm::kMeasure, kappa);
     const Vec<double, 3> paper_large = desired_velocity(large, 2, NullSpaceForm::kMeasure, kappa);
     const Vec<double, 3> expected_large = min_norm + 4.0 * (paper_small - min_norm);
-    EXPECT_TRUE(near_matrix(paper_large, expected_large, 1e-12, expected_large.norm())) << "kappa " << kappa;
+    EXPECT_TRUE(near_matrix(paper_large, expected_large, 1e-12, expected_large.norm()))
+        << "kappa " << kappa;
     // The speed-scaled form: the null-space part is kappa |J^+ dx_d| long, along the paper's
     // null-space part, and the same for both arms.
-    const Vec<double, 3> speed_small = desired_velocity(small, 1, NullSpaceForm::kSpeedScaled, kappa);
-    const Vec<double, 3> speed_large = desired_velocity(large, 2, NullSpaceForm::kSpeedScaled, kappa);
+    const Vec<double, 3> speed_small =
+        desired_velocity(small, 1, NullSpaceForm::kSpeedScaled, kappa);
+    const Vec<double, 3> speed_large =
+        desired_velocity(large, 2, NullSpaceForm::kSpeedScaled, kappa);
     const Vec<double, 3> null_part = speed_small - min_norm;
-    EXPECT_NEAR(null_part.norm(), kappa * min_norm.norm(), 1e-12 * min_norm.norm()) << "kappa " << kappa;
+    EXPECT_NEAR(null_part.norm(), kappa * min_norm.norm(), 1e-12 * min_norm.norm())
+        << "kappa " << kappa;
     const Vec<double, 3> paper_null = paper_small - min_norm;
-    EXPECT_NEAR(null_part.dot(paper_null), null_part.norm() * paper_null.norm(), 1e-9 * null_part.norm() * paper_null.norm());
-    EXPECT_TRUE(near_matrix(speed_large, speed_small, 1e-12, speed_small.norm())) << "kappa " << kappa;
+    EXPECT_NEAR(null_part.dot(paper_null), null_part.norm() * paper_null.norm(),
+                1e-9 * null_part.norm() * paper_null.norm());
+    EXPECT_TRUE(near_matrix(speed_large, speed_small, 1e-12, speed_small.norm()))
+        << "kappa " << kappa;
   }
 }
 
@@ -378,7 +402,8 @@ class StepSafety : public ::testing::Test {
     Input in;
     in.q_rad = Vec<Scalar, 3>(Scalar(2.44), Scalar(-0.87), Scalar(-0.17));
     in.dq_radps = Vec<Scalar, 3>(Scalar(0.1), Scalar(-0.2), Scalar(0.3));
-    in.target.position_m = arm_.forward_kinematics(in.q_rad) + Vec<Scalar, 2>(Scalar(0.01), Scalar(-0.02));
+    in.target.position_m =
+        arm_.forward_kinematics(in.q_rad) + Vec<Scalar, 2>(Scalar(0.01), Scalar(-0.02));
     in.target.velocity_mps = Vec<Scalar, 2>(Scalar(0.3), Scalar(-0.2));
     in.target.acceleration_mps2 = Vec<Scalar, 2>(Scalar(1.4), Scalar(-1.1));
     return in;
@@ -389,7 +414,8 @@ TYPED_TEST_SUITE(StepSafety, Scalars);
 
 TYPED_TEST(StepSafety, NonFiniteInputGivesInvalidInputAndZeroTorqueForEveryLaw) {
   using Scalar = TypeParam;
-  const Scalar bad_values[] = {std::numeric_limits<Scalar>::quiet_NaN(), std::numeric_limits<Scalar>::infinity(),
+  const Scalar bad_values[] = {std::numeric_limits<Scalar>::quiet_NaN(),
+                               std::numeric_limits<Scalar>::infinity(),
                                -std::numeric_limits<Scalar>::infinity()};
   for (Method method : kAllMethods) {
     for (int field = 0; field < 5; ++field) {
@@ -397,7 +423,8 @@ TYPED_TEST(StepSafety, NonFiniteInputGivesInvalidInputAndZeroTorqueForEveryLaw) 
         for (Scalar bad : bad_values) {
           AnyLaw<typename TestFixture::Arm> law(method, this->arm_, LawConfig<Scalar, 3>{});
           StepOutput<Scalar, 3> out;
-          ASSERT_EQ(law.step(this->valid_input(), out), StepStatus::kOk) << to_string(method);  // warm
+          ASSERT_EQ(law.step(this->valid_input(), out), StepStatus::kOk)
+              << to_string(method);  // warm
           auto in = this->valid_input();
           switch (field) {
             case 0: in.q_rad[coeff + 1] = bad; break;
@@ -407,10 +434,12 @@ TYPED_TEST(StepSafety, NonFiniteInputGivesInvalidInputAndZeroTorqueForEveryLaw) 
             default: in.target.acceleration_mps2[coeff] = bad; break;
           }
           out.torque_Nm.setConstant(Scalar(123));
-          EXPECT_EQ(law.step(in, out), StepStatus::kInvalidInput) << to_string(method) << " field " << field;
+          EXPECT_EQ(law.step(in, out), StepStatus::kInvalidInput)
+              << to_string(method) << " field " << field;
           EXPECT_EQ(out.status, StepStatus::kInvalidInput);
           EXPECT_TRUE(is_fault(out.status));
-          EXPECT_EQ(out.torque_Nm, (Vec<Scalar, 3>::Zero())) << to_string(method) << " field " << field;
+          EXPECT_EQ(out.torque_Nm, (Vec<Scalar, 3>::Zero()))
+              << to_string(method) << " field " << field;
           EXPECT_EQ(out.saturated_mask, 0u);
         }
       }
@@ -430,7 +459,8 @@ TYPED_TEST(StepSafety, InvalidInputDoesNotAdvanceTheProposedReference) {
   auto bad = a;
   bad.dq_radps[1] = std::numeric_limits<Scalar>::quiet_NaN();
   LawConfig<Scalar, 3> cfg;
-  ProposedLaw<typename TestFixture::Arm> clean(this->arm_, cfg), faulted(this->arm_, cfg), late(this->arm_, cfg);
+  ProposedLaw<typename TestFixture::Arm> clean(this->arm_, cfg), faulted(this->arm_, cfg),
+      late(this->arm_, cfg);
   StepOutput<Scalar, 3> oc, of, ol;
   clean.step(a, oc);
   faulted.step(a, of);
@@ -463,11 +493,13 @@ TYPED_TEST(StepSafety, TorqueLimitsClampEachJointAndReportSaturation) {
 
     LawConfig<Scalar, 3> on;
     on.limit_torque = true;
-    on.torque_limit_Nm = Vec<Scalar, 3>(Scalar(0.5) * std::abs(raw.torque_Nm[0]), Scalar(2) * std::abs(raw.torque_Nm[1]),
+    on.torque_limit_Nm = Vec<Scalar, 3>(Scalar(0.5) * std::abs(raw.torque_Nm[0]),
+                                        Scalar(2) * std::abs(raw.torque_Nm[1]),
                                         Scalar(0.25) * std::abs(raw.torque_Nm[2]));
     AnyLaw<typename TestFixture::Arm> law(method, this->arm_, on);
     StepOutput<Scalar, 3> out;
-    EXPECT_EQ(law.step(this->valid_input(), out), StepStatus::kTorqueSaturated) << to_string(method);
+    EXPECT_EQ(law.step(this->valid_input(), out), StepStatus::kTorqueSaturated)
+        << to_string(method);
     EXPECT_EQ(out.saturated_mask, 0b101u);
     EXPECT_EQ(out.torque_Nm[0], std::copysign(on.torque_limit_Nm[0], raw.torque_Nm[0]));
     EXPECT_EQ(out.torque_Nm[1], raw.torque_Nm[1]);
@@ -487,7 +519,8 @@ TYPED_TEST(StepSafety, SingularConfigurationGivesNearSingularAndFiniteTorque) {
       AnyLaw<typename TestFixture::Arm> law(method, this->arm_, LawConfig<Scalar, 3>{});
       StepOutput<Scalar, 3> out;
       for (int i = 0; i < 3; ++i) {
-        EXPECT_EQ(law.step(in, out), StepStatus::kNearSingular) << to_string(method) << " bend " << bend;
+        EXPECT_EQ(law.step(in, out), StepStatus::kNearSingular)
+            << to_string(method) << " bend " << bend;
         EXPECT_TRUE(out.torque_Nm.allFinite()) << to_string(method);
         EXPECT_LT(out.sigma_min, (LawConfig<Scalar, 3>{}.damping.singular_value_threshold));
         // Bounded: damping holds the joint accelerations to ~|ddx*| / sigma_0, far below 1e12.

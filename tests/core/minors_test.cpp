@@ -97,7 +97,8 @@ void expect_subsets_match_bitmask_enumeration() {
       std::vector<int> all(got);
       all.insert(all.end(), comp.begin(), comp.end());
       std::sort(all.begin(), all.end());
-      for (int j = 0; j < N; ++j) EXPECT_EQ(all[j], j) << "subset and complement must partition the joints";
+      for (int j = 0; j < N; ++j)
+        EXPECT_EQ(all[j], j) << "subset and complement must partition the joints";
       EXPECT_TRUE(std::is_sorted(comp.begin(), comp.end()));
     }
   }
@@ -166,7 +167,8 @@ TYPED_TEST(Minors3R, MeasureIsTheCubeRootOfThePaperProduct) {
     const double ref = std::cbrt(std::abs(paper));
     EXPECT_NEAR(H, ref, 1e3 * this->tolerance() * std::max(ref, 1e-3));
     // The sign convention: the lexicographic product is minus the paper's.
-    const double lex = static_cast<double>(d[0]) * static_cast<double>(d[1]) * static_cast<double>(d[2]);
+    const double lex =
+        static_cast<double>(d[0]) * static_cast<double>(d[1]) * static_cast<double>(d[2]);
     if (std::abs(paper) > 1e-3) {
       EXPECT_LT(lex * paper, 0.0) << "lexicographic product must be -paper's";
     }
@@ -229,11 +231,13 @@ TYPED_TEST(MinorMeasureGradient, MatchesFiniteDifferencesOfTheMeasure) {
     double Lm = 0;
     for (const auto& l : arm_d.links) Lm += l.length_m / N;
     const auto d = ref_minors<N>(arm_d.jacobian(q));
-    if (std::any_of(d.begin(), d.end(), [&](double x) { return std::abs(x) < 0.05 * Lm * Lm; })) continue;
+    if (std::any_of(d.begin(), d.end(), [&](double x) { return std::abs(x) < 0.05 * Lm * Lm; }))
+      continue;
     ++tested;
     const auto arm = cast_arm<Scalar>(arm_d);
     const Vec<Scalar, N> qs = q.template cast<Scalar>();
-    const auto m = minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), Scalar(1e-6));
+    const auto m =
+        minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), Scalar(1e-6));
     Eigen::VectorXd fd(N);
     for (int k = 0; k < N; ++k) {
       const Vec<double, N> e = h * Vec<double, N>::Unit(k);
@@ -280,7 +284,8 @@ TYPED_TEST(MinorMeasureGradient, LogGradientMatchesFiniteDifferencesOfTheGuarded
     }
     const auto arm = cast_arm<Scalar>(arm_d);
     const Vec<Scalar, N> qs = q.template cast<Scalar>();
-    const auto m = minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), static_cast<Scalar>(eps));
+    const auto m = minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs),
+                                               static_cast<Scalar>(eps));
     EXPECT_TRUE(near_matrix(m.log_gradient, fd, tol, fd.norm())) << "trial " << t;
   }
 }
@@ -300,14 +305,18 @@ void expect_log_gradient_invariant_under_row_scaling(std::mt19937& rng) {
     for (int k = 0; k < N; ++k) dJs[k] = s.asDiagonal() * dJ[k];
     const double eps = 1e-12;  // far below every minor of a random J: the guard is negligible
     const auto a = minor_measure_with_gradient<double, M, N>(J, dJ, eps);
-    const auto b = minor_measure_with_gradient<double, M, N>(Mat<double, M, N>(s.asDiagonal() * J), dJs, eps);
-    EXPECT_TRUE(near_matrix(b.log_gradient, a.log_gradient, 1e-9, a.log_gradient.norm())) << "M = " << M << " trial " << t;
+    const auto b =
+        minor_measure_with_gradient<double, M, N>(Mat<double, M, N>(s.asDiagonal() * J), dJs, eps);
+    EXPECT_TRUE(near_matrix(b.log_gradient, a.log_gradient, 1e-9, a.log_gradient.norm()))
+        << "M = " << M << " trial " << t;
     const double factor = s.prod();
-    EXPECT_TRUE(near_matrix(b.gradient, (factor * a.gradient).eval(), 1e-9, factor * a.gradient.norm()))
+    EXPECT_TRUE(
+        near_matrix(b.gradient, (factor * a.gradient).eval(), 1e-9, factor * a.gradient.norm()))
         << "M = " << M << " trial " << t;
     EXPECT_NEAR(b.measure, factor * a.measure, 1e-9 * factor * a.measure);
     // And grad log H is grad H / H there.
-    EXPECT_TRUE(near_matrix(a.log_gradient, (a.gradient / a.measure).eval(), 1e-9, a.log_gradient.norm()));
+    EXPECT_TRUE(
+        near_matrix(a.log_gradient, (a.gradient / a.measure).eval(), 1e-9, a.log_gradient.norm()));
   }
 }
 
@@ -352,9 +361,11 @@ TYPED_TEST(MinorGuard, KeepsTheGradientBoundedAndPointingAwayFromAZeroMinor) {
   for (const auto& locus : loci) {
     ASSERT_NEAR(closed(locus.q0)[locus.minor], 0.0, 1e-12);
     for (const double offset : {-5.0, -1.0, -0.3, -1e-3, 0.0, 1e-3, 0.3, 1.0, 5.0}) {
-      const Vec<double, 3> q = representable<Scalar>(Vec<double, 3>(locus.q0 + offset * eps * locus.direction));
+      const Vec<double, 3> q =
+          representable<Scalar>(Vec<double, 3>(locus.q0 + offset * eps * locus.direction));
       const Vec<Scalar, 3> qs = q.template cast<Scalar>();
-      const auto m = minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), Scalar(eps));
+      const auto m =
+          minor_measure_with_gradient(arm.jacobian(qs), arm.jacobian_partials(qs), Scalar(eps));
       const Eigen::Vector3d g = m.gradient.template cast<double>();
       ASSERT_TRUE(g.allFinite()) << "offset " << offset;
 
@@ -383,7 +394,8 @@ TYPED_TEST(MinorGuard, KeepsTheGradientBoundedAndPointingAwayFromAZeroMinor) {
       if (std::abs(dc) >= 0.1 * eps) {
         const double rate = (dc > 0 ? 1.0 : -1.0) * grad_d[locus.minor].dot(g);
         EXPECT_GT(rate, 0.0) << "minor " << locus.minor << " offset " << offset << ": gradient "
-                             << g.transpose() << " does not push |minor| = " << std::abs(dc) << " up";
+                             << g.transpose() << " does not push |minor| = " << std::abs(dc)
+                             << " up";
       }
     }
   }
@@ -431,13 +443,18 @@ void check_guarded_gradient_scale(double tolerance) {
       const Scalar measure = static_cast<Scalar>(std::exp(log_abs / p));
       const long double expected = std::exp(log_reg / (2 * p)) / p;
       const Scalar scale = guarded_gradient_scale(product, product_reg, measure, p);
-      EXPECT_NEAR(static_cast<double>(static_cast<long double>(scale) / expected), 1.0, tolerance) << "p " << p << " eps " << eps;
+      EXPECT_NEAR(static_cast<double>(static_cast<long double>(scale) / expected), 1.0, tolerance)
+          << "p " << p << " eps " << eps;
     }
   }
 }
 
-TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesDouble) { check_guarded_gradient_scale<double>(2e-15); }
-TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesFloat) { check_guarded_gradient_scale<float>(2e-6); }
+TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesDouble) {
+  check_guarded_gradient_scale<double>(2e-15);
+}
+TEST(MinorGuard, GradientScaleMatchesTheProductOnBothRoutesFloat) {
+  check_guarded_gradient_scale<float>(2e-6);
+}
 
 // 66 minors of about 1e-2 each: their plain product (1e-132) is far below float's range; H and its
 // gradient in float agree with double.
@@ -453,11 +470,14 @@ TEST(MinorMeasureGradient, ManySmallMinorsInFloatMatchDouble) {
   const Mat<float, 2, 12> Jf = J.cast<float>();
   std::array<Mat<float, 2, 12>, 12> dJf;
   for (int k = 0; k < 12; ++k) dJf[k] = dJ[k].cast<float>();
-  const auto md = minor_measure_with_gradient(Mat<double, 2, 12>(Jf.cast<double>()), [&] {
-    std::array<Mat<double, 2, 12>, 12> r;
-    for (int k = 0; k < 12; ++k) r[k] = dJf[k].cast<double>();
-    return r;
-  }(), 1e-9);
+  const auto md = minor_measure_with_gradient(
+      Mat<double, 2, 12>(Jf.cast<double>()),
+      [&] {
+        std::array<Mat<double, 2, 12>, 12> r;
+        for (int k = 0; k < 12; ++k) r[k] = dJf[k].cast<double>();
+        return r;
+      }(),
+      1e-9);
   const auto mf = minor_measure_with_gradient(Jf, dJf, 1e-9f);
   ASSERT_GT(md.measure, 1e-4);
   ASSERT_LT(md.smallest_abs_minor, 1e-2);
@@ -472,7 +492,8 @@ TEST(MinorMeasureGradient, ManySmallMinorsInFloatMatchDouble) {
 // full-pivoting adjugate (a second algorithm), with every minor kept and with one masked out, on
 // random J and on a J whose condition number sends it to the per-minor fallback.
 template <int M, int N>
-Vec<double, N> per_minor_gradient(const Mat<double, M, N>& J, const std::array<Mat<double, M, N>, N>& dJ, double eps,
+Vec<double, N> per_minor_gradient(const Mat<double, M, N>& J,
+                                  const std::array<Mat<double, M, N>, N>& dJ, double eps,
                                   const MinorMask<N, M>& mask) {
   using S = Subsets<N, M>;
   Vec<double, N> g = Vec<double, N>::Zero();
@@ -513,7 +534,8 @@ void check_one_redundancy(unsigned seed) {
       for (double eps : {1e-6, 0.5}) {
         const auto got = minor_measure_with_gradient(J, dJ, eps, mask);
         const Vec<double, N> ref = per_minor_gradient<M, N>(J, dJ, eps, mask);
-        EXPECT_TRUE(near_matrix(got.gradient, ref, 1e-10 * ref.norm())) << "trial " << t << " eps " << eps;
+        EXPECT_TRUE(near_matrix(got.gradient, ref, 1e-10 * ref.norm()))
+            << "trial " << t << " eps " << eps;
         worst = std::max(worst, (got.gradient - ref).norm() / ref.norm());
         // With the caller's J^+ as the right inverse (what the proposed law passes).
         // (A threshold below every sigma_min here, so that the ill-conditioned J is not damped either:
@@ -522,7 +544,8 @@ void check_one_redundancy(unsigned seed) {
         ASSERT_FALSE(pinv.damped);
         const KnownRightInverse<double, M, N> known{&pinv.matrix, J.norm() / pinv.sigma_min};
         const auto shared = minor_measure_with_gradient(J, dJ, eps, mask, known);
-        EXPECT_TRUE(near_matrix(shared.gradient, ref, 1e-10 * ref.norm())) << "trial " << t << " eps " << eps;
+        EXPECT_TRUE(near_matrix(shared.gradient, ref, 1e-10 * ref.norm()))
+            << "trial " << t << " eps " << eps;
         EXPECT_EQ(shared.measure, got.measure);
       }
     }
@@ -530,8 +553,12 @@ void check_one_redundancy(unsigned seed) {
   ::testing::Test::RecordProperty("max_relative_error", sci(worst));
 }
 
-TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesFourByFive) { check_one_redundancy<4>(61u); }
-TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesSixBySeven) { check_one_redundancy<6>(62u); }
+TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesFourByFive) {
+  check_one_redundancy<4>(61u);
+}
+TEST(MinorMeasureGradient, OneRedundancyMatchesPerMinorAdjugatesSixBySeven) {
+  check_one_redundancy<6>(62u);
+}
 
 }  // namespace
 }  // namespace minorctl::test

@@ -45,8 +45,10 @@ void expect_no_allocation_in_closed_loop(Method method) {
   LawConfig<Scalar, N> limited = sc.law;
   limited.limit_torque = true;
   limited.torque_limit_Nm.setConstant(Scalar(5));
-  AnyLaw<Arm> law(method, sc.arm, sc.law), law_limited(method, sc.arm, limited), law_singular(method, sc.arm, sc.law);
-  const StraightLineTrajectory<Scalar, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s);
+  AnyLaw<Arm> law(method, sc.arm, sc.law), law_limited(method, sc.arm, limited),
+      law_singular(method, sc.arm, sc.law);
+  const StraightLineTrajectory<Scalar, 2> path(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2,
+                                               sc.duration_s);
   JointState<Arm> s;
   s.q_rad = sc.q0_rad;
   s.dq_radps = sc.dq0_radps;

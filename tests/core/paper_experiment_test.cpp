@@ -49,7 +49,8 @@ RunSummary run(Scalar gravity, Method method, Scalar clik = Scalar(0)) {
   std::array<double, 3> initial{};
   double sum_sq = 0;
   r.worst = simulate(sc, method, [&](const auto& s) {
-    const double t1 = static_cast<double>(s.state.q_rad[0]), t2 = static_cast<double>(s.state.q_rad[1]),
+    const double t1 = static_cast<double>(s.state.q_rad[0]),
+                 t2 = static_cast<double>(s.state.q_rad[1]),
                  t3 = static_cast<double>(s.state.q_rad[2]);
     const auto d = unit_link_minors(t2, t3);
     if (s.index == 0) initial = d;
@@ -83,18 +84,23 @@ class PaperExperiment : public ::testing::TestWithParam<double> {
     if (it == cache.end()) {
       it = cache.emplace(key, run<double>(gravity, method, clik)).first;
       const auto& r = it->second;
-      std::printf("[ figures    ] g = %4.2f %-14s clik %4.1f: peak |tau| %10.1f N m, rms %9.1f, min |d12| %.4f"
-                  " |d13| %.4f |d23| %.4f, sign change %d%d%d, task error final %.2e max %.2e m, %d samples\n",
-                  gravity, to_string(method), clik, r.peak_tau, r.rms_tau, r.smallest_abs_minor[0],
-                  r.smallest_abs_minor[1], r.smallest_abs_minor[2], r.minor_changed_sign[0], r.minor_changed_sign[1],
-                  r.minor_changed_sign[2], r.final_task_error, r.max_task_error, r.samples);
+      std::printf(
+          "[ figures    ] g = %4.2f %-14s clik %4.1f: peak |tau| %10.1f N m, rms %9.1f, min |d12| "
+          "%.4f"
+          " |d13| %.4f |d23| %.4f, sign change %d%d%d, task error final %.2e max %.2e m, %d "
+          "samples\n",
+          gravity, to_string(method), clik, r.peak_tau, r.rms_tau, r.smallest_abs_minor[0],
+          r.smallest_abs_minor[1], r.smallest_abs_minor[2], r.minor_changed_sign[0],
+          r.minor_changed_sign[1], r.minor_changed_sign[2], r.final_task_error, r.max_task_error,
+          r.samples);
     }
     return it->second;
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(Gravity, PaperExperiment, ::testing::Values(9.81, 0.0),
-                         [](const auto& p) { return p.param > 0 ? std::string("Vertical") : std::string("Horizontal"); });
+INSTANTIATE_TEST_SUITE_P(Gravity, PaperExperiment, ::testing::Values(9.81, 0.0), [](const auto& p) {
+  return p.param > 0 ? std::string("Vertical") : std::string("Horizontal");
+});
 
 TEST_P(PaperExperiment, EveryMethodRunsTheWholeTrajectoryWithoutFault) {
   const int expected = paper_scenario<double>(GetParam()).sample_count();
@@ -119,7 +125,8 @@ TEST_P(PaperExperiment, ProposedKeepsMinorsAwayFromZero) {
 TEST_P(PaperExperiment, BaselinesSwitchAspects) {
   for (Method m : {Method::kKhatib, Method::kHollerbachSuh, Method::kRdc}) {
     const auto& r = result(GetParam(), m);
-    EXPECT_TRUE(r.minor_changed_sign[0] || r.minor_changed_sign[1] || r.minor_changed_sign[2]) << to_string(m);
+    EXPECT_TRUE(r.minor_changed_sign[0] || r.minor_changed_sign[1] || r.minor_changed_sign[2])
+        << to_string(m);
   }
 }
 
@@ -149,8 +156,9 @@ TEST_P(PaperExperiment, ProposedInFloatReproducesTheDoubleRun) {
   for (int c = 0; c < 3; ++c) EXPECT_FALSE(f.minor_changed_sign[c]) << "minor " << c;
   EXPECT_NEAR(f.peak_tau, d.peak_tau, 0.01 * d.peak_tau);
   EXPECT_LT(f.final_task_error, 0.02);
-  std::printf("[ figures    ] float proposed g = %4.2f: peak |tau| %.1f N m, final task error %.2e m\n", GetParam(),
-              f.peak_tau, f.final_task_error);
+  std::printf(
+      "[ figures    ] float proposed g = %4.2f: peak |tau| %.1f N m, final task error %.2e m\n",
+      GetParam(), f.peak_tau, f.final_task_error);
 }
 
 }  // namespace

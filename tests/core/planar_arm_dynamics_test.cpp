@@ -29,15 +29,18 @@ Eigen::MatrixXd ref_mass(const PlanarArm<N, double>& arm, const Vec<double, N>& 
 // d/dt dT/d(dtheta) - dT/dtheta + dV/dtheta = tau with dT/d(dtheta) = M dtheta, evaluated with the
 // test's own T and V and central differences.
 template <int N>
-Eigen::VectorXd ref_bias(const PlanarArm<N, double>& arm, const Vec<double, N>& q, const Vec<double, N>& dq) {
+Eigen::VectorXd ref_bias(const PlanarArm<N, double>& arm, const Vec<double, N>& q,
+                         const Vec<double, N>& dq) {
   const double h = 1e-5;
   const Eigen::VectorXd dqx = dq;
-  const Eigen::VectorXd Mdot_dq =
-      (ref_mass<N>(arm, Vec<double, N>(q + h * dq)) - ref_mass<N>(arm, Vec<double, N>(q - h * dq))) * dqx / (2 * h);
+  const Eigen::VectorXd Mdot_dq = (ref_mass<N>(arm, Vec<double, N>(q + h * dq)) -
+                                   ref_mass<N>(arm, Vec<double, N>(q - h * dq))) *
+                                  dqx / (2 * h);
   Eigen::VectorXd out(N);
   for (int k = 0; k < N; ++k) {
     const Vec<double, N> e = h * Vec<double, N>::Unit(k);
-    const double dT = (kinetic_energy<N>(arm, q + e, dq) - kinetic_energy<N>(arm, q - e, dq)) / (2 * h);
+    const double dT =
+        (kinetic_energy<N>(arm, q + e, dq) - kinetic_energy<N>(arm, q - e, dq)) / (2 * h);
     const double dV = (potential_energy<N>(arm, q + e) - potential_energy<N>(arm, q - e)) / (2 * h);
     out[k] = Mdot_dq[k] - dT + dV;
   }
@@ -80,8 +83,8 @@ class PlanarArmDynamics : public ::testing::Test {
   static Vec<ScalarT, kN> as_scalar(const Vec<double, kN>& v) { return v.template cast<ScalarT>(); }
 };
 
-using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<7, double>, ArmCase<3, float>,
-                               ArmCase<4, float>, ArmCase<7, float>>;
+using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<7, double>,
+                               ArmCase<3, float>, ArmCase<4, float>, ArmCase<7, float>>;
 TYPED_TEST_SUITE(PlanarArmDynamics, Cases);
 
 TYPED_TEST(PlanarArmDynamics, MassMatrixIsSymmetricPositiveDefinite) {
@@ -134,7 +137,8 @@ TYPED_TEST(PlanarArmDynamics, BiasTorqueWithoutGravityMatchesLagrangeEquations) 
     s.arm_d.gravity_mps2 = {0.0, 0.0};
     s.arm.gravity_mps2 = {typename TypeParam::Scalar(0), typename TypeParam::Scalar(0)};
     const Eigen::VectorXd ref = ref_bias<N>(s.arm_d, s.q, s.dq);
-    EXPECT_TRUE(near_matrix(s.arm.bias_torque(this->as_scalar(s.q), this->as_scalar(s.dq)), ref, this->tolerance(), max_abs(ref)));
+    EXPECT_TRUE(near_matrix(s.arm.bias_torque(this->as_scalar(s.q), this->as_scalar(s.dq)), ref,
+                            this->tolerance(), max_abs(ref)));
   }
 }
 
@@ -156,7 +160,8 @@ TYPED_TEST(PlanarArmDynamics, InverseDynamicsEqualsMassMatrixTimesAccelerationPl
     const V g = s.arm.gravity_torque(q);
     for (int k = 0; k < N; ++k) {
       const V col = s.arm.inverse_dynamics(q, V::Zero(), V::Unit(k)) - g;
-      EXPECT_TRUE(near_matrix(col, M.col(k), this->tolerance(), std::max(max_abs(M), max_abs(g)))) << "column " << k;
+      EXPECT_TRUE(near_matrix(col, M.col(k), this->tolerance(), std::max(max_abs(M), max_abs(g))))
+          << "column " << k;
     }
   }
 }
@@ -179,7 +184,8 @@ TYPED_TEST(PlanarArmDynamics, MassMatrixDerivativeMinusTwiceChristoffelCoriolisI
     for (int i = 0; i < N; ++i) {
       Mdot += dM[i] * s.dq[i];
       for (int j = 0; j < N; ++j)
-        for (int k = 0; k < N; ++k) C(k, j) += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * s.dq[i];
+        for (int k = 0; k < N; ++k)
+          C(k, j) += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * s.dq[i];
     }
     const Eigen::MatrixXd S = Mdot - 2 * C;
     EXPECT_TRUE(near_matrix(S, -S.transpose(), 1e-7, max_abs(Mdot)));
@@ -187,8 +193,8 @@ TYPED_TEST(PlanarArmDynamics, MassMatrixDerivativeMinusTwiceChristoffelCoriolisI
     ASSERT_GT(max_abs(Mdot), 1e-3);
 
     const Eigen::VectorXd ref = C * Eigen::VectorXd(s.dq) + s.arm_d.gravity_torque(s.q);
-    EXPECT_TRUE(
-        near_matrix(s.arm.bias_torque(this->as_scalar(s.q), this->as_scalar(s.dq)), ref, this->tolerance(), max_abs(ref)));
+    EXPECT_TRUE(near_matrix(s.arm.bias_torque(this->as_scalar(s.q), this->as_scalar(s.dq)), ref,
+                            this->tolerance(), max_abs(ref)));
   }
 }
 
@@ -223,7 +229,8 @@ TYPED_TEST(PlanarArmDynamics, ForwardDynamicsInvertsInverseDynamics) {
     const Eigen::MatrixXd Md = s.arm_d.mass_matrix(s.q);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Md);
     const double cond = es.eigenvalues()[N - 1] / es.eigenvalues()[0];
-    EXPECT_TRUE(near_matrix(forward_dynamics(s.arm, q, dq, tau), ddq, this->tolerance() * 0.01 * cond, 5.0));
+    EXPECT_TRUE(near_matrix(forward_dynamics(s.arm, q, dq, tau), ddq,
+                            this->tolerance() * 0.01 * cond, 5.0));
   }
 }
 
@@ -254,7 +261,8 @@ TYPED_TEST(Rk4Energy, ConservesTotalEnergyWithZeroTorqueToFourthOrder) {
       s0.q_rad = random_vector<N>(this->rng_, -3.2, 3.2).template cast<Scalar>();
       s0.dq_radps = random_vector<N>(this->rng_, -1.5, 1.5).template cast<Scalar>();
       const auto energy = [&](const JointState<Arm>& x) {
-        const Vec<double, N> q = x.q_rad.template cast<double>(), dq = x.dq_radps.template cast<double>();
+        const Vec<double, N> q = x.q_rad.template cast<double>(),
+                             dq = x.dq_radps.template cast<double>();
         return kinetic_energy<N>(arm_d, q, dq) + potential_energy<N>(arm_d, q);
       };
       const auto relative_drift = [&](int steps) {
@@ -264,7 +272,8 @@ TYPED_TEST(Rk4Energy, ConservesTotalEnergyWithZeroTorqueToFourthOrder) {
         double scale = 1.0, drift = 0.0;
         for (int i = 0; i < steps; ++i) {
           s = rk4_step(arm, s, Vec<Scalar, N>::Zero(), static_cast<Scalar>(dt));
-          const Vec<double, N> q = s.q_rad.template cast<double>(), dq = s.dq_radps.template cast<double>();
+          const Vec<double, N> q = s.q_rad.template cast<double>(),
+                               dq = s.dq_radps.template cast<double>();
           scale = std::max(scale, kinetic_energy<N>(arm_d, q, dq));
           drift = std::max(drift, std::abs(energy(s) - E0));
         }
@@ -272,12 +281,12 @@ TYPED_TEST(Rk4Energy, ConservesTotalEnergyWithZeroTorqueToFourthOrder) {
       };
       const double d1 = relative_drift(3000);
       EXPECT_LE(d1, tol) << "gravity " << gravity << " trial " << trial;
-      this->RecordProperty("relative_drift_g" + std::to_string(int(gravity)) + "_" + std::to_string(trial),
-                           sci(d1));
+      this->RecordProperty(
+          "relative_drift_g" + std::to_string(int(gravity)) + "_" + std::to_string(trial), sci(d1));
       if (!kFloat && d1 > 1e-10) {
         const double d2 = relative_drift(6000);
-        EXPECT_GE(d1 / d2, 8.0) << "not fourth order: gravity " << gravity << " trial " << trial << " drift "
-                                << d1 << " -> " << d2;
+        EXPECT_GE(d1 / d2, 8.0) << "not fourth order: gravity " << gravity << " trial " << trial
+                                << " drift " << d1 << " -> " << d2;
       }
     }
   }

@@ -40,8 +40,8 @@ class PlanarArmKinematics : public ::testing::Test {
   std::mt19937 rng_{20260517u + static_cast<unsigned>(kN)};
 };
 
-using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<7, double>, ArmCase<3, float>,
-                               ArmCase<4, float>, ArmCase<7, float>>;
+using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<7, double>,
+                               ArmCase<3, float>, ArmCase<4, float>, ArmCase<7, float>>;
 TYPED_TEST_SUITE(PlanarArmKinematics, Cases);
 
 TYPED_TEST(PlanarArmKinematics, ForwardKinematicsIsTheLastJointPosition) {
@@ -52,8 +52,8 @@ TYPED_TEST(PlanarArmKinematics, ForwardKinematicsIsTheLastJointPosition) {
     const auto arm = cast_arm<Scalar>(arm_d);
     const Vec<double, N> q = representable<Scalar>(random_vector<N>(this->rng_, -3.2, 3.2));
     const Eigen::Vector2d ref = joint_positions<N>(arm_d, q)[N];
-    EXPECT_TRUE(near_matrix(arm.forward_kinematics(q.template cast<Scalar>()), ref, this->tolerance(),
-                            this->reach(arm_d)));
+    EXPECT_TRUE(near_matrix(arm.forward_kinematics(q.template cast<Scalar>()), ref,
+                            this->tolerance(), this->reach(arm_d)));
   }
 }
 
@@ -115,10 +115,12 @@ TYPED_TEST(PlanarArmKinematics, JacobianDotTimesVelocityMatchesDerivativeAlongTh
     // Second route: the end-effector acceleration with zero joint acceleration is the second
     // derivative of x(theta + s dtheta) in s.
     const double h2 = 1e-4;
-    const Eigen::Vector2d fd2 = (arm_d.forward_kinematics(q + h2 * dq) - 2 * arm_d.forward_kinematics(q) +
-                                 arm_d.forward_kinematics(q - h2 * dq)) /
-                                (h2 * h2);
-    EXPECT_TRUE(near_matrix(a, fd2, std::max(this->tolerance(), 1e-6), this->reach(arm_d) * dq.squaredNorm()));
+    const Eigen::Vector2d fd2 =
+        (arm_d.forward_kinematics(q + h2 * dq) - 2 * arm_d.forward_kinematics(q) +
+         arm_d.forward_kinematics(q - h2 * dq)) /
+        (h2 * h2);
+    EXPECT_TRUE(near_matrix(a, fd2, std::max(this->tolerance(), 1e-6),
+                            this->reach(arm_d) * dq.squaredNorm()));
   }
 }
 

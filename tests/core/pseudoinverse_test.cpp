@@ -46,8 +46,8 @@ class PseudoInverseTest : public ::testing::Test {
   }
 };
 
-using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<6, double>, ArmCase<3, float>,
-                               ArmCase<4, float>, ArmCase<6, float>>;
+using Cases = ::testing::Types<ArmCase<3, double>, ArmCase<4, double>, ArmCase<6, double>,
+                               ArmCase<3, float>, ArmCase<4, float>, ArmCase<6, float>>;
 TYPED_TEST_SUITE(PseudoInverseTest, Cases);
 
 TYPED_TEST(PseudoInverseTest, RightInverseMatchesSvdPseudoInverse) {
@@ -59,7 +59,8 @@ TYPED_TEST(PseudoInverseTest, RightInverseMatchesSvdPseudoInverse) {
     EXPECT_FALSE(p.damped);
     const Eigen::MatrixXd ref = s.J.completeOrthogonalDecomposition().pseudoInverse();
     EXPECT_TRUE(near_matrix(p.matrix, ref, this->tolerance(), max_abs(ref)));
-    EXPECT_TRUE(near_matrix(J * p.matrix, Eigen::Matrix2d::Identity(), this->tolerance()));  // J J^+ = I
+    EXPECT_TRUE(
+        near_matrix(J * p.matrix, Eigen::Matrix2d::Identity(), this->tolerance()));  // J J^+ = I
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(s.J);
     EXPECT_NEAR(static_cast<double>(p.sigma_min), svd.singularValues()[1], this->tolerance() * 10);
   }
@@ -97,13 +98,16 @@ TYPED_TEST(PseudoInverseTest, InertiaWeightedInverseMatchesEquation2) {
     // M can be ill-conditioned for random links; relative to the size of the result.
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Md);
     const double cond = es.eigenvalues()[N - 1] / es.eigenvalues()[0];
-    EXPECT_TRUE(near_matrix(p.matrix, ref, this->tolerance() * std::max(1.0, cond / 100), max_abs(ref)));
-    EXPECT_TRUE(near_matrix(J * p.matrix, Eigen::Matrix2d::Identity(), this->tolerance() * std::max(1.0, cond / 100)));
+    EXPECT_TRUE(
+        near_matrix(p.matrix, ref, this->tolerance() * std::max(1.0, cond / 100), max_abs(ref)));
+    EXPECT_TRUE(near_matrix(J * p.matrix, Eigen::Matrix2d::Identity(),
+                            this->tolerance() * std::max(1.0, cond / 100)));
     // It minimises the kinetic energy among the solutions of J dq = dx: M J_M^+ is orthogonal to
     // the null space of J.
     const Eigen::MatrixXd Z = s.J.fullPivLu().kernel();
-    EXPECT_TRUE(near_matrix(Z.transpose() * Md * p.matrix.template cast<double>(),
-                            Eigen::MatrixXd::Zero(N - 2, 2), this->tolerance() * std::max(1.0, cond / 10), max_abs(Md) * max_abs(ref)));
+    EXPECT_TRUE(near_matrix(
+        Z.transpose() * Md * p.matrix.template cast<double>(), Eigen::MatrixXd::Zero(N - 2, 2),
+        this->tolerance() * std::max(1.0, cond / 10), max_abs(Md) * max_abs(ref)));
   }
 }
 
@@ -114,10 +118,13 @@ TYPED_TEST(PseudoInverseTest, NullSpaceBasisIsOrthonormalAndAnnihilatedByJacobia
     const auto s = this->random_state();
     const auto J = s.arm.jacobian(s.q.template cast<Scalar>());
     const Mat<Scalar, N, N - 2> Z = null_space_basis(J);
-    EXPECT_TRUE(near_matrix(Z.transpose() * Z, Eigen::MatrixXd::Identity(N - 2, N - 2), this->tolerance()));
-    EXPECT_TRUE(near_matrix(J * Z, Eigen::MatrixXd::Zero(2, N - 2), this->tolerance(), max_abs(s.J)));
+    EXPECT_TRUE(
+        near_matrix(Z.transpose() * Z, Eigen::MatrixXd::Identity(N - 2, N - 2), this->tolerance()));
+    EXPECT_TRUE(
+        near_matrix(J * Z, Eigen::MatrixXd::Zero(2, N - 2), this->tolerance(), max_abs(s.J)));
     // Z Z^T is the projector I - J^+ J.
-    EXPECT_TRUE(near_matrix(Z * Z.transpose(), null_space_projector(J, pseudo_inverse(J).matrix), this->tolerance()));
+    EXPECT_TRUE(near_matrix(Z * Z.transpose(), null_space_projector(J, pseudo_inverse(J).matrix),
+                            this->tolerance()));
   }
 }
 
@@ -133,7 +140,8 @@ TYPED_TEST(PseudoInverseTest, DampedFallbackNearSingularityIsFiniteBoundedAndRep
   DampingConfig<Scalar> cfg;
   cfg.singular_value_threshold = Scalar(1e-2);
   for (const double bend : {0.0, 1e-7, 1e-5, 1e-4}) {
-    const Vec<double, N> q = representable<Scalar>(Vec<double, N>(Vec<double, N>::Constant(bend) + Vec<double, N>::Unit(0)));
+    const Vec<double, N> q = representable<Scalar>(
+        Vec<double, N>(Vec<double, N>::Constant(bend) + Vec<double, N>::Unit(0)));
     const Vec<Scalar, N> qs = q.template cast<Scalar>();
     const auto J = arm.jacobian(qs);
     const auto p = pseudo_inverse(J, cfg);
@@ -174,7 +182,8 @@ TYPED_TEST(PseudoInverseTest, NullSpaceBasisAtTheOutstretchedArmIsStillANullSpac
   const auto J = arm.jacobian(q);
   const Mat<Scalar, N, N - 2> Z = null_space_basis(J);
   ASSERT_TRUE(Z.allFinite());
-  EXPECT_TRUE(near_matrix(Z.transpose() * Z, Eigen::MatrixXd::Identity(N - 2, N - 2), this->tolerance()));
+  EXPECT_TRUE(
+      near_matrix(Z.transpose() * Z, Eigen::MatrixXd::Identity(N - 2, N - 2), this->tolerance()));
   EXPECT_TRUE(near_matrix(J * Z, Eigen::MatrixXd::Zero(2, N - 2), this->tolerance(), 10.0));
 }
 
@@ -187,11 +196,13 @@ TEST(NullSpace3R, NullVectorIsTheSignedMinors) {
     const Vec<double, 3> q = random_vector<3>(rng, -3.2, 3.2);
     const double l1 = arm.links[0].length_m, l2 = arm.links[1].length_m, l3 = arm.links[2].length_m;
     const double S2 = std::sin(q[1]), S3 = std::sin(q[2]), S23 = std::sin(q[1] + q[2]);
-    const double d12 = l1 * l2 * S2 + l1 * l3 * S23, d13 = l1 * l3 * S23 + l2 * l3 * S3, d23 = l2 * l3 * S3;
+    const double d12 = l1 * l2 * S2 + l1 * l3 * S23, d13 = l1 * l3 * S23 + l2 * l3 * S3,
+                 d23 = l2 * l3 * S3;
     const Eigen::Vector3d v(d23, -d13, d12);
     if (v.norm() < 1e-3) continue;
     const auto J = arm.jacobian(q);
-    EXPECT_TRUE(near_matrix(J * v, Eigen::Vector2d::Zero(), 1e-12, v.norm()));  // independent of the class's basis
+    EXPECT_TRUE(near_matrix(J * v, Eigen::Vector2d::Zero(), 1e-12,
+                            v.norm()));  // independent of the class's basis
     const Vec<double, 3> z = null_space_basis(J).col(0);
     EXPECT_TRUE(near_matrix(z, v.normalized(), 1e-12)) << "direction and sign";
   }
@@ -241,7 +252,8 @@ class WidePseudoInverse : public ::testing::Test {
   }
 };
 // (M, N) = (4, 5) and (6, 7) (the Panda's pose task), double and float.
-using WideCases = ::testing::Types<ArmCase<5, double>, ArmCase<7, double>, ArmCase<5, float>, ArmCase<7, float>>;
+using WideCases =
+    ::testing::Types<ArmCase<5, double>, ArmCase<7, double>, ArmCase<5, float>, ArmCase<7, float>>;
 TYPED_TEST_SUITE(WidePseudoInverse, WideCases);
 
 // Well away from sigma_0: the undamped J^T (J J^T)^-1, equal to the SVD pseudoinverse, and a
@@ -257,7 +269,8 @@ TYPED_TEST(WidePseudoInverse, AboveTheThresholdIsTheSvdPseudoInverseWithABounded
     EXPECT_FALSE(p.damped);
     EXPECT_TRUE(near_matrix(p.matrix, svd_pinv_rank(Jd, M), this->tolerance(), 1.0 / true_min));
     EXPECT_LE(static_cast<double>(p.sigma_min), true_min * (1 + this->tolerance()));
-    EXPECT_GE(static_cast<double>(p.sigma_min), true_min / std::sqrt(double(M)) * (1 - this->tolerance()));
+    EXPECT_GE(static_cast<double>(p.sigma_min),
+              true_min / std::sqrt(double(M)) * (1 - this->tolerance()));
   }
 }
 
@@ -278,7 +291,8 @@ TYPED_TEST(WidePseudoInverse, NearTheThresholdSigmaMinIsExactAndDecidesTheDampin
       EXPECT_EQ(p.damped, true_min < 0.05) << smallest;
       const double lambda2 = std::max(0.0, 0.05 * 0.05 - true_min * true_min);
       const Eigen::MatrixXd G = Jd * Jd.transpose() + lambda2 * Eigen::MatrixXd::Identity(M, M);
-      EXPECT_TRUE(near_matrix(p.matrix, Jd.transpose() * G.inverse(), this->tolerance() * 10, 1.0 / 0.05))
+      EXPECT_TRUE(
+          near_matrix(p.matrix, Jd.transpose() * G.inverse(), this->tolerance() * 10, 1.0 / 0.05))
           << smallest;
     }
   }
@@ -291,7 +305,8 @@ TYPED_TEST(WidePseudoInverse, InertiaWeightedInverseMatchesEquation2) {
   for (int trial = 0; trial < 20; ++trial) {
     const auto J = this->jacobian(0.3);
     const Eigen::MatrixXd Jd = J.template cast<double>();
-    const Eigen::MatrixXd B = with_singular_values<N, N>(this->rng_, this->sigmas(0.5).homogeneous());
+    const Eigen::MatrixXd B =
+        with_singular_values<N, N>(this->rng_, this->sigmas(0.5).homogeneous());
     const Eigen::MatrixXd mass = B * B.transpose() + 0.5 * Eigen::MatrixXd::Identity(N, N);
     const Mat<S, N, N> mass_s = mass.template cast<S>();
     const auto p = inertia_weighted_pseudo_inverse(J, mass_s);
@@ -299,18 +314,22 @@ TYPED_TEST(WidePseudoInverse, InertiaWeightedInverseMatchesEquation2) {
     // The mass rounded to S, so that float compares with the matrix it was given.
     const Eigen::MatrixXd Mi = mass_s.template cast<double>().inverse();
     const Eigen::MatrixXd expected = Mi * Jd.transpose() * (Jd * Mi * Jd.transpose()).inverse();
-    EXPECT_TRUE(near_matrix(p.matrix, expected, this->tolerance() * 10, expected.cwiseAbs().maxCoeff()));
+    EXPECT_TRUE(
+        near_matrix(p.matrix, expected, this->tolerance() * 10, expected.cwiseAbs().maxCoeff()));
   }
 }
 
 TEST(Cholesky, FactorsAndInvertsAndRejectsWhatIsNotPositiveDefinite) {
   std::mt19937 rng(9u);
-  const Eigen::MatrixXd B = with_singular_values<6, 6>(rng, Eigen::VectorXd::LinSpaced(6, 0.2, 2.0));
+  const Eigen::MatrixXd B =
+      with_singular_values<6, 6>(rng, Eigen::VectorXd::LinSpaced(6, 0.2, 2.0));
   const Mat<double, 6, 6> G = B * B.transpose();
   Mat<double, 6, 6> L;
   ASSERT_TRUE((cholesky<double, 6>(G, L)));
-  EXPECT_TRUE(near_matrix(L, Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(G)).matrixL().toDenseMatrix(), 1e-12));
-  EXPECT_TRUE(near_matrix(lower_triangular_inverse<double, 6>(L) * L, Eigen::MatrixXd::Identity(6, 6), 1e-12));
+  EXPECT_TRUE(near_matrix(
+      L, Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(G)).matrixL().toDenseMatrix(), 1e-12));
+  EXPECT_TRUE(near_matrix(lower_triangular_inverse<double, 6>(L) * L,
+                          Eigen::MatrixXd::Identity(6, 6), 1e-12));
   Mat<double, 6, 6> indefinite = G;
   indefinite(3, 3) = -1.0;
   EXPECT_FALSE((cholesky<double, 6>(indefinite, L)));

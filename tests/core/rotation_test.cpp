@@ -31,10 +31,12 @@ static_assert(Transform3<double>::from_xyz_rpy(1, 2, 3, 0, 0, ct::kPi / 2).R[1] 
 // A whole model is a constant expression.
 constexpr SerialChain<7, double> kPanda = models::panda_chain<double>();
 static_assert(kPanda.joints[0].origin.p[2] == 0.333 && kPanda.tool.p[2] == 0.107);
-static_assert(kPanda.joints[3].origin.R[4] < 1e-15 && kPanda.joints[3].origin.R[4] > -1e-15);  // cos(pi/2)
+static_assert(kPanda.joints[3].origin.R[4] < 1e-15 &&
+              kPanda.joints[3].origin.R[4] > -1e-15);  // cos(pi/2)
 
 Eigen::Matrix3d rot(const Eigen::Vector3d& r) {
-  return r.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(r.norm(), r.normalized())) : Eigen::Matrix3d::Identity();
+  return r.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(r.norm(), r.normalized()))
+                      : Eigen::Matrix3d::Identity();
 }
 
 Eigen::Vector3d random_unit(std::mt19937& rng) {
@@ -79,8 +81,10 @@ TEST(ConstexprTrig, SinAndCosMatchTheCLibraryToAFewUlp) {
     EXPECT_EQ(ct::sin(x), ct::sin_cos(x).s);
     EXPECT_EQ(ct::cos(x), ct::sin_cos(x).c);
   }
-  std::printf("constexpr_trig vs std: [-10, 10] abs %.2f eps, rel %.2f eps; [-300, 300] abs %.2f eps, rel %.2f eps\n",
-              near.abs_eps, near.rel_eps, wide.abs_eps, wide.rel_eps);
+  std::printf(
+      "constexpr_trig vs std: [-10, 10] abs %.2f eps, rel %.2f eps; [-300, 300] abs %.2f eps, rel "
+      "%.2f eps\n",
+      near.abs_eps, near.rel_eps, wide.abs_eps, wide.rel_eps);
   RecordProperty("max_abs_error_eps_10", sci(near.abs_eps));
   RecordProperty("max_rel_error_eps_10", sci(near.rel_eps));
   RecordProperty("max_abs_error_eps_300", sci(wide.abs_eps));
@@ -195,10 +199,12 @@ TEST(OrientationError, SmallErrorsEqualTheHalfCrossProductForm) {
     const Eigen::Matrix3d Rd = rot(delta) * R;
     const Vec<double, 3> e = orientation_error<double>(Rd, R);
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
-    for (int c = 0; c < 3; ++c) half += 0.5 * Eigen::Vector3d(R.col(c)).cross(Eigen::Vector3d(Rd.col(c)));
+    for (int c = 0; c < 3; ++c)
+      half += 0.5 * Eigen::Vector3d(R.col(c)).cross(Eigen::Vector3d(Rd.col(c)));
     EXPECT_TRUE(near_matrix(e, delta, 1e-14));
     // sin(angle) axis exactly; |angle - sin(angle)| <= angle^3 / 6.
-    const Eigen::Vector3d sin_axis = angle > 0 ? Eigen::Vector3d(std::sin(angle) * delta / angle) : delta;
+    const Eigen::Vector3d sin_axis =
+        angle > 0 ? Eigen::Vector3d(std::sin(angle) * delta / angle) : delta;
     EXPECT_TRUE(near_matrix(half, sin_axis, 1e-15));
     EXPECT_LE((half - e).norm(), angle * angle * angle / 6 + 1e-15);
   }
@@ -212,19 +218,20 @@ TEST(Transform3, XyzRpyAndModifiedDhMatchEigensCompositions) {
   for (int t = 0; t < 500; ++t) {
     const double x = u(rng), y = u(rng), z = u(rng), roll = u(rng), pitch = u(rng), yaw = u(rng);
     const auto T = Transform3<double>::from_xyz_rpy(x, y, z, roll, pitch, yaw);
-    const Eigen::Matrix3d R =
-        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-            .toRotationMatrix();
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
     EXPECT_TRUE(near_matrix(T.rotation(), R, 1e-15));
     EXPECT_TRUE(near_matrix(T.translation(), Eigen::Vector3d(x, y, z), 0.0));
 
     // MDH: Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d) = origin * Rot_z(theta).
     const double a = u(rng), alpha = u(rng), d = u(rng), theta = u(rng);
     const auto D = Transform3<double>::from_mdh(a, alpha, d);
-    const Eigen::Isometry3d ref = Eigen::Isometry3d(Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX())) *
-                                  Eigen::Translation3d(a, 0, 0) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::Translation3d(0, 0, d);
+    const Eigen::Isometry3d ref =
+        Eigen::Isometry3d(Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX())) *
+        Eigen::Translation3d(a, 0, 0) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
+        Eigen::Translation3d(0, 0, d);
     Eigen::Isometry3d got = Eigen::Isometry3d::Identity();
     got.linear() = D.rotation();
     got.translation() = D.translation();

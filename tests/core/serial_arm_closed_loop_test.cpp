@@ -35,7 +35,7 @@ struct RunFigures {
   double peak_torque_Nm = 0;
   double smallest_minor = 1e300;    // over the run, of the kept 6 x 6 minors
   double smallest_final_minor = 0;  // at the last sample
-  int sign_changes = 0;             // kept minors whose sign differs between the first and the last sample
+  int sign_changes = 0;  // kept minors whose sign differs between the first and the last sample
 };
 
 Scenario<PandaPose> panda_line_scenario(double q135 = 0.0) {
@@ -58,7 +58,8 @@ RunFigures run(const Scenario<PandaPose>& sc, Method m, const std::string& start
     f.max_position_error_m = std::max(f.max_position_error_m, e.head<3>().norm());
     f.max_orientation_error_rad = std::max(f.max_orientation_error_rad, e.tail<3>().norm());
     f.final_position_error_m = e.head<3>().norm();
-    if (!is_fault(s.output.status)) f.peak_torque_Nm = std::max(f.peak_torque_Nm, s.output.torque_Nm.norm());
+    if (!is_fault(s.output.status))
+      f.peak_torque_Nm = std::max(f.peak_torque_Nm, s.output.torque_Nm.norm());
     sc.arm.compute_kinematics(d, s.state.dq_radps);
     const auto minor = minors<double, 6, 7>(d.J, sc.arm.minor_mask());
     if (s.index == 0) first_minors = minor;
@@ -72,14 +73,17 @@ RunFigures run(const Scenario<PandaPose>& sc, Method m, const std::string& start
   });
   for (int c = 0; c < 7; ++c) f.sign_changes += (first_minors[c] * last_minors[c] < 0) ? 1 : 0;
   std::printf(
-      "%-7s %-15s status %-17s samples %4d  max |e_p| %.3e m  max |e_o| %.3e rad  final |e_p| %.3e m  "
+      "%-7s %-15s status %-17s samples %4d  max |e_p| %.3e m  max |e_o| %.3e rad  final |e_p| %.3e "
+      "m  "
       "peak |tau| %.3g N m  smallest minor %.2e (at the end %.2e), %d sign changes\n",
-      start.c_str(), to_string(m), to_string(f.worst), f.samples, f.max_position_error_m, f.max_orientation_error_rad,
-      f.final_position_error_m, f.peak_torque_Nm, f.smallest_minor, f.smallest_final_minor, f.sign_changes);
+      start.c_str(), to_string(m), to_string(f.worst), f.samples, f.max_position_error_m,
+      f.max_orientation_error_rad, f.final_position_error_m, f.peak_torque_Nm, f.smallest_minor,
+      f.smallest_final_minor, f.sign_changes);
   const std::string p = start + "_" + to_string(m);
   ::testing::Test::RecordProperty(p + "_status", to_string(f.worst));
   ::testing::Test::RecordProperty(p + "_max_position_error_m", sci(f.max_position_error_m));
-  ::testing::Test::RecordProperty(p + "_max_orientation_error_rad", sci(f.max_orientation_error_rad));
+  ::testing::Test::RecordProperty(p + "_max_orientation_error_rad",
+                                  sci(f.max_orientation_error_rad));
   ::testing::Test::RecordProperty(p + "_peak_torque_Nm", sci(f.peak_torque_Nm));
   ::testing::Test::RecordProperty(p + "_smallest_minor", sci(f.smallest_minor));
   ::testing::Test::RecordProperty(p + "_sign_changes", f.sign_changes);
@@ -97,7 +101,8 @@ TEST(SerialArmClosedLoop, StartPoseIsNotSingular) {
     const auto d = minors<double, 6, 7>(J, sc.arm.minor_mask());
     for (int c = 0; c < 7; ++c) {
       if (q135 == 0.0 && c % 2 == 1) {
-        EXPECT_LT(std::abs(d[c]), 1e-15) << "minor without joint " << 7 - c << " at the planar start";
+        EXPECT_LT(std::abs(d[c]), 1e-15)
+            << "minor without joint " << 7 - c << " at the planar start";
       } else {
         EXPECT_GT(std::abs(d[c]), 1e-5) << "minor without joint " << 7 - c << ", q135 = " << q135;
       }
@@ -118,7 +123,8 @@ TEST(SerialArmClosedLoop, StartPoseIsNotSingular) {
 // crosses the minors' zeros whatever the null-space term does.
 TEST(SerialArmClosedLoop, ProposedLawTracksTheLineWithoutFault) {
   for (const double q135 : {0.0, 0.2}) {
-    const auto f = run(panda_line_scenario(q135), Method::kProposed, q135 == 0.0 ? "planar" : "generic");
+    const auto f =
+        run(panda_line_scenario(q135), Method::kProposed, q135 == 0.0 ? "planar" : "generic");
     EXPECT_FALSE(is_fault(f.worst)) << to_string(f.worst);
     EXPECT_EQ(f.samples, 1001);
     EXPECT_LT(f.max_position_error_m, 2e-3) << q135;
@@ -142,7 +148,8 @@ TEST(SerialArmClosedLoop, BaselinesTrackTheLineWithoutFault) {
       EXPECT_EQ(f.samples, 1001) << to_string(m);
       const bool loose = q135 != 0.0 && m != Method::kKhatib;
       EXPECT_LT(f.max_position_error_m, loose ? 5e-3 : 5e-5) << to_string(m) << " q135 = " << q135;
-      EXPECT_LT(f.max_orientation_error_rad, loose ? 3e-2 : 1e-4) << to_string(m) << " q135 = " << q135;
+      EXPECT_LT(f.max_orientation_error_rad, loose ? 3e-2 : 1e-4)
+          << to_string(m) << " q135 = " << q135;
       EXPECT_LT(f.peak_torque_Nm, loose ? 2e3 : 1e2) << to_string(m) << " q135 = " << q135;
     }
   }

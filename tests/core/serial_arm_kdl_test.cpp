@@ -106,8 +106,8 @@ struct Worst {
 
 // Compares every quantity over kStates random states (q within the limits, dq in [-2, 2] rad/s).
 template <int N>
-Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3>& mask3, const MinorMask<N, 6>& mask6,
-                       unsigned seed) {
+Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3>& mask3,
+                       const MinorMask<N, 6>& mask6, unsigned seed) {
   const SerialArm<N, 6, double> pose(chain, mask6);
   const SerialArm<N, 3, double> position(chain, mask3);
   const auto kdl = std::make_unique<KdlArm<N>>(chain);
@@ -132,8 +132,10 @@ Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3
     // C dq = N(q, dq) - G(q); the difference cancels G, so its rounding also scales with |G|.
     const Eigen::VectorXd C_kdl = kdl->coriolis(q, dq);
     const Vec<double, N> C = pose.bias_torque(q, dq) - G;
-    EXPECT_TRUE(near_matrix(C, C_kdl, kTolerance, std::max(max_abs(C_kdl), max_abs(G_kdl)))) << "C dq, state " << s;
-    w.coriolis = std::max(w.coriolis, max_abs(Eigen::VectorXd(C - C_kdl)) / std::max(max_abs(C_kdl), max_abs(G_kdl)));
+    EXPECT_TRUE(near_matrix(C, C_kdl, kTolerance, std::max(max_abs(C_kdl), max_abs(G_kdl))))
+        << "C dq, state " << s;
+    w.coriolis = std::max(
+        w.coriolis, max_abs(Eigen::VectorXd(C - C_kdl)) / std::max(max_abs(C_kdl), max_abs(G_kdl)));
 
     const Eigen::MatrixXd J_kdl = kdl->jacobian(q);
     const Mat<double, 6, N> J6 = pose.jacobian(q);
@@ -152,7 +154,8 @@ Worst compare_with_kdl(const SerialChain<N, double>& chain, const MinorMask<N, 3
     EXPECT_TRUE(near_matrix(T, T_kdl, kTolerance)) << "tool pose, state " << s;
     w.tool = std::max(w.tool, max_abs(Eigen::Matrix<double, 3, 4>(T - T_kdl)));
     // The position task's coordinates are the tool point.
-    EXPECT_TRUE(near_matrix(position.forward_kinematics(q), T_kdl.col(3), kTolerance)) << "x (M = 3), state " << s;
+    EXPECT_TRUE(near_matrix(position.forward_kinematics(q), T_kdl.col(3), kTolerance))
+        << "x (M = 3), state " << s;
   }
   return w;
 }
@@ -164,8 +167,10 @@ void record(const Worst& w) {
   ::testing::Test::RecordProperty("max_relative_error_jacobian_pose", sci(w.jacobian6));
   ::testing::Test::RecordProperty("max_relative_error_jacobian_position", sci(w.jacobian3));
   ::testing::Test::RecordProperty("max_abs_error_tool_pose", sci(w.tool));
-  std::printf("worst relative errors against KDL: M %.2e, C dq %.2e, G %.2e, J(6) %.2e, J(3) %.2e, tool %.2e\n", w.mass,
-              w.coriolis, w.gravity, w.jacobian6, w.jacobian3, w.tool);
+  std::printf(
+      "worst relative errors against KDL: M %.2e, C dq %.2e, G %.2e, J(6) %.2e, J(3) %.2e, tool "
+      "%.2e\n",
+      w.mass, w.coriolis, w.gravity, w.jacobian6, w.jacobian3, w.tool);
 }
 
 TEST(SerialArmKdl, PandaMatchesKdlMassCoriolisGravityAndJacobian) {

@@ -38,15 +38,16 @@ struct LoopFigures {
 // recorded inputs of the first (the law sees the same sequence as in closed loop, deterministic), so
 // that 10^6 steps fit in the test's time: the plant's RK4 costs four forward dynamics per cycle.
 template <typename Arm>
-LoopFigures closed_loop(const Scenario<Arm>& sc, const typename Arm::JointVector& singular_q, Method method, int steps,
-                        int segment, bool replay = false) {
+LoopFigures closed_loop(const Scenario<Arm>& sc, const typename Arm::JointVector& singular_q,
+                        Method method, int steps, int segment, bool replay = false) {
   using Scalar = typename Arm::Scalar;
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   LawConfig<Scalar, N> limited = sc.law;
   limited.limit_torque = true;
   limited.torque_limit_Nm.setConstant(Scalar(2));
-  AnyLaw<Arm> law(method, sc.arm, sc.law), law_limited(method, sc.arm, limited), law_singular(method, sc.arm, sc.law);
+  AnyLaw<Arm> law(method, sc.arm, sc.law), law_limited(method, sc.arm, limited),
+      law_singular(method, sc.arm, sc.law);
   const auto path = sc.path();
   typename Arm::Data plant;
   JointState<Arm> s;
@@ -108,7 +109,8 @@ template <typename Scalar>
 Scenario<SerialArm<7, 6, Scalar>> panda_pose_scenario() {
   Scenario<SerialArm<7, 6, Scalar>> sc;
   sc.arm = models::panda<6, Scalar>();
-  sc.q0_rad << Scalar(0), Scalar(-0.3), Scalar(0), Scalar(-2.2), Scalar(0), Scalar(2.0), Scalar(0.8);
+  sc.q0_rad << Scalar(0), Scalar(-0.3), Scalar(0), Scalar(-2.2), Scalar(0), Scalar(2.0),
+      Scalar(0.8);
   sc.accel_mps2 << Scalar(0), Scalar(0.3), Scalar(0), Scalar(0), Scalar(0), Scalar(0);
   sc.duration_s = Scalar(2);
   return sc;
@@ -128,8 +130,9 @@ void expect_clean(const LoopFigures& f, Method m, const char* what) {
   EXPECT_EQ(f.eigen_heap, 0) << what << " " << to_string(m);
   EXPECT_EQ(f.faults, 0) << what << " " << to_string(m) << ": the probe must watch regular steps";
   EXPECT_TRUE(f.finite) << what << " " << to_string(m);
-  std::printf("%s %-15s %8d steps: %ld operator new, %ld Eigen heap, %.2f s (%.2f us per cycle)\n", what, to_string(m),
-              f.steps, f.new_calls, f.eigen_heap, f.seconds, 1e6 * f.seconds / f.steps);
+  std::printf("%s %-15s %8d steps: %ld operator new, %ld Eigen heap, %.2f s (%.2f us per cycle)\n",
+              what, to_string(m), f.steps, f.new_calls, f.eigen_heap, f.seconds,
+              1e6 * f.seconds / f.steps);
 }
 
 // The Panda at q = 0 has axes 1, 3, 5 aligned: J loses rank (the damped fallback runs).
@@ -137,7 +140,8 @@ Vec<double, 7> panda_singular_pose() { return Vec<double, 7>::Zero(); }
 
 TEST(SerialArmNoAllocation, AMillionProposedStepsOnThePandaPoseTask) {
   const auto sc = panda_pose_scenario<double>();
-  const auto f = closed_loop(sc, panda_singular_pose(), Method::kProposed, 1'000'000, 1000, /*replay=*/true);
+  const auto f =
+      closed_loop(sc, panda_singular_pose(), Method::kProposed, 1'000'000, 1000, /*replay=*/true);
   expect_clean(f, Method::kProposed, "panda pose");
   RecordProperty("steps", f.steps);
   RecordProperty("seconds", sci(f.seconds));
@@ -148,8 +152,9 @@ TEST(SerialArmNoAllocation, AMillionProposedStepsOnThePandaPoseTask) {
 TEST(SerialArmNoAllocation, TheOtherLawsOnThePandaPoseTask) {
   const auto sc = panda_pose_scenario<double>();
   for (Method m : {Method::kKhatib, Method::kHollerbachSuh, Method::kRdc}) {
-    expect_clean(closed_loop(sc, panda_singular_pose(), m, 5000, m == Method::kHollerbachSuh ? 200 : 1000), m,
-                 "panda pose");
+    expect_clean(
+        closed_loop(sc, panda_singular_pose(), m, 5000, m == Method::kHollerbachSuh ? 200 : 1000),
+        m, "panda pose");
   }
 }
 
@@ -168,8 +173,9 @@ TEST(SerialArmNoAllocation, EveryLawOnTheIiwaPositionTaskWithItsMask) {
 TEST(SerialArmNoAllocation, EveryLawOnTheFloatPandaPoseTask) {
   const auto sc = panda_pose_scenario<float>();
   for (Method m : kAllMethods) {
-    expect_clean(closed_loop(sc, Vec<float, 7>::Zero(), m, 3000, m == Method::kHollerbachSuh ? 200 : 1000), m,
-                 "float panda pose");
+    expect_clean(
+        closed_loop(sc, Vec<float, 7>::Zero(), m, 3000, m == Method::kHollerbachSuh ? 200 : 1000),
+        m, "float panda pose");
   }
 }
 

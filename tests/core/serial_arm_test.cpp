@@ -16,8 +16,8 @@
 //   eps |x| / h ~ 2e-10; asserted 1e-8.
 //   M as the Hessian of T: exact up to rounding, 1e-12. N by Lagrange with h = 1e-5 on M ~ 1 kg m^2:
 //   rounding 1e-16 / 1e-5 ~ 1e-11 relative, truncation h^2 ~ 1e-10; asserted 1e-7.
-#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/core/spatial/serial_arm.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 
 #include <gtest/gtest.h>
 
@@ -80,11 +80,13 @@ TEST(SerialArmKinematics, ForwardKinematicsMatchesAnIndependentComposition) {
       const Eigen::Vector3d r = d.x.tail<3>();
       EXPECT_LE(r.norm(), M_PI + 1e-12);
       const Eigen::Matrix3d R_of_r =
-          r.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(r.norm(), r.normalized())) : Eigen::Matrix3d::Identity();
+          r.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(r.norm(), r.normalized()))
+                       : Eigen::Matrix3d::Identity();
       EXPECT_TRUE(near_matrix(R_of_r, ref.R_tool, 1e-13)) << name;
       worst = std::max(worst, max_abs(Eigen::Vector3d(d.p_tool - ref.p_tool)));
       // The position task's x is the same point.
-      EXPECT_TRUE(near_matrix(SerialArm<7, 3>(chain).forward_kinematics(q), ref.p_tool, 1e-14)) << name;
+      EXPECT_TRUE(near_matrix(SerialArm<7, 3>(chain).forward_kinematics(q), ref.p_tool, 1e-14))
+          << name;
     }
   }
   RecordProperty("max_abs_error_tool_position_m", sci(worst));
@@ -117,7 +119,8 @@ TEST(SerialArmKinematics, JacobianIsTheDerivativeOfTheToolPose) {
 }
 
 template <int M>
-double check_partials_and_jdot(const SerialChain<7, double>& chain, const std::string& name, unsigned seed) {
+double check_partials_and_jdot(const SerialChain<7, double>& chain, const std::string& name,
+                               unsigned seed) {
   const SerialArm<7, M> arm(chain);
   const double h = 1e-6;
   std::mt19937 rng(seed);
@@ -136,10 +139,11 @@ double check_partials_and_jdot(const SerialChain<7, double>& chain, const std::s
     }
     // Jdot dq = d/dt J(q + t dq) dq at t = 0.
     const Eigen::VectorXd jdot_dq =
-        (arm.jacobian(Vec<double, 7>(q + h * dq)) - arm.jacobian(Vec<double, 7>(q - h * dq))) * Eigen::VectorXd(dq) /
-        (2 * h);
+        (arm.jacobian(Vec<double, 7>(q + h * dq)) - arm.jacobian(Vec<double, 7>(q - h * dq))) *
+        Eigen::VectorXd(dq) / (2 * h);
     const Vec<double, M> got = arm.jacobian_dot_qdot(q, dq);
-    EXPECT_TRUE(near_matrix(got, jdot_dq, 1e-8, max_abs(jdot_dq))) << name << " M=" << M << " Jdot dq";
+    EXPECT_TRUE(near_matrix(got, jdot_dq, 1e-8, max_abs(jdot_dq)))
+        << name << " M=" << M << " Jdot dq";
     worst = std::max(worst, relative_error(got, jdot_dq));
     // ... and it is sum_k dJ/dq_k dq_k.
     Mat<double, M, 7> Jdot = Mat<double, M, 7>::Zero();
@@ -169,7 +173,8 @@ SerialChain<N, double> spatial_from_planar(const PlanarArm<N, double>& a) {
   SerialChain<N, double> c;
   for (int i = 0; i < N; ++i) {
     auto& j = c.joints[i];
-    j.origin = Transform3<double>::from_xyz_rpy(i == 0 ? 0.0 : a.links[i - 1].length_m, 0, 0, 0, 0, 0);
+    j.origin =
+        Transform3<double>::from_xyz_rpy(i == 0 ? 0.0 : a.links[i - 1].length_m, 0, 0, 0, 0, 0);
     j.link.mass_kg = a.links[i].mass_kg;
     j.link.com_m = {a.links[i].com_m[0], a.links[i].com_m[1], 0.0};
     const double I = a.links[i].inertia_kgm2;
@@ -201,7 +206,8 @@ TEST(SerialArmPlanar, Planar4RWrittenAsASerialArmEqualsPlanarArm) {
     EXPECT_TRUE(near_matrix(jdot.head<2>(), planar.jacobian_dot_qdot(q, dq), 1e-12, max_abs(jdot)));
     const auto dJs = spatial.jacobian_partials(q);
     const auto dJp = planar.jacobian_partials(q);
-    for (int k = 0; k < 4; ++k) EXPECT_TRUE(near_matrix(dJs[k].topRows<2>(), dJp[k], 1e-13)) << "dJ/dq" << k;
+    for (int k = 0; k < 4; ++k)
+      EXPECT_TRUE(near_matrix(dJs[k].topRows<2>(), dJp[k], 1e-13)) << "dJ/dq" << k;
 
     const Mat<double, 4, 4> Ms = spatial.mass_matrix(q), Mp = planar.mass_matrix(q);
     EXPECT_TRUE(near_matrix(Ms, Mp, 1e-13, max_abs(Mp)));
@@ -209,7 +215,8 @@ TEST(SerialArmPlanar, Planar4RWrittenAsASerialArmEqualsPlanarArm) {
     EXPECT_TRUE(near_matrix(Gs, Gp, 1e-13, max_abs(Gp)));
     const Vec<double, 4> Ns = spatial.bias_torque(q, dq), Np = planar.bias_torque(q, dq);
     EXPECT_TRUE(near_matrix(Ns, Np, 1e-13, max_abs(Np)));
-    const Vec<double, 4> Ts = spatial.inverse_dynamics(q, dq, ddq), Tp = planar.inverse_dynamics(q, dq, ddq);
+    const Vec<double, 4> Ts = spatial.inverse_dynamics(q, dq, ddq),
+                         Tp = planar.inverse_dynamics(q, dq, ddq);
     EXPECT_TRUE(near_matrix(Ts, Tp, 1e-13, max_abs(Tp)));
     worst = std::max({worst, relative_error(Ms, Mp), relative_error(Gs, Gp), relative_error(Ns, Np),
                       relative_error(Ts, Tp), relative_error(J.topRows<2>(), planar.jacobian(q))});
@@ -266,7 +273,8 @@ TEST(SerialArmDynamics, BiasAndGravityTorquesMatchLagrangeEquations) {
       Eigen::VectorXd dV(7);
       for (int k = 0; k < 7; ++k) {
         const Vec<double, 7> e = h * Vec<double, 7>::Unit(k);
-        dV[k] = (ref_potential_energy<7>(chain, q + e) - ref_potential_energy<7>(chain, q - e)) / (2 * h);
+        dV[k] = (ref_potential_energy<7>(chain, q + e) - ref_potential_energy<7>(chain, q - e)) /
+                (2 * h);
       }
       const Vec<double, 7> G = arm.gravity_torque(q);
       EXPECT_TRUE(near_matrix(G, dV, 1e-7, max_abs(dV))) << name;
@@ -334,7 +342,8 @@ TEST(SerialArmDynamics, Rk4ConservesTheEnergyOfTheFreePandaToFourthOrder) {
     const double d1 = relative_drift(2000), d_half = relative_drift(4000);
     const double d8 = relative_drift(250), d4 = relative_drift(500);
     std::printf(
-        "free Panda, trial %d: E0 = %.4g J, relative drift %.2e (dt 1 ms), %.2e (0.5 ms); %.2e (8 ms) / "
+        "free Panda, trial %d: E0 = %.4g J, relative drift %.2e (dt 1 ms), %.2e (0.5 ms); %.2e (8 "
+        "ms) / "
         "%.2e (4 ms) = %.1f\n",
         trial, E0, d1, d_half, d8, d4, d8 / d4);
     RecordProperty("relative_drift_1ms_" + std::to_string(trial), sci(d1));
@@ -363,8 +372,8 @@ TEST(SerialArmFloat, FloatMatchesDoubleWithinTheRoundingBound) {
   const double u = std::numeric_limits<float>::epsilon() / 2;
   const double bound_J = 4 * 7 * u, bound_dyn = 10 * 7 * u;
   double worst_J = 0, worst_M = 0, worst_N = 0;
-  const std::pair<std::string, SerialChain<7, double>> arms[] = {{"panda", models::panda_chain<double>()},
-                                                                 {"iiwa14", models::iiwa14_chain<double>()}};
+  const std::pair<std::string, SerialChain<7, double>> arms[] = {
+      {"panda", models::panda_chain<double>()}, {"iiwa14", models::iiwa14_chain<double>()}};
   for (const auto& [name, chain_d] : arms) {
     const SerialChain<7, float> chain_f = chain_d.cast<float>();
     const SerialArm<7, 6, float> af(chain_f);
@@ -385,8 +394,9 @@ TEST(SerialArmFloat, FloatMatchesDoubleWithinTheRoundingBound) {
       worst_N = std::max(worst_N, relative_error(af.bias_torque(qf, dqf), N));
     }
   }
-  std::printf("float vs double, worst relative to the largest entry: J %.2e, M %.2e, N %.2e (u = %.2e)\n", worst_J,
-              worst_M, worst_N, u);
+  std::printf(
+      "float vs double, worst relative to the largest entry: J %.2e, M %.2e, N %.2e (u = %.2e)\n",
+      worst_J, worst_M, worst_N, u);
   RecordProperty("max_relative_error_jacobian", sci(worst_J));
   RecordProperty("max_relative_error_mass", sci(worst_M));
   RecordProperty("max_relative_error_bias", sci(worst_N));
@@ -433,17 +443,22 @@ TEST(SerialArmModels, PandaFromMdhEqualsPandaFromUrdfXyzRpy) {
   struct Origin {
     double x, y, z, roll, pitch, yaw;
   };
-  constexpr Origin urdf[7] = {
-      {0, 0, 0.333, 0, 0, 0},       {0, 0, 0, -pi / 2, 0, 0},           {0, -0.316, 0, pi / 2, 0, 0},
-      {0.0825, 0, 0, pi / 2, 0, 0}, {-0.0825, 0.384, 0, -pi / 2, 0, 0}, {0, 0, 0, pi / 2, 0, 0},
-      {0.088, 0, 0, pi / 2, 0, 0}};
+  constexpr Origin urdf[7] = {{0, 0, 0.333, 0, 0, 0},
+                              {0, 0, 0, -pi / 2, 0, 0},
+                              {0, -0.316, 0, pi / 2, 0, 0},
+                              {0.0825, 0, 0, pi / 2, 0, 0},
+                              {-0.0825, 0.384, 0, -pi / 2, 0, 0},
+                              {0, 0, 0, pi / 2, 0, 0},
+                              {0.088, 0, 0, pi / 2, 0, 0}};
   const SerialChain<7, double> mdh = models::panda_chain<double>();
   SerialChain<7, double> xyz_rpy = mdh;
   for (int i = 0; i < 7; ++i) {
     const Origin& o = urdf[i];
-    xyz_rpy.joints[i].origin = Transform3<double>::from_xyz_rpy(o.x, o.y, o.z, o.roll, o.pitch, o.yaw);
+    xyz_rpy.joints[i].origin =
+        Transform3<double>::from_xyz_rpy(o.x, o.y, o.z, o.roll, o.pitch, o.yaw);
   }
-  xyz_rpy.tool = Transform3<double>::from_xyz_rpy(0, 0, 0.107, 0, 0, 0);  // panda_joint8 (the flange)
+  xyz_rpy.tool =
+      Transform3<double>::from_xyz_rpy(0, 0, 0.107, 0, 0, 0);  // panda_joint8 (the flange)
   const SerialArm<7, 6> a(mdh), b(xyz_rpy);
   std::mt19937 rng(15u);
   double worst = 0;
@@ -458,8 +473,8 @@ TEST(SerialArmModels, PandaFromMdhEqualsPandaFromUrdfXyzRpy) {
     }
     EXPECT_TRUE(near_matrix(da.R_tool, db.R_tool, 1e-14));
     EXPECT_TRUE(near_matrix(da.p_tool, db.p_tool, 1e-14));
-    worst = std::max(
-        {worst, max_abs(Eigen::Vector3d(da.p_tool - db.p_tool)), max_abs(Eigen::Matrix3d(da.R_tool - db.R_tool))});
+    worst = std::max({worst, max_abs(Eigen::Vector3d(da.p_tool - db.p_tool)),
+                      max_abs(Eigen::Matrix3d(da.R_tool - db.R_tool))});
   }
   RecordProperty("max_abs_error", sci(worst));
 }

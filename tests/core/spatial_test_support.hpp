@@ -67,7 +67,8 @@ inline Eigen::Matrix3d ref_inertia(const LinkInertia<double>& l) {
 }
 
 template <int N>
-double ref_kinetic_energy(const SerialChain<N, double>& chain, const Vec<double, N>& q, const Vec<double, N>& dq) {
+double ref_kinetic_energy(const SerialChain<N, double>& chain, const Vec<double, N>& q,
+                          const Vec<double, N>& dq) {
   const RefFrames<N> f = ref_frames<N>(chain, q);
   double T = 0;
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
@@ -99,9 +100,10 @@ Eigen::MatrixXd ref_mass(const SerialChain<N, double>& chain, const Vec<double, 
   for (int j = 0; j < N; ++j) {
     for (int k = 0; k < N; ++k) {
       const Vec<double, N> ej = Vec<double, N>::Unit(j), ek = Vec<double, N>::Unit(k);
-      M(j, k) = (ref_kinetic_energy<N>(chain, q, ej + ek) - ref_kinetic_energy<N>(chain, q, ej - ek) -
-                 ref_kinetic_energy<N>(chain, q, -ej + ek) + ref_kinetic_energy<N>(chain, q, -ej - ek)) /
-                4.0;
+      M(j, k) =
+          (ref_kinetic_energy<N>(chain, q, ej + ek) - ref_kinetic_energy<N>(chain, q, ej - ek) -
+           ref_kinetic_energy<N>(chain, q, -ej + ek) + ref_kinetic_energy<N>(chain, q, -ej - ek)) /
+          4.0;
     }
   }
   return M;
@@ -109,16 +111,20 @@ Eigen::MatrixXd ref_mass(const SerialChain<N, double>& chain, const Vec<double, 
 
 // N(theta, dtheta) = Mdot dtheta - dT/dtheta + dV/dtheta (Lagrange), central differences with step h.
 template <int N>
-Eigen::VectorXd ref_bias(const SerialChain<N, double>& chain, const Vec<double, N>& q, const Vec<double, N>& dq,
-                         double h = 1e-5) {
+Eigen::VectorXd ref_bias(const SerialChain<N, double>& chain, const Vec<double, N>& q,
+                         const Vec<double, N>& dq, double h = 1e-5) {
   const Eigen::VectorXd dqx = dq;
-  const Eigen::VectorXd Mdot_dq =
-      (ref_mass<N>(chain, Vec<double, N>(q + h * dq)) - ref_mass<N>(chain, Vec<double, N>(q - h * dq))) * dqx / (2 * h);
+  const Eigen::VectorXd Mdot_dq = (ref_mass<N>(chain, Vec<double, N>(q + h * dq)) -
+                                   ref_mass<N>(chain, Vec<double, N>(q - h * dq))) *
+                                  dqx / (2 * h);
   Eigen::VectorXd out(N);
   for (int k = 0; k < N; ++k) {
     const Vec<double, N> e = h * Vec<double, N>::Unit(k);
-    const double dT = (ref_kinetic_energy<N>(chain, q + e, dq) - ref_kinetic_energy<N>(chain, q - e, dq)) / (2 * h);
-    const double dV = (ref_potential_energy<N>(chain, q + e) - ref_potential_energy<N>(chain, q - e)) / (2 * h);
+    const double dT =
+        (ref_kinetic_energy<N>(chain, q + e, dq) - ref_kinetic_energy<N>(chain, q - e, dq)) /
+        (2 * h);
+    const double dV =
+        (ref_potential_energy<N>(chain, q + e) - ref_potential_energy<N>(chain, q - e)) / (2 * h);
     out[k] = Mdot_dq[k] - dT + dV;
   }
   return out;
@@ -146,20 +152,22 @@ SerialChain<N, double> random_chain(std::mt19937& rng) {
   SerialChain<N, double> c;
   for (int i = 0; i < N; ++i) {
     auto& j = c.joints[i];
-    j.origin = Transform3<double>::from_xyz_rpy(0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng), 3 * u(rng), 1.5 * u(rng),
-                                                3 * u(rng));
+    j.origin = Transform3<double>::from_xyz_rpy(0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng),
+                                                3 * u(rng), 1.5 * u(rng), 3 * u(rng));
     if (i % 2 == 1) {
       const Eigen::Vector3d a = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
       j.axis = {a.x(), a.y(), a.z()};
     }
     j.link.mass_kg = 1.0 + 0.9 * u(rng);
     j.link.com_m = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
-    const Eigen::Matrix3d Q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    const Eigen::Matrix3d Q =
+        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     const Eigen::Vector3d d(0.02 + 0.01 * u(rng), 0.02 + 0.01 * u(rng), 0.01 + 0.005 * u(rng));
     const Eigen::Matrix3d I = Q * d.asDiagonal() * Q.transpose();
     j.link.inertia_kgm2 = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
   }
-  c.tool = Transform3<double>::from_xyz_rpy(0.05 * u(rng), 0.05 * u(rng), 0.1, u(rng), u(rng), u(rng));
+  c.tool =
+      Transform3<double>::from_xyz_rpy(0.05 * u(rng), 0.05 * u(rng), 0.1, u(rng), u(rng), u(rng));
   const Eigen::Vector3d g = 9.81 * Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), -1.0).normalized();
   c.gravity_mps2 = {g.x(), g.y(), g.z()};
   return c;

@@ -66,11 +66,13 @@ Vec<double, binomial(7, M)> ref_largest_ratios(const SerialChain<7, double>& cha
 }
 
 template <int M>
-void check_arm(const SerialArm<7, M>& arm, const MinorMask<7, M>& shipped, int expected_left_out, const char* name) {
+void check_arm(const SerialArm<7, M>& arm, const MinorMask<7, M>& shipped, int expected_left_out,
+               const char* name) {
   const MinorMask<7, M> found = find_structural_zeros(arm);
-  EXPECT_TRUE(found == shipped) << name << " M = " << M << ": found " << describe(found) << ", shipped "
-                                << describe(shipped);
-  EXPECT_EQ(found.kCount - found.kept_count(), expected_left_out) << name << " M = " << M << ": " << describe(found);
+  EXPECT_TRUE(found == shipped) << name << " M = " << M << ": found " << describe(found)
+                                << ", shipped " << describe(shipped);
+  EXPECT_EQ(found.kCount - found.kept_count(), expected_left_out)
+      << name << " M = " << M << ": " << describe(found);
   // The two sides of the threshold are far apart: by the library's own sampling ...
   const auto ratios = largest_minor_ratios(arm);
   // ... and by the test's (other poses, other RNG, reference Jacobian).
@@ -88,13 +90,15 @@ void check_arm(const SerialArm<7, M>& arm, const MinorMask<7, M>& shipped, int e
     }
   }
   std::printf(
-      "%s M = %d: left out %s(%d of %d); largest ratio of a left-out minor %.1e, smallest largest ratio "
+      "%s M = %d: left out %s(%d of %d); largest ratio of a left-out minor %.1e, smallest largest "
+      "ratio "
       "of a kept one %.1e\n",
-      name, M, describe(found).c_str(), found.kCount - found.kept_count(), found.kCount, largest_zero, smallest_kept);
-  ::testing::Test::RecordProperty(std::string(name) + "_M" + std::to_string(M) + "_largest_zero_ratio",
-                                  sci(largest_zero));
-  ::testing::Test::RecordProperty(std::string(name) + "_M" + std::to_string(M) + "_smallest_kept_ratio",
-                                  sci(smallest_kept));
+      name, M, describe(found).c_str(), found.kCount - found.kept_count(), found.kCount,
+      largest_zero, smallest_kept);
+  ::testing::Test::RecordProperty(
+      std::string(name) + "_M" + std::to_string(M) + "_largest_zero_ratio", sci(largest_zero));
+  ::testing::Test::RecordProperty(
+      std::string(name) + "_M" + std::to_string(M) + "_smallest_kept_ratio", sci(smallest_kept));
 }
 
 TEST(StructuralZeros, PandaPositionTaskLeavesOutSixteenOfThirtyFive) {
@@ -117,7 +121,8 @@ TEST(StructuralZeros, IiwaPositionTaskLeavesOutSeventeen) {
   const MinorMask<7, 3> mask = models::iiwa14_minor_mask<3>();
   for (int c = 0; c < mask.kCount; ++c) {
     const auto& s = Subsets<7, 3>::kAll[c];
-    const bool structural = (s == std::array<int, 3>{0, 1, 2}) || (s == std::array<int, 3>{2, 3, 4}) || s[2] == 6;
+    const bool structural =
+        (s == std::array<int, 3>{0, 1, 2}) || (s == std::array<int, 3>{2, 3, 4}) || s[2] == 6;
     EXPECT_EQ(mask.kept[c], !structural) << c;
   }
 }
@@ -145,7 +150,8 @@ TEST(StructuralZeros, AMinorZeroOnlyAtSomePosesStaysIn) {
     EXPECT_LT(std::abs(d[c]) / L6, 1e-14) << "minor without joint " << 7 - c;
     EXPECT_TRUE(arm.minor_mask().kept[c]) << "minor without joint " << 7 - c << " must stay in";
   }
-  for (int c : {0, 2, 4, 6}) EXPECT_GT(std::abs(d[c]) / L6, 1e-5) << "minor without joint " << 7 - c;
+  for (int c : {0, 2, 4, 6})
+    EXPECT_GT(std::abs(d[c]) / L6, 1e-5) << "minor without joint " << 7 - c;
   const double det_JJt = Mat<double, 6, 6>(J * J.transpose()).determinant();
   EXPECT_NEAR(det_JJt, 6.4e-3, 0.1e-3);  // ARMS.md
   EXPECT_LT((minor_measure<double, 7, 7, 6>(d, arm.minor_mask())), 1e-6 * L6);
@@ -175,7 +181,8 @@ TEST(StructuralZeros, KeptMinorsGiveANonZeroMeasureWhereThePlainProductIsZero) {
     const auto all = minors<double, 6, 7>(J);
     double plain = 1;  // prod_c |minor_c| / L^6, every minor
     for (int c = 0; c < 7; ++c) plain *= std::abs(all[c]) / L6;
-    const double H = minor_measure<double, 7, 7, 6>(minors<double, 6, 7>(J, arm.minor_mask()), arm.minor_mask());
+    const double H =
+        minor_measure<double, 7, 7, 6>(minors<double, 6, 7>(J, arm.minor_mask()), arm.minor_mask());
     EXPECT_LT(plain, 1e-20) << "trial " << t;
     EXPECT_GT(H / L6, 1e-8) << "trial " << t;
     EXPECT_EQ(arm.minor_mask().kept_count(), 6);

@@ -24,7 +24,8 @@ constexpr int kSamplesPerKind = 200;
 template <typename A, typename B>
 bool same_bytes(const A& a, const B& b) {
   static_assert(sizeof(typename A::Scalar) == sizeof(typename B::Scalar));
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * a.size()) == 0;
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * a.size()) == 0;
 }
 
 template <typename Scalar>
@@ -52,9 +53,9 @@ template <typename Scalar, int N, typename Input>
   if (reference.info() != fixed.info())
     return ::testing::AssertionFailure() << what << ", " << mode << ": info differs";
   if (!same_bytes(reference.eigenvalues(), fixed.eigenvalues()))
-    return ::testing::AssertionFailure() << what << ", " << mode << ": eigenvalues differ\nEigen "
-                                         << reference.eigenvalues().transpose() << "\nfixed "
-                                         << fixed.eigenvalues().transpose();
+    return ::testing::AssertionFailure()
+           << what << ", " << mode << ": eigenvalues differ\nEigen "
+           << reference.eigenvalues().transpose() << "\nfixed " << fixed.eigenvalues().transpose();
   if (vectors && !same_bytes(reference.eigenvectors(), fixed.eigenvectors()))
     return ::testing::AssertionFailure() << what << ", " << mode << ": eigenvectors differ\nEigen\n"
                                          << reference.eigenvectors() << "\nfixed\n"
@@ -74,18 +75,23 @@ void check_size(SplitMix64& rng) {
   for (int s = 0; s < kSamplesPerKind; ++s) {
     const std::string sample = " #" + std::to_string(s);
     // Random symmetric, magnitudes 1e-3 .. 7e3 (the solver scales by the largest coefficient).
-    const double magnitude = 1e-3 * static_cast<double>(1 + s % 7) * (s % 3 == 0 ? 1.0 : s % 3 == 1 ? 1e3 : 1e6);
+    const double magnitude = 1e-3 * static_cast<double>(1 + s % 7) *
+                             (s % 3 == 0   ? 1.0
+                              : s % 3 == 1 ? 1e3
+                                           : 1e6);
     const Mat<Scalar, N, N> B = random_matrix<Scalar, N, N>(rng, magnitude);
     const Mat<Scalar, N, N> A = B + B.transpose();
     expect_same<Scalar, N>(A, size + "random symmetric" + sample);
     // Only the lower triangle is read: an upper triangle of noise must not matter to either.
-    expect_same<Scalar, N>(Mat<Scalar, N, N>(B), size + "lower triangle of a non-symmetric B" + sample);
+    expect_same<Scalar, N>(Mat<Scalar, N, N>(B),
+                           size + "lower triangle of a non-symmetric B" + sample);
     // Gram matrices of a wide J (M = N - 1 .. 1 rows): positive semi-definite, rank M < N, as
     // null_space_basis passes J^T J (an expression) and smallest_eigenvalue an evaluated J J^T.
     const int rows = 1 + s % (N - 1 > 0 ? N - 1 : 1);
     Mat<Scalar, N, N> J = Mat<Scalar, N, N>::Zero();
     J.topRows(rows) = random_matrix<Scalar, N, N>(rng, 1.0).topRows(rows);
-    expect_same<Scalar, N>(J.transpose() * J, size + "J^T J expression, rank " + std::to_string(rows) + sample);
+    expect_same<Scalar, N>(J.transpose() * J,
+                           size + "J^T J expression, rank " + std::to_string(rows) + sample);
     const Mat<Scalar, N, N> G = J * J.transpose();
     expect_same<Scalar, N>(G, size + "evaluated J J^T" + sample);
   }

@@ -18,7 +18,8 @@ TEST(StraightLineTrajectory, StartsAndEndsAtRestAlongAStraightLineWithBangBangAc
   EXPECT_EQ(at(0).position_m, start);
   EXPECT_EQ(at(0).velocity_mps, Eigen::Vector2d::Zero());
   EXPECT_EQ(at(-1).position_m, start);
-  EXPECT_TRUE(near_matrix(at(T).position_m, start + a * T * T / 4, 1e-15, 10));  // end = start + a T^2 / 4
+  EXPECT_TRUE(
+      near_matrix(at(T).position_m, start + a * T * T / 4, 1e-15, 10));  // end = start + a T^2 / 4
   EXPECT_TRUE(near_matrix(path.end_m(), start + a * T * T / 4, 1e-15, 10));
   EXPECT_EQ(at(T).velocity_mps, Eigen::Vector2d::Zero());
   EXPECT_EQ(at(T + 1).position_m, at(T).position_m);
@@ -27,7 +28,8 @@ TEST(StraightLineTrajectory, StartsAndEndsAtRestAlongAStraightLineWithBangBangAc
   for (const double tc : {0.0, half, T}) {
     const double e = 1e-9;
     EXPECT_TRUE(near_matrix(at(tc - e).position_m, at(tc + e).position_m, 1e-8)) << "t = " << tc;
-    EXPECT_TRUE(near_matrix(at(tc - e).velocity_mps, at(tc + e).velocity_mps, 1e-8)) << "t = " << tc;
+    EXPECT_TRUE(near_matrix(at(tc - e).velocity_mps, at(tc + e).velocity_mps, 1e-8))
+        << "t = " << tc;
   }
   const Eigen::Vector2d u = a.normalized();
   for (int i = 1; i < 300; ++i) {
@@ -37,8 +39,10 @@ TEST(StraightLineTrajectory, StartsAndEndsAtRestAlongAStraightLineWithBangBangAc
     // Acceleration +a then -a; velocity and acceleration are the derivatives of the position.
     EXPECT_EQ(x.acceleration_mps2, t < half ? a : Eigen::Vector2d(-a)) << "t = " << t;
     const double h = 1e-5;
-    EXPECT_TRUE(near_matrix((at(t + h).position_m - at(t - h).position_m) / (2 * h), x.velocity_mps, 1e-8));
-    EXPECT_TRUE(near_matrix((at(t + h).velocity_mps - at(t - h).velocity_mps) / (2 * h), x.acceleration_mps2, 1e-7));
+    EXPECT_TRUE(
+        near_matrix((at(t + h).position_m - at(t - h).position_m) / (2 * h), x.velocity_mps, 1e-8));
+    EXPECT_TRUE(near_matrix((at(t + h).velocity_mps - at(t - h).velocity_mps) / (2 * h),
+                            x.acceleration_mps2, 1e-7));
     // Collinear: every point lies on the line through the start along a, moving forward.
     const Eigen::Vector2d d = x.position_m - start;
     EXPECT_NEAR(d.x() * u.y() - d.y() * u.x(), 0.0, 1e-12) << "t = " << t;
@@ -70,7 +74,8 @@ TEST(BackAndForthTrajectory, EachPassIsTheLineForthOrBackAndItRestsAtEveryTurn) 
   for (int k = 0; k <= kPasses; ++k) {
     const auto turn = path.at(k * T);
     EXPECT_TRUE(near_matrix(turn.velocity_mps, Eigen::Vector2d::Zero(), 1e-12)) << "turn " << k;
-    EXPECT_TRUE(near_matrix(turn.position_m, k % 2 == 0 ? start : forth.end_m(), 1e-12, 10)) << "turn " << k;
+    EXPECT_TRUE(near_matrix(turn.position_m, k % 2 == 0 ? start : forth.end_m(), 1e-12, 10))
+        << "turn " << k;
   }
   // Odd passes: the end is reached after the last pass, and held.
   EXPECT_TRUE(near_matrix(path.at(kPasses * T + 7).position_m, forth.end_m(), 1e-12, 10));
@@ -78,7 +83,8 @@ TEST(BackAndForthTrajectory, EachPassIsTheLineForthOrBackAndItRestsAtEveryTurn) 
   EXPECT_EQ(path.at(-1).position_m, start);
   // One pass is the line itself.
   const BackAndForthTrajectory<double, 2> once(forth, 1);
-  for (const double t : {0.0, 0.7, 1.5, 2.9, 3.0, 9.0}) EXPECT_EQ(once.at(t).position_m, forth.at(t).position_m) << t;
+  for (const double t : {0.0, 0.7, 1.5, 2.9, 3.0, 9.0})
+    EXPECT_EQ(once.at(t).position_m, forth.at(t).position_m) << t;
 }
 
 }  // namespace

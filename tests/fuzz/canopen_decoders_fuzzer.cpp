@@ -65,9 +65,12 @@ void check_units(Reader& r) {
   const DriveScaling s{r.u32(), r.u32(), r.u16()};
   Saturating<std::int16_t> p{7, true};
   const Status st = torque_Nm_to_permille(x, s, p);
-  if (s.rated_torque_mNm == 0) check(st == Status::kInvalidScaling && p.value == 7);
-  else if (x != x) check(st == Status::kNotFinite && p.value == 7);
-  else check(st == Status::kOk);
+  if (s.rated_torque_mNm == 0)
+    check(st == Status::kInvalidScaling && p.value == 7);
+  else if (x != x)
+    check(st == Status::kNotFinite && p.value == 7);
+  else
+    check(st == Status::kOk);
   Saturating<std::int32_t> inc{};
   (void)rad_to_increments(x, s, inc);
   T back{};
@@ -102,25 +105,34 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (auto& b : f.data) b = r.u8();
 
   // Every decoder, one by one.
-  check_decoder<NmtMessage>(f, [](const Frame& a, NmtMessage& m) { return decode_nmt(a, m); },
-                            [](const NmtMessage& m, Frame& a) { return encode_nmt(m, a); }, true);
-  check_decoder<Sync>(f, [](const Frame& a, Sync& m) { return decode_sync(a, m); },
-                      [](const Sync& m, Frame& a) { return encode_sync(m, a); }, true);
-  check_decoder<Heartbeat>(f, [](const Frame& a, Heartbeat& m) { return decode_heartbeat(a, m); },
-                           [](const Heartbeat& m, Frame& a) { return encode_heartbeat(m, a); }, true);
-  check_decoder<Emcy>(f, [](const Frame& a, Emcy& m) { return decode_emcy(a, m); },
-                      [](const Emcy& m, Frame& a) { return encode_emcy(m, a); }, true);
-  check_decoder<Rpdo1>(f, [](const Frame& a, Rpdo1& m) { return decode_rpdo1(a, m); },
-                       [](const Rpdo1& m, Frame& a) { return encode_rpdo1(m, a); }, true);
-  check_decoder<Tpdo1>(f, [](const Frame& a, Tpdo1& m) { return decode_tpdo1(a, m); },
-                       [](const Tpdo1& m, Frame& a) { return encode_tpdo1(m, a); }, true);
-  check_decoder<Tpdo2>(f, [](const Frame& a, Tpdo2& m) { return decode_tpdo2(a, m); },
-                       [](const Tpdo2& m, Frame& a) { return encode_tpdo2(m, a); }, true);
+  check_decoder<NmtMessage>(
+      f, [](const Frame& a, NmtMessage& m) { return decode_nmt(a, m); },
+      [](const NmtMessage& m, Frame& a) { return encode_nmt(m, a); }, true);
+  check_decoder<Sync>(
+      f, [](const Frame& a, Sync& m) { return decode_sync(a, m); },
+      [](const Sync& m, Frame& a) { return encode_sync(m, a); }, true);
+  check_decoder<Heartbeat>(
+      f, [](const Frame& a, Heartbeat& m) { return decode_heartbeat(a, m); },
+      [](const Heartbeat& m, Frame& a) { return encode_heartbeat(m, a); }, true);
+  check_decoder<Emcy>(
+      f, [](const Frame& a, Emcy& m) { return decode_emcy(a, m); },
+      [](const Emcy& m, Frame& a) { return encode_emcy(m, a); }, true);
+  check_decoder<Rpdo1>(
+      f, [](const Frame& a, Rpdo1& m) { return decode_rpdo1(a, m); },
+      [](const Rpdo1& m, Frame& a) { return encode_rpdo1(m, a); }, true);
+  check_decoder<Tpdo1>(
+      f, [](const Frame& a, Tpdo1& m) { return decode_tpdo1(a, m); },
+      [](const Tpdo1& m, Frame& a) { return encode_tpdo1(m, a); }, true);
+  check_decoder<Tpdo2>(
+      f, [](const Frame& a, Tpdo2& m) { return decode_tpdo2(a, m); },
+      [](const Tpdo2& m, Frame& a) { return encode_tpdo2(m, a); }, true);
   // SDO decoders ignore unspecified bytes, so the re-encoded frame may differ in them.
-  check_decoder<SdoRequest>(f, [](const Frame& a, SdoRequest& m) { return decode_sdo_request(a, m); },
-                            [](const SdoRequest& m, Frame& a) { return encode_sdo_request(m, a); }, false);
-  check_decoder<SdoResponse>(f, [](const Frame& a, SdoResponse& m) { return decode_sdo_response(a, m); },
-                             [](const SdoResponse& m, Frame& a) { return encode_sdo_response(m, a); }, false);
+  check_decoder<SdoRequest>(
+      f, [](const Frame& a, SdoRequest& m) { return decode_sdo_request(a, m); },
+      [](const SdoRequest& m, Frame& a) { return encode_sdo_request(m, a); }, false);
+  check_decoder<SdoResponse>(
+      f, [](const Frame& a, SdoResponse& m) { return decode_sdo_response(a, m); },
+      [](const SdoResponse& m, Frame& a) { return encode_sdo_response(m, a); }, false);
 
   // classify / decode agree with each other and leave the output alone on failure.
   NodeList<> nodes;
@@ -159,8 +171,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Frame req{};
   const std::uint8_t expected = static_cast<std::uint8_t>(r.u8() % 5);
   const bool upload = (expected & 1) != 0;
-  const Status started = upload ? client.start_upload(node == 0 ? 1 : node, minorctl::can::le::get_u16(f.data, 1), f.data[3], expected, 0, req)
-                                : client.start_download(node == 0 ? 1 : node, minorctl::can::le::get_u16(f.data, 1), f.data[3], f.data[4], 1, 0, req);
+  const Status started =
+      upload ? client.start_upload(node == 0 ? 1 : node, minorctl::can::le::get_u16(f.data, 1),
+                                   f.data[3], expected, 0, req)
+             : client.start_download(node == 0 ? 1 : node, minorctl::can::le::get_u16(f.data, 1),
+                                     f.data[3], f.data[4], 1, 0, req);
   check(started == Status::kOk);
   const SdoClientStep step = client.on_frame(f, tx);
   if (step.send) {
@@ -193,7 +208,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     DriveState decoded{};
-    check(decode_statusword(drive.statusword(), decoded) == Status::kOk && decoded == drive.state());
+    check(decode_statusword(drive.statusword(), decoded) == Status::kOk &&
+          decoded == drive.state());
     now += static_cast<std::uint32_t>(op) * 97u;
     const std::uint16_t cw = master.step((op & 8) ? word : drive.statusword(), now);
     check(cw == 0x0000 || cw == 0x0006 || cw == 0x0007 || cw == 0x000F || cw == 0x0080);

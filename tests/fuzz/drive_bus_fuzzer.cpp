@@ -46,8 +46,8 @@
 namespace {
 
 using namespace minorctl;
-using canopen::DriveState;
 using can::Frame;
+using canopen::DriveState;
 
 using minorctl::fuzz::check;
 using minorctl::fuzz::Reader;
@@ -64,36 +64,37 @@ struct JointVector {
 };
 
 enum Op : std::uint8_t {
-  kFrameToMaster,      // id u16, dlc u8 (unmasked), min(dlc, 8) data bytes
-  kFrameToDrive,       // arg: drive; the same operands
-  kAdvanceSmall,       // u8 * 16 us
-  kAdvance,            // u16 us
-  kAdvanceLarge,       // u32 us
+  kFrameToMaster,  // id u16, dlc u8 (unmasked), min(dlc, 8) data bytes
+  kFrameToDrive,   // arg: drive; the same operands
+  kAdvanceSmall,   // u8 * 16 us
+  kAdvance,        // u16 us
+  kAdvanceLarge,   // u32 us
   kBeginCycle,
-  kPoll,               // arg bit 0: cyclic
+  kPoll,  // arg bit 0: cyclic
   kStartConfiguration,
   kStartEnabling,
-  kSendTorques,        // one torque code per node; arg bit 0: then an override controlword u16
+  kSendTorques,  // one torque code per node; arg bit 0: then an override controlword u16
   kStartNodes,
-  kBroadcastNmt,       // arg: command
-  kBusEvent,           // u8: event
+  kBroadcastNmt,  // arg: command
+  kBusEvent,      // u8: event
   kArmTpdoTimeout,
-  kDriveBoot,          // arg: drive
-  kDriveLatch,         // arg: drive
-  kDriveTick,          // arg: drive
-  kDriveTpdo1,         // arg: drive; position i16, velocity i16
-  kDriveFault,         // arg: drive; EMCY code u16
-  kRoute,              // every queued frame to every other participant, until the bus is quiet
-  kRouteOne,           // arg: what happens to the oldest queued frame: deliver, drop, twice, to the back
-  kCycle,              // one lockstep cycle (SYNC, latch, TPDO1, RPDO1, ticks, poll); one torque code per node
+  kDriveBoot,   // arg: drive
+  kDriveLatch,  // arg: drive
+  kDriveTick,   // arg: drive
+  kDriveTpdo1,  // arg: drive; position i16, velocity i16
+  kDriveFault,  // arg: drive; EMCY code u16
+  kRoute,       // every queued frame to every other participant, until the bus is quiet
+  kRouteOne,    // arg: what happens to the oldest queued frame: deliver, drop, twice, to the back
+  kCycle,  // one lockstep cycle (SYNC, latch, TPDO1, RPDO1, ticks, poll); one torque code per node
   kOpCount,
 };
 
 // A torque code: the specials a controller may produce, or a plain value in N m.
 double torque_from_code(std::uint8_t c) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr std::array<double, 8> special{std::numeric_limits<double>::quiet_NaN(), kInf, -kInf, 1e300, -1e300,
-                                          std::numeric_limits<double>::denorm_min(), -0.0, 6553.5};
+  constexpr std::array<double, 8> special{
+      std::numeric_limits<double>::quiet_NaN(),  kInf, -kInf, 1e300, -1e300,
+      std::numeric_limits<double>::denorm_min(), -0.0, 6553.5};
   if (c & 0x80) return special[c & 7u];
   return (static_cast<int>(c) - 64) * 1.5;
 }
@@ -103,10 +104,13 @@ bool controlword_edge(DriveState from, DriveState to) {
   using enum DriveState;
   switch (from) {
     case kSwitchOnDisabled: return to == kReadyToSwitchOn;
-    case kReadyToSwitchOn: return to == kSwitchedOn || to == kOperationEnabled || to == kSwitchOnDisabled;
-    case kSwitchedOn: return to == kOperationEnabled || to == kReadyToSwitchOn || to == kSwitchOnDisabled;
+    case kReadyToSwitchOn:
+      return to == kSwitchedOn || to == kOperationEnabled || to == kSwitchOnDisabled;
+    case kSwitchedOn:
+      return to == kOperationEnabled || to == kReadyToSwitchOn || to == kSwitchOnDisabled;
     case kOperationEnabled:
-      return to == kSwitchedOn || to == kReadyToSwitchOn || to == kSwitchOnDisabled || to == kQuickStopActive;
+      return to == kSwitchedOn || to == kReadyToSwitchOn || to == kSwitchOnDisabled ||
+             to == kQuickStopActive;
     case kQuickStopActive: return to == kSwitchOnDisabled;
     case kFault: return to == kSwitchOnDisabled;
     case kNotReadyToSwitchOn:
@@ -126,18 +130,19 @@ enum DriveAct : std::uint8_t {
 
 struct DriveShadow {
   DriveState state = DriveState::kNotReadyToSwitchOn;
-  bool refresh_known = false;       // an RPDO timeout refresh has been seen
-  std::uint64_t refresh_us = 0;     // last RPDO1 used, NMT start, or SDO write of 0x6040
-  bool pending_known = false;       // the drive holds an RPDO1 the harness saw it take
+  bool refresh_known = false;    // an RPDO timeout refresh has been seen
+  std::uint64_t refresh_us = 0;  // last RPDO1 used, NMT start, or SDO write of 0x6040
+  bool pending_known = false;    // the drive holds an RPDO1 the harness saw it take
   std::int16_t pending_torque_permille = 0;
 };
 
 struct NodeShadow {
   canopen::NodePhase phase = canopen::NodePhase::kSilent;
   bool heartbeat_known = false;
-  std::uint64_t heartbeat_us = 0;   // last heartbeat delivered, or the moment the node was configured
+  std::uint64_t heartbeat_us =
+      0;  // last heartbeat delivered, or the moment the node was configured
   bool tpdo_known = false;
-  std::uint64_t tpdo_us = 0;        // last TPDO1 delivered, or arm_tpdo_timeout()
+  std::uint64_t tpdo_us = 0;  // last TPDO1 delivered, or arm_tpdo_timeout()
   // Duplicate-feedback bound: the largest sum of (TPDO1s - 1) over the finished cycles ending at the
   // last SYNC (0 for none), and the TPDO1s of the open cycle. The master's 8-cycle window can never
   // see more surplus than max_suffix + open - 1.
@@ -185,7 +190,8 @@ Setup read_setup(Reader& r) {
   for (std::size_t d = 0; d < kMaxDrives; ++d) {
     canopen::SimulatedDriveConfig& c = s.drives[d];
     c.node = static_cast<std::uint8_t>(d + 1);
-    if ((topology & 0x10) && d > 0 && d + 1 == s.drive_count) c.node = 1;  // two drives answer to node 1
+    if ((topology & 0x10) && d > 0 && d + 1 == s.drive_count)
+      c.node = 1;  // two drives answer to node 1
     c.heartbeat_ms = heartbeat_ms[(misc >> 5) & 3u];
     c.rpdo_timeout_us = (misc & 0x80) ? 2'000 : 20'000;
   }
@@ -204,7 +210,8 @@ class Harness {
       : drive_count_(s.drive_count),
         master_cfg_(s.master),
         master_(s.nodes, s.master),
-        drives_{canopen::SimulatedDrive{s.drives[0]}, canopen::SimulatedDrive{s.drives[1]}, canopen::SimulatedDrive{s.drives[2]}},
+        drives_{canopen::SimulatedDrive{s.drives[0]}, canopen::SimulatedDrive{s.drives[1]},
+                canopen::SimulatedDrive{s.drives[2]}},
         now_us_(s.start_us) {}
 
   void run(Reader& r) {
@@ -264,8 +271,9 @@ class Harness {
         break;
       case kBroadcastNmt: {
         constexpr std::array<canopen::NmtCommand, 5> cmds{
-            canopen::NmtCommand::kStart, canopen::NmtCommand::kStop, canopen::NmtCommand::kEnterPreOperational,
-            canopen::NmtCommand::kResetNode, canopen::NmtCommand::kResetCommunication};
+            canopen::NmtCommand::kStart, canopen::NmtCommand::kStop,
+            canopen::NmtCommand::kEnterPreOperational, canopen::NmtCommand::kResetNode,
+            canopen::NmtCommand::kResetCommunication};
         master_.broadcast_nmt(cmds[arg % cmds.size()], master_out_);
         after_master();
         break;
@@ -356,18 +364,21 @@ class Harness {
       const auto& n = master_.node(i);
       const std::uint64_t hb_age_us = now_us_ - s.heartbeat_us;
       const std::uint64_t tpdo_age_us = now_us_ - s.tpdo_us;
-      if (n.phase == canopen::NodePhase::kConfigured && s.heartbeat_known && hb_age_us < (1ull << 32) &&
-          hb_age_us > master_cfg_.heartbeat_timeout_us) {
+      if (n.phase == canopen::NodePhase::kConfigured && s.heartbeat_known &&
+          hb_age_us < (1ull << 32) && hb_age_us > master_cfg_.heartbeat_timeout_us) {
         must_fault = true;
       }
-      if (cyclic && s.tpdo_known && tpdo_age_us < (1ull << 32) && tpdo_age_us > master_cfg_.tpdo_timeout_us) {
+      if (cyclic && s.tpdo_known && tpdo_age_us < (1ull << 32) &&
+          tpdo_age_us > master_cfg_.tpdo_timeout_us) {
         must_fault = true;
       }
       if (!faulted_before && master_.fault().node == n.id) {
-        if (master_.fault().fault == canopen::BusFault::kHeartbeatLost && hb_age_us < (1ull << 32)) {
+        if (master_.fault().fault == canopen::BusFault::kHeartbeatLost &&
+            hb_age_us < (1ull << 32)) {
           check(s.heartbeat_known && hb_age_us > master_cfg_.heartbeat_timeout_us);
         }
-        if (master_.fault().fault == canopen::BusFault::kTpdoTimeout && tpdo_age_us < (1ull << 32)) {
+        if (master_.fault().fault == canopen::BusFault::kTpdoTimeout &&
+            tpdo_age_us < (1ull << 32)) {
           check(cyclic && s.tpdo_known && tpdo_age_us > master_cfg_.tpdo_timeout_us);
         }
       }
@@ -378,18 +389,21 @@ class Harness {
 
   void send_torques(int override_cw) {
     const std::size_t first = master_out_.size();
-    const std::uint32_t saturated = master_.send_torques(torque_Nm_, now(), master_out_, override_cw);
+    const std::uint32_t saturated =
+        master_.send_torques(torque_Nm_, now(), master_out_, override_cw);
     check(saturated < (1u << master_.size()));
     check(master_out_.size() - first == master_.size() || master_out_.dropped() > 0);
     bool enabler_failed = false;
     for (std::size_t i = 0; i < master_.size() && first + i < master_out_.size(); ++i) {
       const auto& n = master_.node(i);
       canopen::Rpdo1 p;
-      check(canopen::decode_rpdo1(master_out_[first + i], p) == canopen::Status::kOk && p.node == n.id);
+      check(canopen::decode_rpdo1(master_out_[first + i], p) == canopen::Status::kOk &&
+            p.node == n.id);
       const double tau = torque_Nm_.v[i];
       const bool sat = (saturated >> i) & 1u;
       // A NaN torque, or a drive whose rated torque is unknown, is sent as zero.
-      if (std::isnan(tau) || n.scaling.rated_torque_mNm == 0) check(p.target_torque_permille == 0 && !sat);
+      if (std::isnan(tau) || n.scaling.rated_torque_mNm == 0)
+        check(p.target_torque_permille == 0 && !sat);
       if (tau > 0) check(p.target_torque_permille >= 0);
       if (tau < 0) check(p.target_torque_permille <= 0);
       if (std::isinf(tau) && n.scaling.rated_torque_mNm != 0) check(sat);
@@ -402,7 +416,8 @@ class Harness {
         const std::uint16_t cw = p.controlword;
         check(cw == 0x0000 || cw == 0x0006 || cw == 0x0007 || cw == 0x000F || cw == 0x0080);
         // Idle or failed: disable voltage, which takes the power stage off.
-        if (n.enabler.phase() == canopen::EnablePhase::kIdle || n.enabler.phase() == canopen::EnablePhase::kFailed) {
+        if (n.enabler.phase() == canopen::EnablePhase::kIdle ||
+            n.enabler.phase() == canopen::EnablePhase::kFailed) {
           check(cw == 0x0000);
         }
         if (n.enabler.phase() == canopen::EnablePhase::kEnabled) check(cw == 0x000F);
@@ -422,7 +437,8 @@ class Harness {
     check(!drive.has_pending_rpdo());
     if (had_pending) {
       // The drive applies what the RPDO1 commanded, and only while it may apply torque.
-      check(drive.applied_torque_permille() == (drive.torque_enabled() ? shadow_[d].pending_torque_permille : 0));
+      check(drive.applied_torque_permille() ==
+            (drive.torque_enabled() ? shadow_[d].pending_torque_permille : 0));
     } else {
       check(drive.applied_torque_permille() == before_permille);
     }
@@ -451,7 +467,8 @@ class Harness {
 
   void deliver_to_master(const Frame& f) {
     canopen::Message m;
-    const bool ok = canopen::decode(f, master_.nodes(), m) == canopen::Status::kOk && m.what.node_index >= 0;
+    const bool ok =
+        canopen::decode(f, master_.nodes(), m) == canopen::Status::kOk && m.what.node_index >= 0;
     master_.on_frame(f, now(), master_out_);
     if (ok) {
       check(static_cast<std::size_t>(m.what.node_index) < master_.size());
@@ -466,8 +483,8 @@ class Harness {
           s.tpdo_us = now_us_;
           ++s.open;
           // The duplicate-feedback fault needs that much surplus over the SYNCs: no false alarm.
-          if (master_.fault().fault == canopen::BusFault::kDuplicateFeedback && master_.fault().node == m.what.node &&
-              !faulted_before_step_) {
+          if (master_.fault().fault == canopen::BusFault::kDuplicateFeedback &&
+              master_.fault().node == m.what.node && !faulted_before_step_) {
             check(s.max_suffix + s.open - 1 >= master_cfg_.duplicate_feedback_frames);
           }
           break;
@@ -503,7 +520,8 @@ class Harness {
     if (canopen::decode_nmt(f, nmt) == canopen::Status::kOk && canopen::nmt_addresses(nmt, node)) {
       act = kReboot;
       // A reset reboots the drive, which forgets a received RPDO1.
-      if (nmt.command == canopen::NmtCommand::kResetNode || nmt.command == canopen::NmtCommand::kResetCommunication) {
+      if (nmt.command == canopen::NmtCommand::kResetNode ||
+          nmt.command == canopen::NmtCommand::kResetCommunication) {
         s.pending_known = false;
       }
     }
@@ -514,7 +532,8 @@ class Harness {
         s.refresh_us = now_us_;
       }
     }
-    if (f.id == static_cast<std::uint32_t>(canopen::FunctionCode::kRpdo1) + node && v == bus::RxVerdict::kUsed) {
+    if (f.id == static_cast<std::uint32_t>(canopen::FunctionCode::kRpdo1) + node &&
+        v == bus::RxVerdict::kUsed) {
       canopen::Rpdo1 p;
       check(canopen::decode_rpdo1(f, p) == canopen::Status::kOk);
       s.pending_known = true;
@@ -522,7 +541,8 @@ class Harness {
       s.refresh_known = true;
       s.refresh_us = now_us_;
     }
-    if (nmt_before != canopen::NmtState::kOperational && drive.nmt_state() == canopen::NmtState::kOperational) {
+    if (nmt_before != canopen::NmtState::kOperational &&
+        drive.nmt_state() == canopen::NmtState::kOperational) {
       s.refresh_known = true;
       s.refresh_us = now_us_;
     }
@@ -593,13 +613,15 @@ class Harness {
       if ((act & kControlword) && controlword_edge(before, after)) ok = true;
       if ((act & kReboot) && after == DriveState::kSwitchOnDisabled) ok = true;
       if ((act & kFaults) && after == DriveState::kFault) ok = true;
-      if ((act & kTicks) && before == DriveState::kOperationEnabled && after == DriveState::kFault) ok = true;
+      if ((act & kTicks) && before == DriveState::kOperationEnabled && after == DriveState::kFault)
+        ok = true;
       check(ok);
       // Operation enabled only by an enable-operation command (from ready to switch on or switched on).
       if (after == DriveState::kOperationEnabled) {
         std::uint32_t cw = 0;
         check(drive.objects().get(canopen::object::kControlword, 0, cw));
-        check(canopen::decode_controlword(static_cast<std::uint16_t>(cw)) == canopen::Command::kEnableOperation);
+        check(canopen::decode_controlword(static_cast<std::uint16_t>(cw)) ==
+              canopen::Command::kEnableOperation);
       }
     }
   }
@@ -619,7 +641,8 @@ class Harness {
   void check_drive(std::size_t d) {
     const canopen::SimulatedDrive& drive = drives_[d];
     DriveState decoded{};
-    check(canopen::decode_statusword(drive.statusword(), decoded) == canopen::Status::kOk && decoded == drive.state());
+    check(canopen::decode_statusword(drive.statusword(), decoded) == canopen::Status::kOk &&
+          decoded == drive.state());
     const bool enabled = drive.state() == DriveState::kOperationEnabled;
     check(drive.brake_engaged() == !enabled);
     // Torque only in operation enabled and CST mode: never in fault, never after one until the
@@ -638,7 +661,8 @@ class Harness {
   void check_master() {
     const canopen::BusFaultInfo& f = master_.fault();
     if (faulted_before_step_) {
-      check(f.fault == first_fault_.fault && f.node == first_fault_.node && f.detail == first_fault_.detail);
+      check(f.fault == first_fault_.fault && f.node == first_fault_.node &&
+            f.detail == first_fault_.detail);
     }
     if (f.fault != canopen::BusFault::kNone) {
       check(f.node == 0 || master_.nodes().contains(f.node));
@@ -657,8 +681,10 @@ class Harness {
       NodeShadow& s = node_[i];
       using enum canopen::NodePhase;
       if (n.phase != s.phase) {
-        const bool forward = (s.phase == kSilent && n.phase == kBooted) || (s.phase == kBooted && n.phase == kConfiguring) ||
-                             (s.phase == kConfiguring && (n.phase == kConfigured || n.phase == kFailed));
+        const bool forward =
+            (s.phase == kSilent && n.phase == kBooted) ||
+            (s.phase == kBooted && n.phase == kConfiguring) ||
+            (s.phase == kConfiguring && (n.phase == kConfigured || n.phase == kFailed));
         check(forward);
         if (n.phase == kConfigured) {  // the heartbeat timeout runs from here
           s.heartbeat_known = true;
@@ -675,7 +701,8 @@ class Harness {
     const bool have_state = master_.joint_state(q_rad, dq_radps);
     check(have_state == scaled);
     if (have_state) {
-      for (std::size_t i = 0; i < master_.size(); ++i) check(std::isfinite(q_rad.v[i]) && std::isfinite(dq_radps.v[i]));
+      for (std::size_t i = 0; i < master_.size(); ++i)
+        check(std::isfinite(q_rad.v[i]) && std::isfinite(dq_radps.v[i]));
     }
     if (master_.all_configured()) check(master_.first_silent_node() == 0);
   }

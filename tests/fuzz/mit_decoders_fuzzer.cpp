@@ -133,21 +133,23 @@ enum Op : std::uint8_t {
   kSafeStop,
   kDisable,
   kRelease,
-  kFeedback,      // motor send_feedback: p, v codes
-  kBusEvent,      // u8
+  kFeedback,  // motor send_feedback: p, v codes
+  kBusEvent,  // u8
   kOpCount,
 };
 
 double torque_from_code(std::uint8_t c) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr std::array<double, 8> special{std::numeric_limits<double>::quiet_NaN(), kInf, -kInf, 1e300, -1e300,
-                                          std::numeric_limits<double>::denorm_min(), -0.0, 6553.5};
+  constexpr std::array<double, 8> special{
+      std::numeric_limits<double>::quiet_NaN(),  kInf, -kInf, 1e300, -1e300,
+      std::numeric_limits<double>::denorm_min(), -0.0, 6553.5};
   if (c & 0x80) return special[c & 7u];
   return (static_cast<int>(c) - 64) * 0.5;
 }
 
 void run_bus(Reader& r) {
-  const std::array<JointConfig, 3> joints{JointConfig{1, kAk80_9}, JointConfig{2, kAk60_6, 2.0f, -1}, JointConfig{3, kAk70_10}};
+  const std::array<JointConfig, 3> joints{
+      JointConfig{1, kAk80_9}, JointConfig{2, kAk60_6, 2.0f, -1}, JointConfig{3, kAk70_10}};
   MitBusConfig bcfg;
   bcfg.feedback_tolerance_cycles = r.u8() & 7u;
   MitBus<double, 8> b(std::span<const JointConfig>(joints), bcfg);
@@ -171,15 +173,20 @@ void run_bus(Reader& r) {
         for (std::size_t i = 0; i < out.size(); ++i) (void)m.on_frame(out[i], now_us, mout);
         out.clear();
         break;
-      case kAdvance: now_us += r.u16(); m.tick(now_us); b.poll(now_us, out); break;
+      case kAdvance:
+        now_us += r.u16();
+        m.tick(now_us);
+        b.poll(now_us, out);
+        break;
       case kCycle: {
         b.begin_cycle(now_us, out);
         check(b.end_collection(now_us) <= b.size());
         JointVector q, dq;
         if (b.joint_state(q, dq)) {
           for (int i = 0; i < 3; ++i) {
-            const double lim = static_cast<double>(joints[static_cast<std::size_t>(i)].ranges.p_max_rad) /
-                               static_cast<double>(joints[static_cast<std::size_t>(i)].gear_ratio);
+            const double lim =
+                static_cast<double>(joints[static_cast<std::size_t>(i)].ranges.p_max_rad) /
+                static_cast<double>(joints[static_cast<std::size_t>(i)].gear_ratio);
             check(std::isfinite(q[i]) && std::isfinite(dq[i]) && std::fabs(q[i]) <= lim * 1.0001);
           }
         }

@@ -94,11 +94,13 @@ void fuzz_bus(Reader& r) {
       case 4: bus.start_enabling(now_us, out); break;
       case 5: {
         Vec3 tau;
-        for (int i = 0; i < 3; ++i) tau[i] = static_cast<double>(static_cast<std::int16_t>(r.u16())) / 100.0;
+        for (int i = 0; i < 3; ++i)
+          tau[i] = static_cast<double>(static_cast<std::int16_t>(r.u16())) / 100.0;
         const std::uint32_t mask = bus.send_torques(tau, now_us, out);
         check((mask & ~0b111u) == 0);
         check(out.size() == 3);
-        for (std::size_t i = 0; i < out.size(); ++i) {  // never more than the joint's limit on the wire
+        for (std::size_t i = 0; i < out.size();
+             ++i) {  // never more than the joint's limit on the wire
           SetInputTorque t;
           check(decode(out[i], t) == Status::kOk);
           check(t.torque_Nm <= 2.0f && t.torque_Nm >= -2.0f);
@@ -145,8 +147,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     m.id = ArbitrationId{0x11, 0x11};
     const Message sentinel = m;
     const Status s = decode(f, m);
-    if (s != Status::kOk) check(m == sentinel);
-    else check(m.id.node <= kMaxNodeId && is_known_command(m.id.command));
+    if (s != Status::kOk)
+      check(m == sentinel);
+    else
+      check(m.id.node <= kMaxNodeId && is_known_command(m.id.command));
     ArbitrationId a;
     if (split_id(f.id, a) == Status::kOk) {
       std::uint32_t back = 0;
@@ -155,11 +159,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   {  // units: a decoded float through an arbitrary gearing
     const float x = std::bit_cast<float>(minorctl::can::le::get_u32(f.data, 0));
-    const Gearing<double> g{static_cast<double>(std::bit_cast<float>(minorctl::can::le::get_u32(f.data, 4))),
-                            static_cast<std::int8_t>(f.dlc % 4) };
+    const Gearing<double> g{
+        static_cast<double>(std::bit_cast<float>(minorctl::can::le::get_u32(f.data, 4))),
+        static_cast<std::int8_t>(f.dlc % 4)};
     double y = 7, back = 7;
     const Status s = motor_turns_to_joint_rad(static_cast<double>(x), g, y);
-    if (s != Status::kOk) check(y == 7);
+    if (s != Status::kOk)
+      check(y == 7);
     else if (joint_rad_to_motor_turns(y, g, back) == Status::kOk) {
       const double d = back - static_cast<double>(x);
       const double ax = x < 0 ? -static_cast<double>(x) : static_cast<double>(x);

@@ -53,8 +53,8 @@
 #include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/canopen/units.hpp"
 #include "minorctl/core/hold_torque.hpp"
-#include "minorctl/mit/codec.hpp"
 #include "minorctl/minorctl.hpp"
+#include "minorctl/mit/codec.hpp"
 #include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
@@ -66,7 +66,8 @@ using namespace minorctl;
 // The values a sample is compared on: q, dq as the law saw them, tau as the law returned it.
 template <int N>
 struct Row {
-  Vec<double, N> q = Vec<double, N>::Zero(), dq = Vec<double, N>::Zero(), tau = Vec<double, N>::Zero();
+  Vec<double, N> q = Vec<double, N>::Zero(), dq = Vec<double, N>::Zero(),
+                 tau = Vec<double, N>::Zero();
 };
 
 // One error sequence: what is added to the measurement and to the applied torque at sample k.
@@ -82,8 +83,8 @@ struct Errors {
 
 template <int N>
 struct Limits {
-  double q_rad = M_PI / (1 << 20);      // half an increment
-  double dq_radps = M_PI / (1 << 20);   // half an increment per second
+  double q_rad = M_PI / (1 << 20);                        // half an increment
+  double dq_radps = M_PI / (1 << 20);                     // half an increment per second
   Vec<double, N> tau_Nm = Vec<double, N>::Constant(0.1);  // half a per-mille of 200 N m
 };
 
@@ -91,7 +92,8 @@ struct Limits {
 // what the fixed-range encodings must hold.
 template <int N>
 struct Peaks {
-  Vec<double, N> q_rad = Vec<double, N>::Zero(), dq_radps = Vec<double, N>::Zero(), tau_Nm = Vec<double, N>::Zero();
+  Vec<double, N> q_rad = Vec<double, N>::Zero(), dq_radps = Vec<double, N>::Zero(),
+                 tau_Nm = Vec<double, N>::Zero();
 };
 
 template <int N>
@@ -127,7 +129,8 @@ struct BusRounding {
         q = static_cast<double>(static_cast<float>(q / (2 * M_PI))) * (2 * M_PI);
         dq = static_cast<double>(static_cast<float>(dq / (2 * M_PI))) * (2 * M_PI);
         break;
-      case Protocol::kMit:  // the reply: 16-bit position, 12-bit velocity, through float as the firmware
+      case Protocol::
+          kMit:  // the reply: 16-bit position, 12-bit velocity, through float as the firmware
         q = field(q, ranges.p_max_rad, 16);
         dq = field(dq, ranges.v_max_radps, 12);
         break;
@@ -143,9 +146,11 @@ struct BusRounding {
         (void)canopen::permille_to_torque_Nm<double>(pm.value, sj, out);
         return out;
       }
-      case Protocol::kODrive: return static_cast<double>(static_cast<float>(tau));  // Set_Input_Torque float32
+      case Protocol::kODrive:
+        return static_cast<double>(static_cast<float>(tau));  // Set_Input_Torque float32
       case Protocol::kMit: {
-        const double t = tau > ranges.t_max_Nm ? ranges.t_max_Nm : (tau < -ranges.t_max_Nm ? -ranges.t_max_Nm : tau);
+        const double t = tau > ranges.t_max_Nm ? ranges.t_max_Nm
+                                               : (tau < -ranges.t_max_Nm ? -ranges.t_max_Nm : tau);
         return field(t, ranges.t_max_Nm, 12);  // the host clamps, then the 12-bit field
       }
     }
@@ -156,7 +161,8 @@ struct BusRounding {
     Limits<N> l;
     switch (protocol) {
       case Protocol::kCia402:
-        for (int j = 0; j < N; ++j) l.tau_Nm[j] = 0.5 * scaling[static_cast<std::size_t>(j)].rated_torque_mNm / 1e6;
+        for (int j = 0; j < N; ++j)
+          l.tau_Nm[j] = 0.5 * scaling[static_cast<std::size_t>(j)].rated_torque_mNm / 1e6;
         break;
       case Protocol::kODrive: {
         // 10 % above the nominal peak: a perturbed run may go a little further.
@@ -179,7 +185,9 @@ struct BusRounding {
   void warn_out_of_range(const Peaks<N>& peak) const {
     for (int j = 0; j < N; ++j) {
       const auto warn = [j](const char* what, double value, double range) {
-        std::fprintf(stderr, "hil-quantisation-bound: warning: joint %d: |%s| reaches %g, beyond the encoding's %g\n",
+        std::fprintf(stderr,
+                     "hil-quantisation-bound: warning: joint %d: |%s| reaches %g, beyond the "
+                     "encoding's %g\n",
                      j + 1, what, value, range);
       };
       if (protocol == Protocol::kCia402) {
@@ -195,10 +203,13 @@ struct BusRounding {
 
  private:
   static double field(double x, float max, int bits) {
-    return static_cast<double>(mit::uint_to_float(mit::float_to_uint(static_cast<float>(x), -max, max, bits), -max, max, bits));
+    return static_cast<double>(mit::uint_to_float(
+        mit::float_to_uint(static_cast<float>(x), -max, max, bits), -max, max, bits));
   }
   // Half an ulp of a float32 at |x| (round to nearest), |x| taken as at least `floor`.
-  static double float_half_ulp(double x, double floor) { return std::ldexp(1.0, std::ilogb(std::fmax(x, floor)) - 24); }
+  static double float_half_ulp(double x, double floor) {
+    return std::ldexp(1.0, std::ilogb(std::fmax(x, floor)) - 24);
+  }
 };
 
 template <int N>
@@ -262,7 +273,8 @@ class Perturber {
 // The closed loop with errors; nullptr perturber: the nominal minorctl-sim run (core/experiment.hpp's
 // simulate, which has no place to inject them).
 template <ArmModel Arm>
-std::vector<Row<Arm::kJoints>> run(const Scenario<Arm>& sc, Method method, Perturber<Arm::kJoints>* p, int hold_steps) {
+std::vector<Row<Arm::kJoints>> run(const Scenario<Arm>& sc, Method method,
+                                   Perturber<Arm::kJoints>* p, int hold_steps) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   using V = Vec<double, N>;
@@ -308,7 +320,8 @@ template <int N>
 using Envelope = std::vector<std::array<double, 3 * N>>;
 
 template <int N>
-void accumulate(const std::vector<Row<N>>& nominal, const std::vector<Row<N>>& r, Envelope<N>& env) {
+void accumulate(const std::vector<Row<N>>& nominal, const std::vector<Row<N>>& r,
+                Envelope<N>& env) {
   for (std::size_t i = 0; i < nominal.size(); ++i) {
     for (int j = 0; j < N; ++j) {
       // A run that stopped early (a diverged baseline) counts as an unbounded difference from there.
@@ -317,8 +330,10 @@ void accumulate(const std::vector<Row<N>>& nominal, const std::vector<Row<N>>& r
       const double ddq = have ? std::fabs(r[i].dq[j] - nominal[i].dq[j]) : INFINITY;
       const double dt = have ? std::fabs(r[i].tau[j] - nominal[i].tau[j]) : INFINITY;
       auto& e = env[i];
-      e[static_cast<std::size_t>(j)] = std::fmax(e[static_cast<std::size_t>(j)], std::isnan(dq) ? INFINITY : dq);
-      e[static_cast<std::size_t>(N + j)] = std::fmax(e[static_cast<std::size_t>(N + j)], std::isnan(ddq) ? INFINITY : ddq);
+      e[static_cast<std::size_t>(j)] =
+          std::fmax(e[static_cast<std::size_t>(j)], std::isnan(dq) ? INFINITY : dq);
+      e[static_cast<std::size_t>(N + j)] =
+          std::fmax(e[static_cast<std::size_t>(N + j)], std::isnan(ddq) ? INFINITY : ddq);
       e[static_cast<std::size_t>(2 * N + j)] =
           std::fmax(e[static_cast<std::size_t>(2 * N + j)], std::isnan(dt) ? INFINITY : dt);
     }
@@ -340,29 +355,38 @@ struct Options {
 
 template <ArmModel Arm>
 int bound(Scenario<Arm> sc, const Options& o) {
-  static_assert(std::is_same_v<typename Arm::Scalar, double>, "the bound runs in double, as minorctl-sim");
+  static_assert(std::is_same_v<typename Arm::Scalar, double>,
+                "the bound runs in double, as minorctl-sim");
   constexpr int N = Arm::kJoints;
   Method method;
   std::string error;
   if (!parse_method(o.method_name, method) || !o.flags.build(sc, error)) {
-    std::fprintf(stderr, "hil-quantisation-bound: error: bad method or scenario %s\n", error.c_str());
+    std::fprintf(stderr, "hil-quantisation-bound: error: bad method or scenario %s\n",
+                 error.c_str());
     return 2;
   }
   if (o.rated_torque_Nm.size() != 1 && o.rated_torque_Nm.size() != static_cast<std::size_t>(N)) {
-    std::fprintf(stderr, "hil-quantisation-bound: error: --rated-torque: 1 value (every joint) or %d (one per joint), got %zu\n",
+    std::fprintf(stderr,
+                 "hil-quantisation-bound: error: --rated-torque: 1 value (every joint) or %d (one "
+                 "per joint), got %zu\n",
                  N, o.rated_torque_Nm.size());
     return 2;
   }
   BusRounding<N> bus;
   for (std::size_t j = 0; j < static_cast<std::size_t>(N); ++j) {
-    const double rated_Nm = o.rated_torque_Nm.size() == 1 ? o.rated_torque_Nm[0] : o.rated_torque_Nm[j];
+    const double rated_Nm =
+        o.rated_torque_Nm.size() == 1 ? o.rated_torque_Nm[0] : o.rated_torque_Nm[j];
     bus.scaling[j] = canopen::DriveScaling{static_cast<std::uint32_t>(rated_Nm * 1000.0 + 0.5),
-                                           canopen::kDefaultEncoderIncrements, canopen::kDefaultMotorRevolutions};
+                                           canopen::kDefaultEncoderIncrements,
+                                           canopen::kDefaultMotorRevolutions};
   }
-  if (o.protocol == "odrive") bus.protocol = BusRounding<N>::Protocol::kODrive;
-  else if (o.protocol == "mit") bus.protocol = BusRounding<N>::Protocol::kMit;
+  if (o.protocol == "odrive")
+    bus.protocol = BusRounding<N>::Protocol::kODrive;
+  else if (o.protocol == "mit")
+    bus.protocol = BusRounding<N>::Protocol::kMit;
   else if (o.protocol != "cia402") {
-    std::fprintf(stderr, "hil-quantisation-bound: error: --protocol: unknown '%s'\n", o.protocol.c_str());
+    std::fprintf(stderr, "hil-quantisation-bound: error: --protocol: unknown '%s'\n",
+                 o.protocol.c_str());
     return 2;
   }
   if (!o.mit_ranges.empty()) {
@@ -415,7 +439,8 @@ int bound(Scenario<Arm> sc, const Options& o) {
   if (!o.model_path.empty()) {
     std::FILE* mf = std::fopen(o.model_path.c_str(), "w");
     if (!mf) {
-      std::fprintf(stderr, "hil-quantisation-bound: error: cannot write '%s'\n", o.model_path.c_str());
+      std::fprintf(stderr, "hil-quantisation-bound: error: cannot write '%s'\n",
+                   o.model_path.c_str());
       return 2;
     }
     std::fprintf(mf, "t");
@@ -447,32 +472,49 @@ int bound(Scenario<Arm> sc, const Options& o) {
     std::fprintf(f, "\n");
   }
   std::fclose(f);
-  std::fprintf(stderr, "hil-quantisation-bound: %s, %zu error sequences, %zu samples\n", o.method_name.c_str(),
-               ensemble.size(), nominal.size());
+  std::fprintf(stderr, "hil-quantisation-bound: %s, %zu error sequences, %zu samples\n",
+               o.method_name.c_str(), ensemble.size(), nominal.size());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hil-quantisation-bound: the effect of the CAN frames' quantisation on the closed loop", "hil-quantisation-bound"};
+  CLI::App app{
+      "hil-quantisation-bound: the effect of the CAN frames' quantisation on the closed loop",
+      "hil-quantisation-bound"};
   Options o;
   tools::ArmChoice choice;
-  app.add_option("--arm", choice.arm, "planar3|panda|iiwa14: the arm and its default scenario")->capture_default_str();
-  app.add_option("--task", choice.task, "position|pose (pose: spatial arms only)")->capture_default_str();
-  app.add_option("--method", o.method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
+  app.add_option("--arm", choice.arm, "planar3|panda|iiwa14: the arm and its default scenario")
+      ->capture_default_str();
+  app.add_option("--task", choice.task, "position|pose (pose: spatial arms only)")
+      ->capture_default_str();
+  app.add_option("--method", o.method_name, "proposed|khatib|hollerbach-suh|rdc")
+      ->capture_default_str();
   app.add_option("--out", o.out_path, "CSV of the envelope")->required();
-  app.add_option("--model", o.model_path, "CSV of the model run (bus rounding, --model-hold hold periods)");
-  app.add_option("--runs-random", o.runs_random, "switching and uniform runs each")->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--model", o.model_path,
+                 "CSV of the model run (bus rounding, --model-hold hold periods)");
+  app.add_option("--runs-random", o.runs_random, "switching and uniform runs each")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   app.add_option("--rated-torque", o.rated_torque_Nm,
-                 "cia402: rated torque of the drives in N m, one value for every joint or one per joint, comma separated")
-      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.001, 4e6));
-  app.add_option("--protocol", o.protocol, "cia402|odrive|mit: whose encoding")->capture_default_str();
-  app.add_option("--mit-ranges", o.mit_ranges, "mit: P,V,T = p_max, v_max, t_max (default: AK80-9)")->delimiter(',')->expected(3);
-  app.add_option("--model-hold", o.model_hold_steps, "hold periods of the model run (the enabling cycles the plant integrates)")
-      ->capture_default_str()->check(CLI::Range(0, 100));
+                 "cia402: rated torque of the drives in N m, one value for every joint or one per "
+                 "joint, comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 4e6));
+  app.add_option("--protocol", o.protocol, "cia402|odrive|mit: whose encoding")
+      ->capture_default_str();
+  app.add_option("--mit-ranges", o.mit_ranges, "mit: P,V,T = p_max, v_max, t_max (default: AK80-9)")
+      ->delimiter(',')
+      ->expected(3);
+  app.add_option("--model-hold", o.model_hold_steps,
+                 "hold periods of the model run (the enabling cycles the plant integrates)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   o.flags.add_to(app);
-  if (const auto status = tools::parse_command_line(app, argc, argv, "hil-quantisation-bound")) return *status;
+  if (const auto status = tools::parse_command_line(app, argc, argv, "hil-quantisation-bound"))
+    return *status;
   std::string error;
   if (!choice.build(error)) {
     std::fprintf(stderr, "hil-quantisation-bound: error: %s\n", error.c_str());

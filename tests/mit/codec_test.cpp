@@ -16,7 +16,9 @@ namespace {
 using namespace minorctl;
 using namespace minorctl::mit;
 
-can::Frame frame(std::uint32_t id, std::uint8_t dlc, can::Payload d) { return can::Frame{id, dlc, d}; }
+can::Frame frame(std::uint32_t id, std::uint8_t dlc, can::Payload d) {
+  return can::Frame{id, dlc, d};
+}
 
 TEST(MitCodec, FloatToUintTruncatesAndDoesNotClamp) {
   // (0 + 12.5) * 65535 / 25 = 32767.5 -> 32767
@@ -61,7 +63,8 @@ TEST(MitCodec, EncodesTheZeroCommandAsTheFirmwareReadsIt) {
 // Bytes: [8A][3C] [66][6|3] [33] [33][3|A] [38].
 TEST(MitCodec, EncodesAGoldenCommand) {
   can::Frame f;
-  ASSERT_EQ(encode_command(0x7F, Command{1.0f, -10.0f, 100.0f, 1.0f, 5.0f}, kAk80_9, f), Status::kOk);
+  ASSERT_EQ(encode_command(0x7F, Command{1.0f, -10.0f, 100.0f, 1.0f, 5.0f}, kAk80_9, f),
+            Status::kOk);
   EXPECT_EQ(f, frame(0x7F, 8, {0x8A, 0x3C, 0x66, 0x63, 0x33, 0x33, 0x3A, 0x38}));
   RawCommand raw;
   ASSERT_EQ(decode_command_raw(f, 0x7F, raw), Status::kOk);
@@ -85,9 +88,9 @@ TEST(MitCodec, DecodesAGoldenKatzReply) {
   Reply y;
   ASSERT_EQ(decode_reply(f, 0, kAk80_9, y), Status::kOk);
   EXPECT_EQ(y.motor_id, 1);
-  EXPECT_NEAR(y.p_rad, 35388.0 * 25.0 / 65535.0 - 12.5, 1e-5);  // 0.99966
+  EXPECT_NEAR(y.p_rad, 35388.0 * 25.0 / 65535.0 - 12.5, 1e-5);   // 0.99966
   EXPECT_NEAR(y.v_radps, 1638.0 * 100.0 / 4095.0 - 50.0, 1e-5);  // -10
-  EXPECT_NEAR(y.t_Nm, 2616.0 * 36.0 / 4095.0 - 18.0, 1e-5);     // 4.9978
+  EXPECT_NEAR(y.t_Nm, 2616.0 * 36.0 / 4095.0 - 18.0, 1e-5);      // 4.9978
   can::Frame again;
   ASSERT_EQ(encode_reply_raw(raw, 0, again), Status::kOk);
   EXPECT_EQ(again, f);
@@ -144,10 +147,14 @@ TEST(MitCodec, SpecialFramesAreTheDocumentedBytes) {
 
 TEST(MitCodec, SpecialDecoderErrors) {
   Special s = Special::kSetZero;
-  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFC}), 8, s), Status::kWrongId);
-  EXPECT_EQ(decode_special(frame(9, 7, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFC}), 9, s), Status::kWrongDlc);
-  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}), 9, s), Status::kNotSpecial);
-  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFE, 0xFF, 0xFF, 0xFF, 0xFC}), 9, s), Status::kNotSpecial);
+  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFC}), 8, s),
+            Status::kWrongId);
+  EXPECT_EQ(decode_special(frame(9, 7, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFC}), 9, s),
+            Status::kWrongDlc);
+  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}), 9, s),
+            Status::kNotSpecial);
+  EXPECT_EQ(decode_special(frame(9, 8, {0xFF, 0xFF, 0xFF, 0xFE, 0xFF, 0xFF, 0xFF, 0xFC}), 9, s),
+            Status::kNotSpecial);
   EXPECT_EQ(s, Special::kSetZero);
   can::Frame f{};
   EXPECT_EQ(encode_special(0, Special::kSetZero, f), Status::kWrongId);
@@ -182,9 +189,11 @@ TEST(MitCodec, CommandEncoderErrorsWriteNothing) {
   EXPECT_EQ(encode_command(1, Command{}, Ranges{12.5f, 50, -1, 500, 5}, f), Status::kBadRanges);
   EXPECT_EQ(encode_command_raw(1, RawCommand{0, 0x1000, 0, 0, 0}, f), Status::kOutOfRange);
   // All fields at their maximum with t = 0xFFC reads as "enter motor mode": refused.
-  EXPECT_EQ(encode_command_raw(1, RawCommand{0xFFFF, 0xFFF, 0xFFF, 0xFFF, 0xFFC}, f), Status::kReservedPattern);
+  EXPECT_EQ(encode_command_raw(1, RawCommand{0xFFFF, 0xFFF, 0xFFF, 0xFFF, 0xFFC}, f),
+            Status::kReservedPattern);
   // t = -18 + 4092.4 * 36 / 4095 = 17.97802 quantises to 0xFFC.
-  EXPECT_EQ(encode_command(1, Command{12.5f, 50.0f, 500.0f, 5.0f, 17.97802f}, kAk80_9, f), Status::kReservedPattern);
+  EXPECT_EQ(encode_command(1, Command{12.5f, 50.0f, 500.0f, 5.0f, 17.97802f}, kAk80_9, f),
+            Status::kReservedPattern);
   EXPECT_EQ(f, can::Frame{});
   // 0xFFF in t is not special: accepted.
   EXPECT_EQ(encode_command(1, Command{12.5f, 50.0f, 500.0f, 5.0f, 18.0f}, kAk80_9, f), Status::kOk);
@@ -194,16 +203,20 @@ TEST(MitCodec, CommandEncoderErrorsWriteNothing) {
 TEST(MitCodec, ClampsEachFieldAndSaysWhich) {
   Command out;
   std::uint8_t mask = 0xFF;
-  ASSERT_EQ(clamp_command(Command{13.0f, -60.0f, 600.0f, -1.0f, 20.0f}, kAk80_9, out, mask), Status::kOk);
+  ASSERT_EQ(clamp_command(Command{13.0f, -60.0f, 600.0f, -1.0f, 20.0f}, kAk80_9, out, mask),
+            Status::kOk);
   EXPECT_EQ(mask, 0x1F);  // kP | kV | kKp | kKd | kT
   EXPECT_EQ(out, (Command{12.5f, -50.0f, 500.0f, 0.0f, 18.0f}));
-  ASSERT_EQ(clamp_command(Command{1.0f, 2.0f, 3.0f, 4.0f, -18.5f}, kAk80_9, out, mask), Status::kOk);
+  ASSERT_EQ(clamp_command(Command{1.0f, 2.0f, 3.0f, 4.0f, -18.5f}, kAk80_9, out, mask),
+            Status::kOk);
   EXPECT_EQ(mask, clamp_bit::kT);
   EXPECT_EQ(out, (Command{1.0f, 2.0f, 3.0f, 4.0f, -18.0f}));
   ASSERT_EQ(clamp_command(Command{1.0f, 2.0f, 3.0f, 4.0f, 5.0f}, kAk80_9, out, mask), Status::kOk);
   EXPECT_EQ(mask, 0);
   const Command before = out;
-  EXPECT_EQ(clamp_command(Command{0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0}, kAk80_9, out, mask), Status::kNotFinite);
+  EXPECT_EQ(clamp_command(Command{0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0}, kAk80_9,
+                          out, mask),
+            Status::kNotFinite);
   EXPECT_EQ(clamp_command(Command{}, Ranges{1, 1, 1, 1, 0}, out, mask), Status::kBadRanges);
   EXPECT_EQ(out, before);
   EXPECT_EQ(mask, 0);
@@ -214,15 +227,20 @@ TEST(MitCodec, ReplyDecoderErrorsWriteNothing) {
   Reply y = sentinel;
   const can::Payload d{0x01, 0x8A, 0x3C, 0x66, 0x6A, 0x38, 0, 0};
   EXPECT_EQ(decode_reply(frame(1, 6, d), 0, kAk80_9, y), Status::kWrongId);  // not the master id
-  EXPECT_EQ(decode_reply(frame(0x800, 6, d), 0x800, kAk80_9, y), Status::kWrongId);  // not an 11-bit id
-  for (const int dlc : {0, 1, 5}) EXPECT_EQ(decode_reply(frame(0, static_cast<std::uint8_t>(dlc), d), 0, kAk80_9, y), Status::kWrongDlc);
+  EXPECT_EQ(decode_reply(frame(0x800, 6, d), 0x800, kAk80_9, y),
+            Status::kWrongId);  // not an 11-bit id
+  for (const int dlc : {0, 1, 5})
+    EXPECT_EQ(decode_reply(frame(0, static_cast<std::uint8_t>(dlc), d), 0, kAk80_9, y),
+              Status::kWrongDlc);
   EXPECT_EQ(decode_reply(frame(0, 9, d), 0, kAk80_9, y), Status::kWrongDlc);
   can::Payload bad_id = d;
   bad_id[0] = 0x00;
   EXPECT_EQ(decode_reply(frame(0, 6, bad_id), 0, kAk80_9, y), Status::kWrongId);
   bad_id[0] = 0x80;
   EXPECT_EQ(decode_reply(frame(0, 6, bad_id), 0, kAk80_9, y), Status::kWrongId);
-  EXPECT_EQ(decode_reply(frame(0, 6, d), 0, Ranges{1, 1, std::numeric_limits<float>::quiet_NaN(), 1, 1}, y), Status::kBadRanges);
+  EXPECT_EQ(decode_reply(frame(0, 6, d), 0,
+                         Ranges{1, 1, std::numeric_limits<float>::quiet_NaN(), 1, 1}, y),
+            Status::kBadRanges);
   EXPECT_EQ(y, sentinel);
 }
 
@@ -241,7 +259,8 @@ TEST(MitCodec, ReplyEncoderErrorsWriteNothing) {
   y.p_rad = 0;
   y.format = static_cast<ReplyFormat>(5);
   EXPECT_EQ(encode_reply(y, kAk80_9, 0, f), Status::kWrongDlc);
-  EXPECT_EQ(encode_reply_raw(RawReply{1, 0, 0x1000, 0, ReplyFormat::kKatz, 0, 0}, 0, f), Status::kOutOfRange);
+  EXPECT_EQ(encode_reply_raw(RawReply{1, 0, 0x1000, 0, ReplyFormat::kKatz, 0, 0}, 0, f),
+            Status::kOutOfRange);
   EXPECT_EQ(f, can::Frame{});
 }
 
@@ -249,20 +268,24 @@ TEST(MitCodec, ReplyEncoderErrorsWriteNothing) {
 // (max - min) / (2^bits - 1) below the original, never above it (plus float rounding).
 TEST(MitCodec, RoundTripsWithinOneQuantisationStep) {
   const Ranges r = kAk70_10;
-  const double step_p = 25.0 / 65535.0, step_v = 100.0 / 4095.0, step_kp = 500.0 / 4095.0, step_kd = 5.0 / 4095.0,
-               step_t = 50.0 / 4095.0;
-  auto within = [](double x, double back, double step) { return back <= x + 1e-3 * step && x - back <= step * 1.001; };
+  const double step_p = 25.0 / 65535.0, step_v = 100.0 / 4095.0, step_kp = 500.0 / 4095.0,
+               step_kd = 5.0 / 4095.0, step_t = 50.0 / 4095.0;
+  auto within = [](double x, double back, double step) {
+    return back <= x + 1e-3 * step && x - back <= step * 1.001;
+  };
   for (int i = 0; i <= 1000; ++i) {
     const double a = i / 1000.0;  // 0..1
-    const Command c{static_cast<float>(-12.5 + 25.0 * a), static_cast<float>(50.0 - 100.0 * a), static_cast<float>(500.0 * a),
-                    static_cast<float>(5.0 * (1.0 - a)), static_cast<float>(-25.0 + 50.0 * a * a)};
+    const Command c{static_cast<float>(-12.5 + 25.0 * a), static_cast<float>(50.0 - 100.0 * a),
+                    static_cast<float>(500.0 * a), static_cast<float>(5.0 * (1.0 - a)),
+                    static_cast<float>(-25.0 + 50.0 * a * a)};
     can::Frame f;
     const Status s = encode_command(42, c, r, f);
     if (s == Status::kReservedPattern) continue;
     ASSERT_EQ(s, Status::kOk) << i;
     Command back;
     ASSERT_EQ(decode_command(f, 42, r, back), Status::kOk);
-    EXPECT_TRUE(within(c.p_des_rad, back.p_des_rad, step_p)) << i << " " << c.p_des_rad << " " << back.p_des_rad;
+    EXPECT_TRUE(within(c.p_des_rad, back.p_des_rad, step_p))
+        << i << " " << c.p_des_rad << " " << back.p_des_rad;
     EXPECT_TRUE(within(c.v_des_radps, back.v_des_radps, step_v)) << i;
     EXPECT_TRUE(within(c.kp_Nm_per_rad, back.kp_Nm_per_rad, step_kp)) << i;
     EXPECT_TRUE(within(c.kd_Nm_s_per_rad, back.kd_Nm_s_per_rad, step_kd)) << i;
@@ -283,8 +306,10 @@ TEST(MitCodec, RoundTripsWithinOneQuantisationStep) {
 
 TEST(MitCodec, RawCommandsRoundTripExactly) {
   for (std::uint32_t k = 0; k < 4096; k += 7) {
-    const RawCommand c{static_cast<std::uint16_t>(k * 16 + 3), static_cast<std::uint16_t>(k), static_cast<std::uint16_t>(4095 - k),
-                       static_cast<std::uint16_t>((k * 5) & 0xFFF), static_cast<std::uint16_t>((k * 11) & 0xFFF)};
+    const RawCommand c{static_cast<std::uint16_t>(k * 16 + 3), static_cast<std::uint16_t>(k),
+                       static_cast<std::uint16_t>(4095 - k),
+                       static_cast<std::uint16_t>((k * 5) & 0xFFF),
+                       static_cast<std::uint16_t>((k * 11) & 0xFFF)};
     can::Frame f;
     if (encode_command_raw(5, c, f) != Status::kOk) continue;
     RawCommand back;

@@ -52,7 +52,9 @@ class MitDbc : public ::testing::Test {
     db_ = dbc::load(kDbcPath);
     ASSERT_FALSE(db_.messages.empty());
   }
-  const dbc::Message& command(std::uint8_t m) const { return dbc::message(db_, "Motor" + std::to_string(m) + "_Command"); }
+  const dbc::Message& command(std::uint8_t m) const {
+    return dbc::message(db_, "Motor" + std::to_string(m) + "_Command");
+  }
   const dbc::Message& reply() const { return dbc::message(db_, "Reply"); }
   dbc::Database db_;
 };
@@ -60,7 +62,8 @@ class MitDbc : public ::testing::Test {
 TEST_F(MitDbc, HoldsExactlyTheCommandsOfMotors1To3AndTheReply) {
   std::set<std::string> found;
   for (const auto& [name, m] : db_.messages) found.insert(name);
-  EXPECT_EQ(found, (std::set<std::string>{"Motor1_Command", "Motor2_Command", "Motor3_Command", "Reply"}));
+  EXPECT_EQ(found,
+            (std::set<std::string>{"Motor1_Command", "Motor2_Command", "Motor3_Command", "Reply"}));
   EXPECT_EQ(db_.nodes, (std::vector<std::string>{"Host", "Motor1", "Motor2", "Motor3"}));
 }
 
@@ -71,7 +74,9 @@ TEST_F(MitDbc, IdsAndDlcAreTheCodecs) {
     EXPECT_EQ(command(m).id, f.id);
     EXPECT_EQ(command(m).dlc, f.dlc);
     EXPECT_EQ(command(m).transmitter, "Host");
-    ASSERT_EQ(encode_reply(Reply{m, 0, 0, 0, ReplyFormat::kCubeMars, 0, 0, 0}, kPreset, kDefaultMasterId, f), Status::kOk);
+    ASSERT_EQ(encode_reply(Reply{m, 0, 0, 0, ReplyFormat::kCubeMars, 0, 0, 0}, kPreset,
+                           kDefaultMasterId, f),
+              Status::kOk);
     EXPECT_EQ(reply().id, f.id);
     EXPECT_EQ(reply().dlc, f.dlc);
   }
@@ -85,7 +90,8 @@ TEST_F(MitDbc, LayoutHasNoOverlapsAndTheKatzReplyFitsInSixBytes) {
   for (std::uint8_t m : kMotors) {
     const std::string p = "Motor" + std::to_string(m) + "_";
     for (const char* field : {"Position", "Velocity", "Torque"}) {
-      for (int bit : dbc::bit_positions(signal(reply(), p + field))) EXPECT_LT(bit, 48) << p << field << " beyond dlc 6";
+      for (int bit : dbc::bit_positions(signal(reply(), p + field)))
+        EXPECT_LT(bit, 48) << p << field << " beyond dlc 6";
       EXPECT_EQ(signal(reply(), p + field).multiplexer_value, m);
     }
   }
@@ -96,14 +102,18 @@ TEST_F(MitDbc, ScalingIsTheAk80_9Preset) {
   for (std::uint8_t m : kMotors) {
     const dbc::Message& c = command(m);
     expect_scaling(signal(c, "P_Des"), -kPreset.p_max_rad, kPreset.p_max_rad, kPositionBits, "rad");
-    expect_scaling(signal(c, "V_Des"), -kPreset.v_max_radps, kPreset.v_max_radps, kVelocityBits, "rad/s");
+    expect_scaling(signal(c, "V_Des"), -kPreset.v_max_radps, kPreset.v_max_radps, kVelocityBits,
+                   "rad/s");
     expect_scaling(signal(c, "Kp"), kKpMin, kPreset.kp_max_Nm_per_rad, kGainBits, "Nm/rad");
     expect_scaling(signal(c, "Kd"), kKdMin, kPreset.kd_max_Nm_s_per_rad, kGainBits, "Nm*s/rad");
     expect_scaling(signal(c, "T_Ff"), -kPreset.t_max_Nm, kPreset.t_max_Nm, kTorqueBits, "Nm");
     const std::string p = "Motor" + std::to_string(m) + "_";
-    expect_scaling(signal(reply(), p + "Position"), -kPreset.p_max_rad, kPreset.p_max_rad, kPositionBits, "rad");
-    expect_scaling(signal(reply(), p + "Velocity"), -kPreset.v_max_radps, kPreset.v_max_radps, kVelocityBits, "rad/s");
-    expect_scaling(signal(reply(), p + "Torque"), -kPreset.t_max_Nm, kPreset.t_max_Nm, kTorqueBits, "Nm");
+    expect_scaling(signal(reply(), p + "Position"), -kPreset.p_max_rad, kPreset.p_max_rad,
+                   kPositionBits, "rad");
+    expect_scaling(signal(reply(), p + "Velocity"), -kPreset.v_max_radps, kPreset.v_max_radps,
+                   kVelocityBits, "rad/s");
+    expect_scaling(signal(reply(), p + "Torque"), -kPreset.t_max_Nm, kPreset.t_max_Nm, kTorqueBits,
+                   "Nm");
   }
   // By hand: 25 / 65535 = 3.8147554741741...e-4 rad per step, 36 / 4095 = 8.791208791...e-3 N m.
   EXPECT_NEAR(signal(command(1), "P_Des").factor, 3.81475547417e-4, 1e-15);
@@ -135,7 +145,9 @@ TEST_F(MitDbc, CommandFieldsMatchTheCodec) {
     }
     // A scaled command: the DBC reads back what was asked within one quantisation step, below it
     // (float_to_uint truncates).
-    const Command cmds[] = {{1.0f, -2.0f, 10.0f, 0.5f, 3.0f}, {-12.5f, 50.0f, 500.0f, 5.0f, -18.0f}, {12.5f, -50.0f, 0.0f, 0.0f, 18.0f}};
+    const Command cmds[] = {{1.0f, -2.0f, 10.0f, 0.5f, 3.0f},
+                            {-12.5f, 50.0f, 500.0f, 5.0f, -18.0f},
+                            {12.5f, -50.0f, 0.0f, 0.0f, 18.0f}};
     for (const Command& x : cmds) {
       can::Frame f{};
       ASSERT_EQ(encode_command(m, x, kPreset, f), Status::kOk);
@@ -157,8 +169,9 @@ TEST_F(MitDbc, CommandFieldsMatchTheCodec) {
 TEST_F(MitDbc, SpecialFramesReadAsTheCommentSays) {
   // docs/mit.dbc: every field at its maximum and T_Ff raw 0xFFC / 0xFFD / 0xFFE.
   for (std::uint8_t m : kMotors) {
-    for (const auto& [s, t] : {std::pair{Special::kEnterMotorMode, 0xFFC}, std::pair{Special::kExitMotorMode, 0xFFD},
-                              std::pair{Special::kSetZero, 0xFFE}}) {
+    for (const auto& [s, t] :
+         {std::pair{Special::kEnterMotorMode, 0xFFC}, std::pair{Special::kExitMotorMode, 0xFFD},
+          std::pair{Special::kSetZero, 0xFFE}}) {
       can::Frame f{};
       ASSERT_EQ(encode_special(m, s, f), Status::kOk);
       EXPECT_EQ(f.id, command(m).id);
@@ -199,7 +212,8 @@ TEST_F(MitDbc, ReplyFieldsMatchTheCodecInBothFormats) {
     }
     const auto& choices = signal(r, p + "Error_Code").choices;
     EXPECT_EQ(choices.size(), 7u);
-    for (const auto& [code, text] : choices) EXPECT_EQ(text, cubemars_error_text(static_cast<std::uint8_t>(code)));
+    for (const auto& [code, text] : choices)
+      EXPECT_EQ(text, cubemars_error_text(static_cast<std::uint8_t>(code)));
   }
 }
 

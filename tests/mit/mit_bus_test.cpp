@@ -32,7 +32,8 @@ std::vector<JointConfig> three_joints() {
 }
 
 struct Rig {
-  explicit Rig(std::vector<JointConfig> joints, MitBusConfig bcfg = {}, std::vector<SimulatedMotorConfig> motors = {})
+  explicit Rig(std::vector<JointConfig> joints, MitBusConfig bcfg = {},
+               std::vector<SimulatedMotorConfig> motors = {})
       : cfgs(joints), mit(std::span<const JointConfig>(cfgs), bcfg) {
     if (motors.empty()) {
       for (const JointConfig& j : cfgs) {
@@ -63,7 +64,8 @@ struct Rig {
       for (std::size_t i = 0; i < motor.size(); ++i) {
         const std::size_t j = joint_of[i];
         const double k = cfgs[j].sign * static_cast<double>(cfgs[j].gear_ratio);
-        tau[j] += k * motor[i].applied_torque_Nm(static_cast<float>(k * q[j]), static_cast<float>(k * dq[j]));
+        tau[j] += k * motor[i].applied_torque_Nm(static_cast<float>(k * q[j]),
+                                                 static_cast<float>(k * dq[j]));
       }
       for (std::size_t j = 0; j < cfgs.size(); ++j) {
         dq[j] += tau[j] / kInertia * kPeriodUs * 1e-6;  // semi-implicit Euler
@@ -81,8 +83,10 @@ struct Rig {
   void host_side() {
     can::Received rx;
     while (host.receive(rx, 0) == can::IoStatus::kOk) {
-      if (rx.event == can::BusEvent::kNone) mit.on_frame(rx.frame, now_us, out);
-      else mit.on_bus_event(rx.event);
+      if (rx.event == can::BusEvent::kNone)
+        mit.on_frame(rx.frame, now_us, out);
+      else
+        mit.on_bus_event(rx.event);
     }
   }
   void exchange() {
@@ -116,7 +120,8 @@ struct Rig {
     mit.start_enabling(now_us, out);
     out.flush(host);
     motors_side();
-    for (int i = 0; i < max_cycles && !mit.all_enabled() && !mit.faulted(); ++i) cycle(Vec3::Zero());
+    for (int i = 0; i < max_cycles && !mit.all_enabled() && !mit.faulted(); ++i)
+      cycle(Vec3::Zero());
   }
 
   std::vector<JointConfig> cfgs;
@@ -316,11 +321,11 @@ TEST(MitBus, MalformedAndForeignFramesAreCountedAndIgnored) {
   ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
   r.enable();
   r.cycle(Vec3::Zero());
-  r.side.send(can::Frame{0, 3, {1, 2, 3}});                       // our reply id, bad dlc
+  r.side.send(can::Frame{0, 3, {1, 2, 3}});                             // our reply id, bad dlc
   r.side.send(can::Frame{0, 6, {0x00, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF}});  // motor id 0
   r.side.send(can::Frame{0, 6, {0x09, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF}});  // a motor not ours
-  r.side.send(can::Frame{0x123, 8, {}});                          // another protocol
-  r.side.send(can::Frame{0x701, 1, {0x05}});                      // a CANopen heartbeat
+  r.side.send(can::Frame{0x123, 8, {}});                                // another protocol
+  r.side.send(can::Frame{0x701, 1, {0x05}});                            // a CANopen heartbeat
   for (int k = 0; k < 5; ++k) r.cycle(Vec3::Zero());
   EXPECT_EQ(r.mit.malformed_frames(), 2u);
   EXPECT_EQ(r.mit.foreign_frames(), 3u);
@@ -376,10 +381,12 @@ TEST(MitBus, RefusesABadConfiguration) {
   EXPECT_EQ(dup.drive_fault().kind, bus::FaultKind::kConfiguration);
   joints = three_joints();
   joints[0].gear_ratio = 0.0f;
-  EXPECT_EQ(Bus(std::span<const JointConfig>(joints), MitBusConfig{}).fault(), MitFault::kBadConfig);
+  EXPECT_EQ(Bus(std::span<const JointConfig>(joints), MitBusConfig{}).fault(),
+            MitFault::kBadConfig);
   joints = three_joints();
   joints[0].motor_id = 0x80;
-  EXPECT_EQ(Bus(std::span<const JointConfig>(joints), MitBusConfig{}).fault(), MitFault::kBadConfig);
+  EXPECT_EQ(Bus(std::span<const JointConfig>(joints), MitBusConfig{}).fault(),
+            MitFault::kBadConfig);
   joints = three_joints();
   MitBusConfig on_motor_id;
   on_motor_id.master_id = 2;
@@ -396,7 +403,8 @@ TEST(MitBus, BusOffIsABusErrorAndTheFirstFaultStays) {
   EXPECT_FALSE(r.mit.faulted());
   EXPECT_EQ(r.mit.bus_warnings(), 1u);
   r.mit.on_bus_event(can::BusEvent::kBusOff);
-  r.mit.raise(bus::DriveFault{bus::FaultKind::kController, bus::Protocol::kMit, 0, 0, 0, 0, "controller"});
+  r.mit.raise(
+      bus::DriveFault{bus::FaultKind::kController, bus::Protocol::kMit, 0, 0, 0, 0, "controller"});
   EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kBusError);
   Rig s(three_joints());
   s.mit.raise(bus::DriveFault{bus::FaultKind::kController, bus::Protocol::kMit, 0, 0, 7, 9, "law"});

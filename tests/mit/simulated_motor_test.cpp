@@ -68,7 +68,8 @@ TEST(MitSimulatedMotor, AppliesTheImpedanceLawClampedToTmax) {
   m.on_frame(command(1, Command{1.0f, 2.0f, 10.0f, 0.5f, 1.0f}), 10, out);
   const Command c = m.command();  // the decoded (quantised) command
   const float p = 0.25f, v = -1.0f;
-  const float expected = c.kp_Nm_per_rad * (c.p_des_rad - p) + c.kd_Nm_s_per_rad * (c.v_des_radps - v) + c.t_ff_Nm;
+  const float expected =
+      c.kp_Nm_per_rad * (c.p_des_rad - p) + c.kd_Nm_s_per_rad * (c.v_des_radps - v) + c.t_ff_Nm;
   // Quantisation: kp loses up to 500 / 4095 = 0.12 (x 0.75 rad), the others less.
   EXPECT_NEAR(expected, 10.0f * 0.75f + 0.5f * 3.0f + 1.0f, 0.2);
   EXPECT_FLOAT_EQ(m.applied_torque_Nm(p, v), expected);
@@ -103,7 +104,8 @@ TEST(MitSimulatedMotor, GoesLimpAfterTheCommandTimeoutButStaysInMotorMode) {
   m.tick(1099);
   EXPECT_FALSE(m.limp());
   EXPECT_GT(m.applied_torque_Nm(0, 0), 2.9f);
-  m.on_frame(special(1, Special::kSetZero), 1050, out);  // a special frame does not feed the timeout
+  m.on_frame(special(1, Special::kSetZero), 1050,
+             out);  // a special frame does not feed the timeout
   m.tick(1100);
   EXPECT_TRUE(m.limp());
   EXPECT_EQ(m.mode(), MotorMode::kMotor);

@@ -60,7 +60,8 @@ const std::vector<float> kFloats = {0.0f,
                                     std::numeric_limits<float>::denorm_min(),
                                     -std::numeric_limits<float>::denorm_min(),
                                     16777215.0f};
-const std::vector<std::uint32_t> kU32 = {0, 1, 8, 0x80000000u, 0x01000000u, 0xFFFFFFFFu, 0x12345678u};
+const std::vector<std::uint32_t> kU32 = {0,           1,           8,          0x80000000u,
+                                         0x01000000u, 0xFFFFFFFFu, 0x12345678u};
 
 // A float signal gives back the encoded float bit for bit (so -0 and 0 differ).
 void expect_float(const can::Frame& f, const dbc::Signal& s, float v) {
@@ -75,7 +76,9 @@ class OdriveDbc : public ::testing::Test {
     db_ = dbc::load(kDbcPath);
     ASSERT_FALSE(db_.messages.empty());
   }
-  const dbc::Message& msg(std::uint8_t node, const char* name) const { return dbc::message(db_, axis(node) + name); }
+  const dbc::Message& msg(std::uint8_t node, const char* name) const {
+    return dbc::message(db_, axis(node) + name);
+  }
   dbc::Database db_;
 };
 
@@ -87,7 +90,8 @@ TEST_F(OdriveDbc, HoldsExactlyTheMessagesMinorctlUsesForNodes1To3) {
   std::set<std::string> found;
   for (const auto& [name, m] : db_.messages) found.insert(name);
   EXPECT_EQ(found, expected);
-  EXPECT_EQ(db_.nodes, (std::vector<std::string>{"Master", "ODrive_Axis1", "ODrive_Axis2", "ODrive_Axis3"}));
+  EXPECT_EQ(db_.nodes,
+            (std::vector<std::string>{"Master", "ODrive_Axis1", "ODrive_Axis2", "ODrive_Axis3"}));
 }
 
 TEST_F(OdriveDbc, EveryMessageHasTheCodecsIdDlcAndDirection) {
@@ -97,13 +101,15 @@ TEST_F(OdriveDbc, EveryMessageHasTheCodecsIdDlcAndDirection) {
       std::uint32_t id = 0;
       ASSERT_EQ(make_id(n, e.command, id), Status::kOk);
       EXPECT_EQ(m.id, id) << m.name;
-      EXPECT_EQ(m.id, (std::uint32_t{n} << 5) | static_cast<std::uint32_t>(e.command)) << m.name << ": node << 5 | cmd";
+      EXPECT_EQ(m.id, (std::uint32_t{n} << 5) | static_cast<std::uint32_t>(e.command))
+          << m.name << ": node << 5 | cmd";
       EXPECT_EQ(m.dlc, e.dlc) << m.name;
       EXPECT_EQ(is_drive_to_host(e.command), e.from_drive) << m.name;
       const std::string drive = "ODrive_Axis" + std::to_string(n);
       EXPECT_EQ(m.transmitter, e.from_drive ? drive : "Master") << m.name;
       for (const auto& s : m.signals) {
-        EXPECT_EQ(s.receivers, std::vector<std::string>{e.from_drive ? "Master" : drive}) << m.name << "." << s.name;
+        EXPECT_EQ(s.receivers, std::vector<std::string>{e.from_drive ? "Master" : drive})
+            << m.name << "." << s.name;
       }
     }
   }
@@ -113,13 +119,15 @@ TEST_F(OdriveDbc, LayoutIsLittleEndianWithoutOverlapsAndScaleOne) {
   for (const auto& [name, m] : db_.messages) {
     EXPECT_EQ(dbc::layout_errors(m), std::vector<std::string>{}) << name;
     for (const auto& s : m.signals) {
-      EXPECT_EQ(s.byte_order, dbc::ByteOrder::kIntel) << name << "." << s.name << ": CAN Simple is little-endian";
+      EXPECT_EQ(s.byte_order, dbc::ByteOrder::kIntel)
+          << name << "." << s.name << ": CAN Simple is little-endian";
       EXPECT_EQ(s.factor, 1.0) << name << "." << s.name;
       EXPECT_EQ(s.offset, 0.0) << name << "." << s.name;
       if (s.value_type == dbc::ValueType::kInteger) {
         EXPECT_FALSE(s.is_signed) << name << "." << s.name;
         EXPECT_EQ(s.min, 0.0) << name << "." << s.name;
-        EXPECT_EQ(s.max, static_cast<double>((std::uint64_t{1} << s.length) - 1)) << name << "." << s.name;
+        EXPECT_EQ(s.max, static_cast<double>((std::uint64_t{1} << s.length) - 1))
+            << name << "." << s.name;
       }
     }
   }
@@ -129,9 +137,12 @@ TEST_F(OdriveDbc, HeartbeatMatchesTheCodec) {
   for (std::uint8_t n : kNodes) {
     const dbc::Message& m = msg(n, "Heartbeat");
     for (std::uint32_t err : kU32) {
-      for (std::uint8_t state : {axis_state::kUndefined, axis_state::kIdle, axis_state::kClosedLoopControl, std::uint8_t{0xFF}}) {
+      for (std::uint8_t state : {axis_state::kUndefined, axis_state::kIdle,
+                                 axis_state::kClosedLoopControl, std::uint8_t{0xFF}}) {
         for (bool done : {false, true}) {
-          const Heartbeat h{n, err, state, static_cast<std::uint8_t>(state == 0xFF ? 0xFF : procedure_result::kDisarmed), done};
+          const Heartbeat h{
+              n, err, state,
+              static_cast<std::uint8_t>(state == 0xFF ? 0xFF : procedure_result::kDisarmed), done};
           can::Frame f{};
           ASSERT_EQ(encode(h, f), Status::kOk);
           EXPECT_EQ(raw(f, signal(m, "Axis_Error")), h.axis_error);
@@ -141,7 +152,8 @@ TEST_F(OdriveDbc, HeartbeatMatchesTheCodec) {
         }
       }
     }
-    EXPECT_EQ(signal(m, "Axis_State").choices.at(axis_state::kClosedLoopControl), "CLOSED_LOOP_CONTROL");
+    EXPECT_EQ(signal(m, "Axis_State").choices.at(axis_state::kClosedLoopControl),
+              "CLOSED_LOOP_CONTROL");
     EXPECT_EQ(signal(m, "Axis_State").choices.at(axis_state::kIdle), "IDLE");
     EXPECT_EQ(signal(m, "Procedure_Result").choices.at(procedure_result::kDisarmed), "DISARMED");
   }
@@ -166,8 +178,10 @@ TEST_F(OdriveDbc, CommandsWithIntegersMatchTheCodec) {
     can::Frame f{};
     ASSERT_EQ(encode(Estop{n}, f), Status::kOk);
     EXPECT_TRUE(msg(n, "Estop").signals.empty());
-    EXPECT_EQ(signal(state, "Axis_Requested_State").choices.at(axis_state::kClosedLoopControl), "CLOSED_LOOP_CONTROL");
-    EXPECT_EQ(signal(mode, "Control_Mode").choices.at(control_mode::kTorqueControl), "TORQUE_CONTROL");
+    EXPECT_EQ(signal(state, "Axis_Requested_State").choices.at(axis_state::kClosedLoopControl),
+              "CLOSED_LOOP_CONTROL");
+    EXPECT_EQ(signal(mode, "Control_Mode").choices.at(control_mode::kTorqueControl),
+              "TORQUE_CONTROL");
     EXPECT_EQ(signal(mode, "Input_Mode").choices.at(input_mode::kPassthrough), "PASSTHROUGH");
   }
 }

@@ -55,7 +55,8 @@ TEST(OdriveIds, RefusesAnIdAboveElevenBits) {
 
 TEST(OdriveIds, KnowsExactlyTheTorqueControlCommands) {
   int known = 0;
-  for (unsigned c = 0; c <= kMaxCommandId; ++c) known += is_known_command(static_cast<std::uint8_t>(c)) ? 1 : 0;
+  for (unsigned c = 0; c <= kMaxCommandId; ++c)
+    known += is_known_command(static_cast<std::uint8_t>(c)) ? 1 : 0;
   EXPECT_EQ(known, 8);
   for (const int c : {0x01, 0x02, 0x07, 0x09, 0x0B, 0x0E, 0x18, 0x1C}) {
     EXPECT_TRUE(is_known_command(static_cast<std::uint8_t>(c))) << c;

@@ -60,7 +60,9 @@ TEST(OdriveGolden, HeartbeatWithTheWatchdogErrorInIdle) {
 // Heartbeat of node 2 in CLOSED_LOOP_CONTROL (8), procedure_result BUSY (1), trajectory done (bit 48).
 TEST(OdriveGolden, HeartbeatInClosedLoop) {
   can::Frame f;
-  ASSERT_EQ(encode(Heartbeat{2, 0, axis_state::kClosedLoopControl, procedure_result::kBusy, true}, f), Status::kOk);
+  ASSERT_EQ(
+      encode(Heartbeat{2, 0, axis_state::kClosedLoopControl, procedure_result::kBusy, true}, f),
+      Status::kOk);
   expect_frame(f, frame(0x041, 8, {0, 0, 0, 0, 0x08, 0x01, 0x01, 0}));
 }
 
@@ -92,7 +94,8 @@ TEST(OdriveGolden, EncoderEstimatesOfNodeTwo) {
 
 TEST(OdriveGolden, SetControllerModeTorquePassthrough) {
   can::Frame f;
-  ASSERT_EQ(encode(SetControllerMode{1, control_mode::kTorqueControl, input_mode::kPassthrough}, f), Status::kOk);
+  ASSERT_EQ(encode(SetControllerMode{1, control_mode::kTorqueControl, input_mode::kPassthrough}, f),
+            Status::kOk);
   expect_frame(f, frame(0x02B, 8, {0x01, 0, 0, 0, 0x01, 0, 0, 0}));
 }
 
@@ -115,12 +118,15 @@ TEST(OdriveGolden, GetTorquesOfNodeFive) {
 
 TEST(OdriveMessages, SetInputTorqueDecodesFromFourOrEightBytes) {
   SetInputTorque t;
-  ASSERT_EQ(decode(frame(0x06E, 4, {0x00, 0x00, 0xC0, 0x3F, 0xFF, 0xFF, 0xFF, 0xFF}), t), Status::kOk);
+  ASSERT_EQ(decode(frame(0x06E, 4, {0x00, 0x00, 0xC0, 0x3F, 0xFF, 0xFF, 0xFF, 0xFF}), t),
+            Status::kOk);
   EXPECT_EQ(t, (SetInputTorque{3, 1.5f}));
   ASSERT_EQ(decode(frame(0x06E, 8, {0x00, 0x00, 0x00, 0xBF, 0, 0, 0, 0}), t), Status::kOk);  // -0.5
   EXPECT_EQ(t, (SetInputTorque{3, -0.5f}));
   for (const int dlc : {0, 1, 2, 3, 5, 6, 7}) {
-    EXPECT_EQ(decode(frame(0x06E, static_cast<std::uint8_t>(dlc), {0x00, 0x00, 0xC0, 0x3F}), t), Status::kWrongDlc) << dlc;
+    EXPECT_EQ(decode(frame(0x06E, static_cast<std::uint8_t>(dlc), {0x00, 0x00, 0xC0, 0x3F}), t),
+              Status::kWrongDlc)
+        << dlc;
   }
 }
 
@@ -145,7 +151,8 @@ void round_trip(const Msg& m) {
 }
 
 TEST(OdriveMessages, EveryMessageRoundTrips) {
-  for (std::uint8_t node : {std::uint8_t{0}, std::uint8_t{1}, std::uint8_t{0x2A}, std::uint8_t{0x3F}}) {
+  for (std::uint8_t node :
+       {std::uint8_t{0}, std::uint8_t{1}, std::uint8_t{0x2A}, std::uint8_t{0x3F}}) {
     round_trip(Heartbeat{node, 0xDEADBEEFu, 8, 3, true});
     round_trip(Estop{node});
     round_trip(SetAxisState{node, 0x01020304u});
@@ -251,18 +258,23 @@ TEST(OdriveMessages, EveryDecoderRefusesAWrongDlc) {
 
 TEST(OdriveMessages, FloatDecodersRefuseNanAndInfinity) {
   // 0x7FC00000 quiet NaN, 0x7F800000 +inf, 0xFF800000 -inf.
-  expect_refused<EncoderEstimates>(frame(0x029, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0}), Status::kNotFinite);
-  expect_refused<EncoderEstimates>(frame(0x029, 8, {0, 0, 0, 0, 0x00, 0x00, 0x80, 0xFF}), Status::kNotFinite);
+  expect_refused<EncoderEstimates>(frame(0x029, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0}),
+                                   Status::kNotFinite);
+  expect_refused<EncoderEstimates>(frame(0x029, 8, {0, 0, 0, 0, 0x00, 0x00, 0x80, 0xFF}),
+                                   Status::kNotFinite);
   expect_refused<SetInputTorque>(frame(0x02E, 4, {0x00, 0x00, 0x80, 0x7F}), Status::kNotFinite);
-  expect_refused<Torques>(frame(0x03C, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0}), Status::kNotFinite);
-  expect_refused<Torques>(frame(0x03C, 8, {0, 0, 0, 0, 0x00, 0x00, 0x80, 0x7F}), Status::kNotFinite);
+  expect_refused<Torques>(frame(0x03C, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0}),
+                          Status::kNotFinite);
+  expect_refused<Torques>(frame(0x03C, 8, {0, 0, 0, 0, 0x00, 0x00, 0x80, 0x7F}),
+                          Status::kNotFinite);
 }
 
 TEST(OdriveMessages, TheGenericDecoderRefusesAnUnknownCommandAndWritesNothing) {
   Message m;
   m.id = ArbitrationId{9, 9};
   const Message sentinel = m;
-  EXPECT_EQ(decode(frame(0x020 | 0x0C, 8), m), Status::kUnknownCommand);  // Set_Input_Pos: not spoken here
+  EXPECT_EQ(decode(frame(0x020 | 0x0C, 8), m),
+            Status::kUnknownCommand);  // Set_Input_Pos: not spoken here
   EXPECT_EQ(decode(frame(0x021, 3), m), Status::kWrongDlc);
   EXPECT_EQ(m, sentinel);
 }

@@ -40,8 +40,8 @@ Bus::Config bus_config(std::size_t joints = 3) {
 struct Rig {
   can::LoopbackBus<256, 5> wire;
   can::LoopbackBus<256, 5>::Endpoint host_ep = wire.endpoint<0>();
-  std::vector<can::LoopbackBus<256, 5>::Endpoint> axis_ep{wire.endpoint<1>(), wire.endpoint<2>(), wire.endpoint<3>(),
-                                                        wire.endpoint<4>()};
+  std::vector<can::LoopbackBus<256, 5>::Endpoint> axis_ep{wire.endpoint<1>(), wire.endpoint<2>(),
+                                                          wire.endpoint<3>(), wire.endpoint<4>()};
   Bus bus;
   std::vector<SimulatedAxis> axes;
   std::vector<Gearing<double>> gearing;  // of each axis's plant
@@ -51,7 +51,9 @@ struct Rig {
   std::uint32_t now_us = 0;
   bool lockstep = true;
 
-  Rig(const Bus::Config& c, std::vector<SimulatedAxisConfig> acfg, std::vector<Gearing<double>> gears) : bus(c), gearing(gears) {
+  Rig(const Bus::Config& c, std::vector<SimulatedAxisConfig> acfg,
+      std::vector<Gearing<double>> gears)
+      : bus(c), gearing(gears) {
     for (const auto& a : acfg) axes.emplace_back(a);
     q.assign(axes.size(), 0.0);
     dq.assign(axes.size(), 0.0);
@@ -68,7 +70,9 @@ struct Rig {
   // A step of the plant for axis i of dt seconds, with the torque the axis applies.
   void integrate(std::size_t i, double dt) {
     double tau = 0;
-    ASSERT_EQ(motor_Nm_to_joint_Nm(static_cast<double>(axes[i].applied_torque_Nm()), gearing[i], tau), Status::kOk);
+    ASSERT_EQ(
+        motor_Nm_to_joint_Nm(static_cast<double>(axes[i].applied_torque_Nm()), gearing[i], tau),
+        Status::kOk);
     dq[i] += tau / kInertia * dt;
     q[i] += dq[i] * dt;
   }
@@ -76,8 +80,10 @@ struct Rig {
     double turns = 0, turnps = 0;
     ASSERT_EQ(joint_rad_to_motor_turns(q[i], gearing[i], turns), Status::kOk);
     ASSERT_EQ(joint_radps_to_motor_turnps(dq[i], gearing[i], turnps), Status::kOk);
-    if (send) axes[i].send_feedback(static_cast<float>(turns), static_cast<float>(turnps), o);
-    else axes[i].set_motor_state(static_cast<float>(turns), static_cast<float>(turnps));
+    if (send)
+      axes[i].send_feedback(static_cast<float>(turns), static_cast<float>(turnps), o);
+    else
+      axes[i].set_motor_state(static_cast<float>(turns), static_cast<float>(turnps));
   }
 
   // The axes take what is on the wire and run their timers; in lockstep the plant steps each
@@ -110,8 +116,10 @@ struct Rig {
   void host_receive() {
     can::Received r;
     while (host_ep.receive(r, 0) == can::IoStatus::kOk) {
-      if (r.event != can::BusEvent::kNone) bus.on_bus_event(r.event);
-      else bus.on_frame(r.frame, now_us, host_out);
+      if (r.event != can::BusEvent::kNone)
+        bus.on_bus_event(r.event);
+      else
+        bus.on_frame(r.frame, now_us, host_out);
     }
     flush_host();
   }
@@ -142,7 +150,8 @@ struct Rig {
     (void)bus.end_collection(now_us);
     Vec qv = Vec::Zero(), dqv = Vec::Zero(), tau = Vec::Zero();
     if (bus.joint_state(qv, dqv)) {
-      for (int i = 0; i < static_cast<int>(bus.size()); ++i) tau[i] = 10.0 * (target_rad - qv[i]) - 0.6 * dqv[i];
+      for (int i = 0; i < static_cast<int>(bus.size()); ++i)
+        tau[i] = 10.0 * (target_rad - qv[i]) - 0.6 * dqv[i];
     }
     const std::uint32_t mask = bus.send_torques(tau, now_us, host_out);
     flush_host();
@@ -224,7 +233,8 @@ TEST(ODriveBus, RunsThreeAxesInLockstepFromBringUpToSafeStop) {
     EXPECT_EQ(a.input_torque_Nm(), 0.0f);
     EXPECT_EQ(a.malformed_frames(), 0u);
   }
-  EXPECT_FALSE(rig.bus.faulted()) << rig.bus.drive_fault().what;  // the Estop's own error is not a fault
+  EXPECT_FALSE(rig.bus.faulted())
+      << rig.bus.drive_fault().what;  // the Estop's own error is not a fault
   EXPECT_EQ(rig.bus.malformed_frames(), 0u);
 }
 
@@ -274,8 +284,9 @@ TEST(ODriveBus, StartClearsErrorsAndSetsTorqueModeOnEveryAxis) {
 TEST(ODriveBus, SafeStopSendsZeroTorqueThenEstopThenIdleEachTwice) {
   Bus bus(bus_config());
   bus::BusOutbox out;
-  const Command want[] = {Command::kSetInputTorque, Command::kSetInputTorque, Command::kEstop,
-                          Command::kEstop,          Command::kSetAxisState,   Command::kSetAxisState};
+  const Command want[] = {Command::kSetInputTorque, Command::kSetInputTorque,
+                          Command::kEstop,          Command::kEstop,
+                          Command::kSetAxisState,   Command::kSetAxisState};
   for (int step = 0; step < 6; ++step) {
     out.clear();
     EXPECT_EQ(bus.safe_stop(0, out), step == 5);
@@ -409,7 +420,8 @@ TEST(ODriveBus, AHeartbeatErrorThatOutlivesClearErrorsFailsTheBringUp) {
   for (std::uint32_t t = 0; t <= 300'000 && !rig.bus.faulted(); t += 50'000) {
     rig.now_us = t;
     can::Frame f;
-    ASSERT_EQ(encode(Heartbeat{2, axis_error::kDcBusUnderVoltage, axis_state::kIdle, 0, false}, f), Status::kOk);
+    ASSERT_EQ(encode(Heartbeat{2, axis_error::kDcBusUnderVoltage, axis_state::kIdle, 0, false}, f),
+              Status::kOk);
     rig.bus.on_frame(f, t, rig.host_out);
     ASSERT_EQ(encode(Heartbeat{1, 0, axis_state::kIdle, 0, false}, f), Status::kOk);
     rig.bus.on_frame(f, t, rig.host_out);
@@ -464,13 +476,13 @@ TEST(ODriveBus, MalformedAndForeignFramesAreCountedAndIgnored) {
     f.data = data;
     rig.bus.on_frame(f, rig.now_us, rig.host_out);
   };
-  inject(0x021, 5);                                             // heartbeat of node 1, dlc 5: malformed
-  inject(0x049, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0});       // NaN estimate of node 2: malformed
-  inject(0x03C, 3);                                             // Get_Torques of node 1, dlc 3: malformed
-  inject(0x30 << 5 | 0x01, 8);                                  // heartbeat of node 0x30: foreign
-  inject(0x02E, 8);                                             // Set_Input_Torque to node 1 from another host: foreign
-  inject(0x020 | 0x1D, 8);                                      // a command we do not speak: foreign
-  inject(0x900, 8);                                             // not an 11-bit id: foreign
+  inject(0x021, 5);                                        // heartbeat of node 1, dlc 5: malformed
+  inject(0x049, 8, {0x00, 0x00, 0xC0, 0x7F, 0, 0, 0, 0});  // NaN estimate of node 2: malformed
+  inject(0x03C, 3);             // Get_Torques of node 1, dlc 3: malformed
+  inject(0x30 << 5 | 0x01, 8);  // heartbeat of node 0x30: foreign
+  inject(0x02E, 8);             // Set_Input_Torque to node 1 from another host: foreign
+  inject(0x020 | 0x1D, 8);      // a command we do not speak: foreign
+  inject(0x900, 8);             // not an 11-bit id: foreign
   EXPECT_EQ(rig.bus.malformed_frames(), 3u);
   EXPECT_EQ(rig.bus.foreign_frames(), 4u);
   for (int k = 0; k < 20; ++k) {
@@ -509,7 +521,8 @@ TEST(ODriveBus, RefusesABadConfiguration) {
 
 TEST(ODriveBus, ARaisedControllerFaultIsReportedAsRaisedAndTheFirstStays) {
   Bus bus(bus_config());
-  bus.raise(bus::DriveFault{bus::FaultKind::kController, bus::Protocol::kODrive, 2, 0, 77, 5, "law"});
+  bus.raise(
+      bus::DriveFault{bus::FaultKind::kController, bus::Protocol::kODrive, 2, 0, 77, 5, "law"});
   bus.raise(ODriveFault::kBusOff, 0, 0);
   bus.on_bus_event(can::BusEvent::kBusOff);
   EXPECT_EQ(bus.drive_fault().kind, bus::FaultKind::kController);
@@ -549,7 +562,8 @@ struct RealTime {
   }
   static std::vector<SimulatedAxisConfig> axes(std::uint32_t estimate_period_us) {
     std::vector<SimulatedAxisConfig> v;
-    for (std::uint8_t n = 1; n <= 3; ++n) v.push_back(SimulatedAxisConfig{n, 100'000, estimate_period_us, 20'000});
+    for (std::uint8_t n = 1; n <= 3; ++n)
+      v.push_back(SimulatedAxisConfig{n, 100'000, estimate_period_us, 20'000});
     return v;
   }
   // 100 us steps: axes and plant every step; the host's cycle every 1 ms (or 1.1 ms: not locked).
@@ -599,7 +613,8 @@ TEST(ODriveBus, EstimatesFasterThanTheCycleKeepTheBusHappy) {
 }
 
 TEST(ODriveBus, EstimatesAtTheCycleRateButNotLockedAreNoDuplicates) {
-  RealTime rt(1000, 1000);  // the same nominal rate as the cycle, a different phase and a 1.1 ms host cycle
+  RealTime rt(
+      1000, 1000);  // the same nominal rate as the cycle, a different phase and a 1.1 ms host cycle
   rt.run(300, 1100);
   EXPECT_FALSE(rt.rig.bus.faulted()) << rt.rig.bus.drive_fault().what;
 }

@@ -30,7 +30,9 @@ struct Bench {
     out.clear();
   }
   void closed_loop(std::uint8_t node) {
-    axes.on_frame(frame(SetControllerMode{node, control_mode::kTorqueControl, input_mode::kPassthrough}), 0, out);
+    axes.on_frame(
+        frame(SetControllerMode{node, control_mode::kTorqueControl, input_mode::kPassthrough}), 0,
+        out);
     axes.on_frame(frame(SetAxisState{node, axis_state::kClosedLoopControl}), 0, out);
   }
 };
@@ -61,7 +63,7 @@ TEST(SimulatedAxes, FeedbackIsInMotorTurnsThroughTheGear) {
   EXPECT_FLOAT_EQ(e.position_turn, 4.5f);    // half a joint turn through 9:1
   EXPECT_FLOAT_EQ(e.velocity_turnps, 9.0f);  // one joint turn per second
   ASSERT_EQ(decode(b.out[1], e), Status::kOk);
-  EXPECT_FLOAT_EQ(e.position_turn, -1.5f);   // a quarter joint turn through 6:1, reversed
+  EXPECT_FLOAT_EQ(e.position_turn, -1.5f);  // a quarter joint turn through 6:1, reversed
   EXPECT_FLOAT_EQ(e.velocity_turnps, 3.0f);
 }
 

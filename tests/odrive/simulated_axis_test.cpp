@@ -33,9 +33,12 @@ struct Fixture : ::testing::Test {
 
   void to_closed_loop_in_torque_mode() {
     axis.boot(now_us, out);
-    ASSERT_EQ(axis.on_frame(frame_of(SetControllerMode{1, control_mode::kTorqueControl, input_mode::kPassthrough}), now_us, out),
+    ASSERT_EQ(axis.on_frame(frame_of(SetControllerMode{1, control_mode::kTorqueControl,
+                                                       input_mode::kPassthrough}),
+                            now_us, out),
               bus::RxVerdict::kUsed);
-    ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out), bus::RxVerdict::kUsed);
+    ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out),
+              bus::RxVerdict::kUsed);
     ASSERT_EQ(axis.axis_state(), axis_state::kClosedLoopControl);
     out.clear();
   }
@@ -58,7 +61,8 @@ TEST_F(SimulatedAxisTest, BootsIdleWithOneHeartbeat) {
 TEST_F(SimulatedAxisTest, EnteringClosedLoopSendsAHeartbeatAndAsksForTheFirstFeedback) {
   axis.boot(now_us, out);
   out.clear();
-  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out), bus::RxVerdict::kUsed);
+  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out),
+            bus::RxVerdict::kUsed);
   Heartbeat hb;
   ASSERT_TRUE(last_heartbeat(out, hb));
   EXPECT_EQ(hb.axis_state, axis_state::kClosedLoopControl);
@@ -74,10 +78,13 @@ TEST_F(SimulatedAxisTest, AppliesTorqueOnlyInClosedLoopWithTorqueControl) {
   axis.boot(now_us, out);
   ASSERT_EQ(axis.on_frame(frame_of(SetInputTorque{1, 0.75f}), now_us, out), bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.applied_torque_Nm(), 0.0f);  // IDLE
-  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out), bus::RxVerdict::kUsed);
+  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us, out),
+            bus::RxVerdict::kUsed);
   ASSERT_EQ(axis.on_frame(frame_of(SetInputTorque{1, 0.75f}), now_us, out), bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.applied_torque_Nm(), 0.0f);  // closed loop, but the power-on position control
-  ASSERT_EQ(axis.on_frame(frame_of(SetControllerMode{1, control_mode::kTorqueControl, input_mode::kPassthrough}), now_us, out),
+  ASSERT_EQ(axis.on_frame(frame_of(SetControllerMode{1, control_mode::kTorqueControl,
+                                                     input_mode::kPassthrough}),
+                          now_us, out),
             bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.applied_torque_Nm(), 0.75f);
 }
@@ -112,12 +119,16 @@ TEST_F(SimulatedAxisTest, WatchdogPutsTheAxisInIdleWithThe06ErrorAndZeroTorque) 
   EXPECT_EQ(hb.axis_error, 0x01000000u);
   EXPECT_EQ(hb.axis_state, axis_state::kIdle);
   // With the error set the axis refuses closed loop until Clear_Errors.
-  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us + 6'000, out), bus::RxVerdict::kUsed);
+  ASSERT_EQ(
+      axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us + 6'000, out),
+      bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.axis_state(), axis_state::kIdle);
   EXPECT_EQ(axis.procedure_result(), procedure_result::kDisarmed);
   ASSERT_EQ(axis.on_frame(frame_of(ClearErrors{1, 0}), now_us + 6'000, out), bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.axis_error(), 0u);
-  ASSERT_EQ(axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us + 6'000, out), bus::RxVerdict::kUsed);
+  ASSERT_EQ(
+      axis.on_frame(frame_of(SetAxisState{1, axis_state::kClosedLoopControl}), now_us + 6'000, out),
+      bus::RxVerdict::kUsed);
   EXPECT_EQ(axis.axis_state(), axis_state::kClosedLoopControl);
 }
 
@@ -128,7 +139,8 @@ TEST_F(SimulatedAxisTest, EveryFrameToTheAxisFeedsTheWatchdogEvenAMalformedOne) 
   EXPECT_EQ(axis.on_frame(bad, now_us + 4'000, out), bus::RxVerdict::kMalformed);
   axis.tick(now_us + 8'000, out);
   EXPECT_EQ(axis.axis_state(), axis_state::kClosedLoopControl);
-  EXPECT_EQ(axis.on_frame(frame_of(SetInputTorque{2, 1.0f}), now_us + 8'500, out), bus::RxVerdict::kNotForMe);  // another node
+  EXPECT_EQ(axis.on_frame(frame_of(SetInputTorque{2, 1.0f}), now_us + 8'500, out),
+            bus::RxVerdict::kNotForMe);  // another node
   axis.tick(now_us + 9'000, out);
   EXPECT_EQ(axis.axis_state(), axis_state::kIdle);
 }
@@ -160,10 +172,13 @@ TEST_F(SimulatedAxisTest, SendsHeartbeatsAndEstimatesAtItsRatesAndNoneAtZero) {
 
 TEST_F(SimulatedAxisTest, AnotherAxisOnItsIdIsUnexpected) {
   axis.boot(now_us, out);
-  EXPECT_EQ(axis.on_frame(frame_of(Heartbeat{1, 0, 1, 0, false}), now_us, out), bus::RxVerdict::kUnexpected);
-  EXPECT_EQ(axis.on_frame(frame_of(EncoderEstimates{1, 0, 0}), now_us, out), bus::RxVerdict::kUnexpected);
+  EXPECT_EQ(axis.on_frame(frame_of(Heartbeat{1, 0, 1, 0, false}), now_us, out),
+            bus::RxVerdict::kUnexpected);
+  EXPECT_EQ(axis.on_frame(frame_of(EncoderEstimates{1, 0, 0}), now_us, out),
+            bus::RxVerdict::kUnexpected);
   EXPECT_EQ(axis.unexpected_frames(), 2u);
-  EXPECT_EQ(axis.on_frame(frame_of(SetAxisState{1, 3}), now_us, out), bus::RxVerdict::kUnexpected);  // calibration: not simulated
+  EXPECT_EQ(axis.on_frame(frame_of(SetAxisState{1, 3}), now_us, out),
+            bus::RxVerdict::kUnexpected);  // calibration: not simulated
 }
 
 TEST_F(SimulatedAxisTest, AnswersAnEstimateRequestOfDlcZero) {

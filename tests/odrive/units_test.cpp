@@ -21,7 +21,8 @@ TEST(OdriveUnits, OneMotorTurnThroughNineToOneIsANinthOfAJointTurn) {
   ASSERT_EQ(motor_turns_to_joint_rad(9.0, g, rad), Status::kOk);
   EXPECT_NEAR(rad, 2 * kPi, 1e-14);
   double radps = 0;
-  ASSERT_EQ(motor_turnps_to_joint_radps(4.5, g, radps), Status::kOk);  // half a joint turn per second
+  ASSERT_EQ(motor_turnps_to_joint_radps(4.5, g, radps),
+            Status::kOk);  // half a joint turn per second
   EXPECT_NEAR(radps, kPi, 1e-14);
 }
 
@@ -51,8 +52,8 @@ TEST(OdriveUnits, ANegativeSignReversesEveryQuantity) {
 }
 
 TEST(OdriveUnits, ConversionsRoundTrip) {
-  for (const Gearing<double> g : {Gearing<double>{1.0, 1}, Gearing<double>{9.0, -1}, Gearing<double>{101.5, 1},
-                                  Gearing<double>{0.25, -1}}) {
+  for (const Gearing<double> g : {Gearing<double>{1.0, 1}, Gearing<double>{9.0, -1},
+                                  Gearing<double>{101.5, 1}, Gearing<double>{0.25, -1}}) {
     for (const double x : {-1000.0, -1.25, 0.0, 1e-9, 3.0, 12345.678}) {
       double y = 0, back = 0;
       ASSERT_EQ(motor_turns_to_joint_rad(x, g, y), Status::kOk);
@@ -78,9 +79,10 @@ TEST(OdriveUnits, WorksInFloat) {
 TEST(OdriveUnits, RefusesAZeroOrNonFiniteRatioOrABadSignAndWritesNothing) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (const Gearing<double> g : {Gearing<double>{0.0, 1}, Gearing<double>{-0.0, 1}, Gearing<double>{nan, 1},
-                                  Gearing<double>{inf, 1}, Gearing<double>{-inf, -1}, Gearing<double>{9.0, 0},
-                                  Gearing<double>{9.0, 2}}) {
+  for (const Gearing<double> g :
+       {Gearing<double>{0.0, 1}, Gearing<double>{-0.0, 1}, Gearing<double>{nan, 1},
+        Gearing<double>{inf, 1}, Gearing<double>{-inf, -1}, Gearing<double>{9.0, 0},
+        Gearing<double>{9.0, 2}}) {
     EXPECT_EQ(validate(g), Status::kInvalidGearing);
     double out = 42;
     EXPECT_EQ(motor_turns_to_joint_rad(1.0, g, out), Status::kInvalidGearing);
@@ -91,15 +93,19 @@ TEST(OdriveUnits, RefusesAZeroOrNonFiniteRatioOrABadSignAndWritesNothing) {
     EXPECT_EQ(joint_Nm_to_motor_Nm(1.0, g, out), Status::kInvalidGearing);
     EXPECT_EQ(out, 42);
   }
-  EXPECT_EQ(validate(Gearing<double>{-9.0, 1}), Status::kOk);  // a negative ratio is a valid (if odd) gearing
+  EXPECT_EQ(validate(Gearing<double>{-9.0, 1}),
+            Status::kOk);  // a negative ratio is a valid (if odd) gearing
 }
 
 TEST(OdriveUnits, RefusesANonFiniteValueOrResultAndWritesNothing) {
   const Gearing<double> g{9.0, 1};
   double out = 42;
-  EXPECT_EQ(motor_turns_to_joint_rad(std::numeric_limits<double>::quiet_NaN(), g, out), Status::kNotFinite);
-  EXPECT_EQ(joint_Nm_to_motor_Nm(std::numeric_limits<double>::infinity(), g, out), Status::kNotFinite);
-  EXPECT_EQ(motor_Nm_to_joint_Nm(std::numeric_limits<double>::max(), g, out), Status::kNotFinite);  // overflows
+  EXPECT_EQ(motor_turns_to_joint_rad(std::numeric_limits<double>::quiet_NaN(), g, out),
+            Status::kNotFinite);
+  EXPECT_EQ(joint_Nm_to_motor_Nm(std::numeric_limits<double>::infinity(), g, out),
+            Status::kNotFinite);
+  EXPECT_EQ(motor_Nm_to_joint_Nm(std::numeric_limits<double>::max(), g, out),
+            Status::kNotFinite);  // overflows
   EXPECT_EQ(out, 42);
 }
 

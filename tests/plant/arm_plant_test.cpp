@@ -1,8 +1,8 @@
 // plant::ArmPlant against the integrator it wraps (core/rk4.hpp, itself checked against closed
 // forms in tests/core) and against the physics of a held joint: what the plant adds is the brake
 // mask, the divergence rule and the bookkeeping.
-#include "minorctl/arms/compiled_arms.hpp"
 #include "minorctl/plant/arm_plant.hpp"
+#include "minorctl/arms/compiled_arms.hpp"
 
 #include <gtest/gtest.h>
 

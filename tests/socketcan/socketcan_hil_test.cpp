@@ -40,7 +40,8 @@ using minorctl::platform::SocketCanOptions;
 using minorctl::platform::SocketCanSet;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::int32_t kWaitUs = 2'000'000;  // generous: user-mode Linux is slow, never hit when all is well
+constexpr std::int32_t kWaitUs =
+    2'000'000;  // generous: user-mode Linux is slow, never hit when all is well
 
 std::string test_iface() {
   const char* name = std::getenv("MINORCTL_TEST_IFACE");
@@ -69,18 +70,18 @@ std::string vcan_unavailable() {
   return reason;
 }
 
-#define SKIP_WITHOUT_CAN()                                      \
-  do {                                                          \
-    if (const std::string r = can_unavailable(); !r.empty()) {  \
-      GTEST_SKIP() << r;                                        \
-    }                                                           \
+#define SKIP_WITHOUT_CAN()                                     \
+  do {                                                         \
+    if (const std::string r = can_unavailable(); !r.empty()) { \
+      GTEST_SKIP() << r;                                       \
+    }                                                          \
   } while (0)
 
-#define SKIP_WITHOUT_VCAN()                                      \
-  do {                                                           \
-    if (const std::string r = vcan_unavailable(); !r.empty()) {  \
-      GTEST_SKIP() << r;                                         \
-    }                                                            \
+#define SKIP_WITHOUT_VCAN()                                     \
+  do {                                                          \
+    if (const std::string r = vcan_unavailable(); !r.empty()) { \
+      GTEST_SKIP() << r;                                        \
+    }                                                           \
   } while (0)
 
 // A plain raw socket for what the transport itself must not do: send error, extended or remote frames.
@@ -257,7 +258,8 @@ TEST(SocketCanHil, SkipsExtendedAndRemoteFramesAndCountsThem) {
   ASSERT_EQ(rx.set_filter(filter), SocketCanError::kNone);
   ASSERT_TRUE(raw.send(CAN_EFF_FLAG | 0x181, {1}));
   EXPECT_EQ(rx.receive(got, 100'000), IoStatus::kTimeout);
-  EXPECT_EQ(rx.counters().rx_ignored, 2u) << "the kernel filter, not the transport, must have dropped it";
+  EXPECT_EQ(rx.counters().rx_ignored, 2u)
+      << "the kernel filter, not the transport, must have dropped it";
 }
 
 TEST(SocketCanHil, ReceiveTimesOutAfterTheTimeoutNotBeforeAndNotNever) {
@@ -270,7 +272,8 @@ TEST(SocketCanHil, ReceiveTimesOutAfterTheTimeoutNotBeforeAndNotNever) {
   Received got;
   const auto t0 = Clock::now();
   EXPECT_EQ(rx.receive(got, kTimeoutUs), IoStatus::kTimeout);
-  const auto waited_us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
+  const auto waited_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
   EXPECT_GE(waited_us, kTimeoutUs / 2);
   EXPECT_LT(waited_us, 30'000'000) << "a timeout must end the wait";
 
@@ -353,12 +356,14 @@ TEST(SocketCanHil, TimestampsAreKernelTimeNonZeroAndMonotonic) {
   timespec after{};
   clock_gettime(CLOCK_REALTIME, &after);
   const auto to_ns = [](const timespec& t) {
-    return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(t.tv_nsec);
+    return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000u +
+           static_cast<std::uint64_t>(t.tv_nsec);
   };
   // Kernel software stamps are CLOCK_REALTIME: they lie between the two reads of that clock.
   EXPECT_GE(previous_ns, to_ns(before));
   EXPECT_LE(previous_ns, to_ns(after));
-  EXPECT_EQ(rx.counters().rx_missing_timestamps, 0u) << "SO_TIMESTAMPNS stamps must come with every frame";
+  EXPECT_EQ(rx.counters().rx_missing_timestamps, 0u)
+      << "SO_TIMESTAMPNS stamps must come with every frame";
 }
 
 TEST(SocketCanHil, MovedTransportKeepsTheSocketAndTheSourceIsClosed) {
@@ -385,7 +390,8 @@ TEST(SocketCanHil, FullQueueGivesBoundedRetriesThenBufferFullThenRecovers) {
   SKIP_WITHOUT_CAN();
   const char* slow = std::getenv("MINORCTL_TEST_THROTTLED_IFACE");
   if (slow == nullptr || *slow == '\0' || if_nametoindex(slow) == 0) {
-    GTEST_SKIP() << "no MINORCTL_TEST_THROTTLED_IFACE (with-vcan --iface-throttled NAME, needs tc and sch_tbf)";
+    GTEST_SKIP() << "no MINORCTL_TEST_THROTTLED_IFACE (with-vcan --iface-throttled NAME, needs tc "
+                    "and sch_tbf)";
   }
   SocketCanOptions impatient;
   impatient.send_retry = {3, 100};
@@ -399,7 +405,8 @@ TEST(SocketCanHil, FullQueueGivesBoundedRetriesThenBufferFullThenRecovers) {
   int full = 0;
   for (int i = 0; i < 200 && full < 5; ++i) {
     const IoStatus status = bus.send(make_frame(0x181, {1, 2, 3, 4, 5, 6, 7, 8}));
-    ASSERT_TRUE(status == IoStatus::kOk || status == IoStatus::kBufferFull) << static_cast<int>(status);
+    ASSERT_TRUE(status == IoStatus::kOk || status == IoStatus::kBufferFull)
+        << static_cast<int>(status);
     (status == IoStatus::kOk ? ok : full) += 1;
   }
   ASSERT_EQ(full, 5) << "the 200-byte queue must have overflowed";
@@ -416,7 +423,8 @@ TEST(SocketCanHil, FullQueueGivesBoundedRetriesThenBufferFullThenRecovers) {
   SocketCan bus2 = SocketCan::open(slow, patient);
   ASSERT_TRUE(bus2.is_open()) << bus2.error_message();
   EXPECT_EQ(bus2.send(make_frame(0x182, {})), IoStatus::kOk);
-  EXPECT_GT(bus2.counters().tx_enobufs_retries, 0u) << "the frame should have met a full queue first";
+  EXPECT_GT(bus2.counters().tx_enobufs_retries, 0u)
+      << "the frame should have met a full queue first";
 }
 
 TEST(SocketCanHil, MissingInterfaceIsAnErrorThatNamesIt) {
@@ -453,17 +461,19 @@ TEST(SocketCanHil, DownInterfaceIsAnErrorThatNamesIt) {
 // --- SocketCanSet: several interfaces as one stream (the second bus is vcan5, which hil-tests brings up) ---
 constexpr const char* kSecondIface = "vcan5";
 
-#define SKIP_WITHOUT_SECOND_VCAN()                                                                     \
-  do {                                                                                                 \
-    SKIP_WITHOUT_VCAN();                                                                               \
-    if (if_nametoindex(kSecondIface) == 0) GTEST_SKIP() << "no " << kSecondIface << ": run through tools/scripts/hil-tests"; \
+#define SKIP_WITHOUT_SECOND_VCAN()                                                      \
+  do {                                                                                  \
+    SKIP_WITHOUT_VCAN();                                                                \
+    if (if_nametoindex(kSecondIface) == 0)                                              \
+      GTEST_SKIP() << "no " << kSecondIface << ": run through tools/scripts/hil-tests"; \
   } while (0)
 
 struct TwoBuses {
   TwoBuses()
       : tx{SocketCan::open(test_iface()), SocketCan::open(kSecondIface)},
         rx{SocketCan::open(test_iface()), SocketCan::open(kSecondIface)} {
-    for (auto* s : {&tx[0], &tx[1], &rx[0], &rx[1]}) EXPECT_TRUE(s->is_open()) << s->error_message();
+    for (auto* s : {&tx[0], &tx[1], &rx[0], &rx[1]})
+      EXPECT_TRUE(s->is_open()) << s->error_message();
     drain(rx[0]);
     drain(rx[1]);
   }
@@ -498,28 +508,34 @@ TEST(SocketCanSetHil, ServesTheInterfacesInTurnSoABusyBusCannotStarveAQuietOne) 
   SKIP_WITHOUT_SECOND_VCAN();
   TwoBuses b;
   SocketCanSet set = b.set();
-  for (std::uint8_t k = 0; k < 6; ++k) ASSERT_EQ(b.tx[0].send(make_frame(0x201, {k})), IoStatus::kOk);
-  for (std::uint8_t k = 0; k < 2; ++k) ASSERT_EQ(b.tx[1].send(make_frame(0x203, {k})), IoStatus::kOk);
+  for (std::uint8_t k = 0; k < 6; ++k)
+    ASSERT_EQ(b.tx[0].send(make_frame(0x201, {k})), IoStatus::kOk);
+  for (std::uint8_t k = 0; k < 2; ++k)
+    ASSERT_EQ(b.tx[1].send(make_frame(0x203, {k})), IoStatus::kOk);
   // Wait until all eight are queued, then read them: the two of the quiet bus come within the first four.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::vector<std::size_t> order;
   Received got;
   std::size_t which = 0;
-  while (order.size() < 8 && set.receive(got, which, kWaitUs) == IoStatus::kOk) order.push_back(which);
+  while (order.size() < 8 && set.receive(got, which, kWaitUs) == IoStatus::kOk)
+    order.push_back(which);
   ASSERT_EQ(order.size(), 8u);
-  EXPECT_EQ(std::count(order.begin(), order.begin() + 4, std::size_t{1}), 2) << "the quiet bus waited behind the busy one";
+  EXPECT_EQ(std::count(order.begin(), order.begin() + 4, std::size_t{1}), 2)
+      << "the quiet bus waited behind the busy one";
 }
 
 TEST(SocketCanSetHil, TimesOutAfterTheTimeoutOnEveryInterface) {
   SKIP_WITHOUT_SECOND_VCAN();
   TwoBuses b;
-  for (auto& r : b.rx) ASSERT_EQ(r.set_filter(CanIdFilter{}), SocketCanError::kNone);  // nothing else may wake it
+  for (auto& r : b.rx)
+    ASSERT_EQ(r.set_filter(CanIdFilter{}), SocketCanError::kNone);  // nothing else may wake it
   SocketCanSet set = b.set();
   Received got;
   std::size_t which = 0;
   const auto t0 = Clock::now();
   EXPECT_EQ(set.receive(got, which, 200'000), IoStatus::kTimeout);
-  const auto waited_us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
+  const auto waited_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
   EXPECT_GE(waited_us, 100'000);
   EXPECT_LT(waited_us, 30'000'000) << "a timeout must end the wait";
   EXPECT_EQ(set.receive(got, which, 0), IoStatus::kTimeout);

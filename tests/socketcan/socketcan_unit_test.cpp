@@ -56,7 +56,8 @@ struct ScriptedSys {
 constexpr std::size_t kFrameBytes = 16;  // sizeof(struct can_frame)
 const std::array<std::uint8_t, kFrameBytes> kBytes{};
 
-IoStatus send(ScriptedSys& sys, SocketCanCounters& counters, int& err, SendRetryPolicy policy = {}) {
+IoStatus send(ScriptedSys& sys, SocketCanCounters& counters, int& err,
+              SendRetryPolicy policy = {}) {
   return mp::detail::send_with_retry(sys, kBytes.data(), kBytes.size(), policy, counters, err);
 }
 
@@ -144,19 +145,25 @@ std::array<std::uint8_t, 8> crtl(std::uint8_t status) { return {0, status, 0, 0,
 TEST(SocketCanBusEvents, DecodesEachErrorClass) {
   const std::array<std::uint8_t, 8> none{};
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrBusOff, none), BusEvent::kBusOff);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlTxPassive)), BusEvent::kErrorPassive);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlRxPassive)), BusEvent::kErrorPassive);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlRxWarning)), BusEvent::kErrorWarning);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlTxWarning)), BusEvent::kErrorWarning);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlTxPassive)),
+            BusEvent::kErrorPassive);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlRxPassive)),
+            BusEvent::kErrorPassive);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlRxWarning)),
+            BusEvent::kErrorWarning);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlTxWarning)),
+            BusEvent::kErrorWarning);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlRxOverflow)),
             BusEvent::kControllerProblem);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlActive)), BusEvent::kRestarted);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrController, crtl(mp::kCanErrCrtlActive)),
+            BusEvent::kRestarted);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrRestarted, none), BusEvent::kRestarted);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrTxTimeout, none), BusEvent::kControllerProblem);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrLostArbitration, none), BusEvent::kLostArbitration);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrNoAck, none), BusEvent::kNoAck);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrTransceiver, none), BusEvent::kTransceiver);
-  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrProtocol | mp::kCanErrBusError, none), BusEvent::kProtocolViolation);
+  EXPECT_EQ(mp::decode_bus_event(mp::kCanErrProtocol | mp::kCanErrBusError, none),
+            BusEvent::kProtocolViolation);
   EXPECT_EQ(mp::decode_bus_event(mp::kCanErrCounters, none), BusEvent::kOther);
 }
 
@@ -217,7 +224,8 @@ TEST(SocketCanOpen, NamesTheReasonWhereTheKernelHasNoCan) {
 TEST(SocketCanOpen, RefusesABadInterfaceNameBeforeTouchingTheKernel) {
   SocketCan too_long = SocketCan::open("a_name_longer_than_15");
   EXPECT_EQ(too_long.error(), SocketCanError::kBadInterfaceName);
-  EXPECT_NE(std::strstr(too_long.error_message(), "a_name_longer_t"), nullptr) << too_long.error_message();
+  EXPECT_NE(std::strstr(too_long.error_message(), "a_name_longer_t"), nullptr)
+      << too_long.error_message();
   EXPECT_EQ(SocketCan::open("").error(), SocketCanError::kBadInterfaceName);
 }
 

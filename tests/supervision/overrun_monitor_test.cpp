@@ -18,7 +18,7 @@ void cycle(OverrunMonitor& m, std::int64_t late_us, bool stale = false) {
 
 TEST(OverrunMonitor, ClassifiesEachCycleAgainstTheTolerance) {
   OverrunMonitor m({/*tolerance_us=*/1000, /*max_consecutive=*/0});
-  EXPECT_FALSE(m.start_cycle(-50));  // early
+  EXPECT_FALSE(m.start_cycle(-50));   // early
   EXPECT_FALSE(m.start_cycle(1000));  // exactly at the tolerance
   EXPECT_TRUE(m.start_cycle(1001));
   cycle(m, 0, true);     // stale only

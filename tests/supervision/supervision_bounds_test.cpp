@@ -44,8 +44,9 @@ TEST(SupervisionBounds, LimitsAreTheBoundsInCyclesAndPerJoint) {
 }
 
 TEST(SupervisionBounds, WithinJointLimitsTakesTheTighterOfEachBound) {
-  SupervisionLimits<double, kN> l = SupervisionBounds{}.limits<kN>(kDt);  // 1000 N m, 10 rad/s, no range
-  l.joints[1].q_min_rad = -0.5;  // a user's range, tighter than the model's on this side
+  SupervisionLimits<double, kN> l =
+      SupervisionBounds{}.limits<kN>(kDt);  // 1000 N m, 10 rad/s, no range
+  l.joints[1].q_min_rad = -0.5;             // a user's range, tighter than the model's on this side
   std::array<JointLimits<double>, kN> model{};
   model[0] = {-2.9, 2.9, 2.175, 87};
   model[1] = {-1.7, 1.7, 20.0, 2000};  // looser than the supervisor's speed and torque
@@ -58,7 +59,8 @@ TEST(SupervisionBounds, WithinJointLimitsTakesTheTighterOfEachBound) {
   EXPECT_EQ(l.joints[1].q_max_rad, 1.7);
   EXPECT_EQ(l.joints[1].dq_max_radps, 10);
   EXPECT_EQ(l.joints[1].torque_max_Nm, 1000);
-  EXPECT_TRUE(std::isinf(l.joints[2].q_max_rad));  // a model limit left infinite keeps the supervisor's
+  EXPECT_TRUE(
+      std::isinf(l.joints[2].q_max_rad));  // a model limit left infinite keeps the supervisor's
   EXPECT_EQ(l.joints[2].torque_max_Nm, 1000);
   // The tightened bound is the one the supervisor stops on.
   Supervisor<double, kN> s(l);

@@ -52,7 +52,8 @@ TEST(Supervisor, QuietRunStaysWithinEveryBound) {
 
 TEST(Supervisor, TaskErrorAboveItsBoundIsABreach) {
   Supervisor<double, kN> s(limits());
-  EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0.0100, law_output(), kDt));  // at the bound: still inside
+  EXPECT_TRUE(
+      s.check(V::Zero(), V::Zero(), 0.0100, law_output(), kDt));  // at the bound: still inside
   EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0.0101, law_output(), kDt));
   EXPECT_EQ(s.breach().what, Breach::kTaskError);
   EXPECT_EQ(s.breach().joint, -1);
@@ -89,11 +90,13 @@ TEST(Supervisor, EachJointBoundNamesTheJoint) {
 
 TEST(Supervisor, APositionJumpBetweenTwoCyclesIsABreachButTheFirstSampleIsNot) {
   Supervisor<double, kN> s(limits());
-  EXPECT_TRUE(s.check(V(1.9, 0, 0), V::Zero(), 0, law_output(), kDt));  // far from 0: no previous sample
+  EXPECT_TRUE(
+      s.check(V(1.9, 0, 0), V::Zero(), 0, law_output(), kDt));  // far from 0: no previous sample
   EXPECT_TRUE(s.check(V(1.9, 0, 0.049), V::Zero(), 0, law_output(), kDt));
   // A late cycle (3 periods passed): 0.12 rad is 20 rad/s, within the bound.
   EXPECT_TRUE(s.check(V(1.9, 0, 0.049 - 0.12), V::Zero(), 0, law_output(), 3 * kDt));
-  EXPECT_FALSE(s.check(V(1.9, 0, 0.049 - 0.12 + 0.06), V::Zero(), 0, law_output(), kDt));  // 30 rad/s
+  EXPECT_FALSE(
+      s.check(V(1.9, 0, 0.049 - 0.12 + 0.06), V::Zero(), 0, law_output(), kDt));  // 30 rad/s
   EXPECT_EQ(s.breach().what, Breach::kPositionJump);
   EXPECT_EQ(s.breach().joint, 2);
   EXPECT_NEAR(s.breach().value, 30.0, 1e-9);
@@ -104,25 +107,34 @@ TEST(Supervisor, NearSingularAndSaturatedAreBreachesOnlyWhenTheyLastTooLong) {
   Supervisor<double, kN> s(limits());
   // Near-singular for 3 cycles (the bound), a normal cycle, 3 more: no breach, 6 counted.
   for (int run = 0; run < 2; ++run) {
-    for (int k = 0; k < 3; ++k) EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_TRUE(
+          s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
     EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0, law_output(), kDt));
   }
   EXPECT_EQ(s.near_singular_cycles(), 6);
-  for (int k = 0; k < 2; ++k) EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kTorqueSaturated), kDt));
-  EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kTorqueSaturated), kDt));
+  for (int k = 0; k < 2; ++k)
+    EXPECT_TRUE(
+        s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kTorqueSaturated), kDt));
+  EXPECT_FALSE(
+      s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kTorqueSaturated), kDt));
   EXPECT_EQ(s.breach().what, Breach::kTorqueSaturated);
   EXPECT_EQ(s.saturated_cycles(), 3);
 
   Supervisor<double, kN> t(limits());
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(t.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
-  EXPECT_FALSE(t.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(
+        t.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
+  EXPECT_FALSE(
+      t.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNearSingular), kDt));
   EXPECT_EQ(t.breach().what, Breach::kNearSingular);
   EXPECT_EQ(t.breach().cycle, 3);
 }
 
 TEST(Supervisor, ALawFaultAndANonFiniteMeasurementAreBreaches) {
   Supervisor<double, kN> s(limits());
-  EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNumericalFailure), kDt));
+  EXPECT_FALSE(
+      s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kNumericalFailure), kDt));
   EXPECT_EQ(s.breach().what, Breach::kLawFault);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Supervisor<double, kN> t(limits());
@@ -132,7 +144,8 @@ TEST(Supervisor, ALawFaultAndANonFiniteMeasurementAreBreaches) {
   EXPECT_FALSE(u.check(V::Zero(), V::Zero(), nan, law_output(), kDt));
   EXPECT_EQ(u.breach().what, Breach::kNonFinite);
   Supervisor<double, kN> w(limits());
-  EXPECT_FALSE(w.check(V::Zero(), V::Zero(), 0, law_output(), 0.0));  // no time passed: no rate to judge
+  EXPECT_FALSE(
+      w.check(V::Zero(), V::Zero(), 0, law_output(), 0.0));  // no time passed: no rate to judge
   EXPECT_EQ(w.breach().what, Breach::kNonFinite);
 }
 
@@ -151,14 +164,18 @@ TEST(Supervisor, TheFirstBreachIsKeptAndResetStartsAnew) {
 
 TEST(Supervisor, DefaultLimitsWatchNothingButFaultsAndNonFiniteValues) {
   Supervisor<double, kN> s;
-  EXPECT_TRUE(s.check(V::Constant(1e6), V::Constant(1e6), 1e6, law_output(V::Constant(1e9), StepStatus::kNearSingular), kDt));
-  EXPECT_TRUE(s.check(V::Constant(-1e6), V::Constant(1e6), 1e6, law_output(V::Constant(1e9), StepStatus::kTorqueSaturated), kDt));
-  EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kInvalidInput), kDt));
+  EXPECT_TRUE(s.check(V::Constant(1e6), V::Constant(1e6), 1e6,
+                      law_output(V::Constant(1e9), StepStatus::kNearSingular), kDt));
+  EXPECT_TRUE(s.check(V::Constant(-1e6), V::Constant(1e6), 1e6,
+                      law_output(V::Constant(1e9), StepStatus::kTorqueSaturated), kDt));
+  EXPECT_FALSE(
+      s.check(V::Zero(), V::Zero(), 0, law_output(V::Zero(), StepStatus::kInvalidInput), kDt));
 }
 
 TEST(Supervisor, OrientationErrorIsWatchedOnAPoseTaskOnly) {
   Supervisor<double, kN> s(limits());
-  EXPECT_TRUE(s.check(V::Zero(), V::Zero(), 0.0, 0.0500, law_output(), kDt));  // at the bound: still inside
+  EXPECT_TRUE(
+      s.check(V::Zero(), V::Zero(), 0.0, 0.0500, law_output(), kDt));  // at the bound: still inside
   EXPECT_TRUE(s.watched_orientation());
   EXPECT_FALSE(s.check(V::Zero(), V::Zero(), 0.0, 0.0501, law_output(), kDt));
   EXPECT_EQ(s.breach().what, Breach::kOrientationError);
@@ -171,7 +188,8 @@ TEST(Supervisor, OrientationErrorIsWatchedOnAPoseTaskOnly) {
   EXPECT_TRUE(p.check(V::Zero(), V::Zero(), 0.0, law_output(), kDt));
   EXPECT_FALSE(p.watched_orientation());
   Supervisor<double, kN> q(limits());
-  EXPECT_FALSE(q.check(V::Zero(), V::Zero(), 0.0, std::numeric_limits<double>::quiet_NaN(), law_output(), kDt));
+  EXPECT_FALSE(q.check(V::Zero(), V::Zero(), 0.0, std::numeric_limits<double>::quiet_NaN(),
+                       law_output(), kDt));
   EXPECT_EQ(q.breach().what, Breach::kNonFinite);
 }
 

@@ -40,8 +40,8 @@ struct Signal {
   double max = 0;
   std::string unit;
   std::vector<std::string> receivers;
-  bool is_multiplexer = false;     // "M"
-  int multiplexer_value = -1;      // "m<k>": present only when the multiplexer reads k; -1: always
+  bool is_multiplexer = false;  // "M"
+  int multiplexer_value = -1;   // "m<k>": present only when the multiplexer reads k; -1: always
   std::map<std::int64_t, std::string> choices;  // VAL_
 };
 
@@ -82,7 +82,9 @@ inline std::uint64_t raw_bits(const can::Frame& f, const Signal& s) {
   std::uint64_t v = 0;
   for (int bit : bit_positions(s)) {
     const int byte = bit / 8;
-    const unsigned set = (byte >= 0 && byte < can::kMaxDlc) ? (f.data[static_cast<std::size_t>(byte)] >> (bit % 8)) & 1u : 0u;
+    const unsigned set = (byte >= 0 && byte < can::kMaxDlc)
+                             ? (f.data[static_cast<std::size_t>(byte)] >> (bit % 8)) & 1u
+                             : 0u;
     v = (v << 1) | set;
   }
   return v;
@@ -103,7 +105,9 @@ inline double physical(const can::Frame& f, const Signal& s) {
   double r = 0;
   switch (s.value_type) {
     case ValueType::kInteger: r = static_cast<double>(raw(f, s)); break;
-    case ValueType::kFloat32: r = std::bit_cast<float>(static_cast<std::uint32_t>(raw_bits(f, s))); break;
+    case ValueType::kFloat32:
+      r = std::bit_cast<float>(static_cast<std::uint32_t>(raw_bits(f, s)));
+      break;
     case ValueType::kFloat64: r = std::bit_cast<double>(raw_bits(f, s)); break;
   }
   return r * s.factor + s.offset;
@@ -142,7 +146,8 @@ inline Database parse(const std::string& text) {
     int valtype = 0;
     std::map<std::int64_t, std::string> choices;
   };
-  std::vector<Deferred> deferred;  // SIG_VALTYPE_ and VAL_ name a message by id, usually after all BO_
+  std::vector<Deferred>
+      deferred;  // SIG_VALTYPE_ and VAL_ name a message by id, usually after all BO_
 
   std::istringstream in(text);
   std::string line;
@@ -179,7 +184,8 @@ inline Database parse(const std::string& text) {
       EXPECT_FALSE(s.receivers.empty()) << "signal without a receiver: " << line;
       current->signals.push_back(s);
     } else if (std::regex_match(line, m, valtype)) {
-      deferred.push_back({static_cast<std::uint32_t>(std::stoul(m[1])), m[2], line, std::stoi(m[3]), {}});
+      deferred.push_back(
+          {static_cast<std::uint32_t>(std::stoul(m[1])), m[2], line, std::stoi(m[3]), {}});
     } else if (std::regex_match(line, m, val)) {
       Deferred d{static_cast<std::uint32_t>(std::stoul(m[1])), m[2], line, -1, {}};
       const std::string list = m[3];
@@ -189,8 +195,8 @@ inline Database parse(const std::string& text) {
       deferred.push_back(d);
     } else if (std::regex_match(line, m, bu)) {
       db.nodes = split_receivers(m[1]);
-    } else if (line.rfind("BO_ ", 0) == 0 || line.rfind("SIG_VALTYPE_ ", 0) == 0 || line.rfind("VAL_ ", 0) == 0 ||
-               std::regex_search(line, sg_start)) {
+    } else if (line.rfind("BO_ ", 0) == 0 || line.rfind("SIG_VALTYPE_ ", 0) == 0 ||
+               line.rfind("VAL_ ", 0) == 0 || std::regex_search(line, sg_start)) {
       ADD_FAILURE() << "unparsed DBC line: " << line;
     } else if (!line.empty() && line[0] != ' ' && line[0] != '\t') {
       current = nullptr;
@@ -253,15 +259,18 @@ inline std::vector<std::string> layout_errors(const Message& m) {
   std::vector<std::string> errors;
   std::map<int, const Signal*> owner;
   for (const Signal& s : m.signals) {
-    if (s.length < 1 || s.length > 64) errors.push_back(s.name + ": length " + std::to_string(s.length));
+    if (s.length < 1 || s.length > 64)
+      errors.push_back(s.name + ": length " + std::to_string(s.length));
     for (int bit : bit_positions(s)) {
-      if (bit < 0 || bit >= 8 * m.dlc) errors.push_back(s.name + ": bit " + std::to_string(bit) + " outside the dlc");
+      if (bit < 0 || bit >= 8 * m.dlc)
+        errors.push_back(s.name + ": bit " + std::to_string(bit) + " outside the dlc");
       const auto [it, fresh] = owner.emplace(bit, &s);
       if (fresh) continue;
       const Signal& other = *it->second;
       const bool exclusive = s.multiplexer_value >= 0 && other.multiplexer_value >= 0 &&
                              s.multiplexer_value != other.multiplexer_value;
-      if (!exclusive) errors.push_back(s.name + " overlaps " + other.name + " at bit " + std::to_string(bit));
+      if (!exclusive)
+        errors.push_back(s.name + " overlaps " + other.name + " at bit " + std::to_string(bit));
     }
   }
   return errors;
@@ -276,7 +285,8 @@ inline int covered_bits(const Message& m) {
     }
   }
   int n = 0;
-  for (int bit = 0; bit < 8 * m.dlc && bit < 64; ++bit) n += used[static_cast<std::size_t>(bit)] ? 1 : 0;
+  for (int bit = 0; bit < 8 * m.dlc && bit < 64; ++bit)
+    n += used[static_cast<std::size_t>(bit)] ? 1 : 0;
   return n;
 }
 

@@ -40,7 +40,8 @@ TEST(DbcParser, ReadsAMotorolaSignalMsbFirstAcrossBytes) {
   EXPECT_EQ(raw(f, signal(m, "P")), 0x1234);
   EXPECT_EQ(raw(f, signal(m, "V")), 0xABC);
   EXPECT_EQ(raw(f, signal(m, "Kp")), 0xDEF);
-  EXPECT_EQ(bit_positions(signal(m, "V")), (std::vector<int>{23, 22, 21, 20, 19, 18, 17, 16, 31, 30, 29, 28}));
+  EXPECT_EQ(bit_positions(signal(m, "V")),
+            (std::vector<int>{23, 22, 21, 20, 19, 18, 17, 16, 31, 30, 29, 28}));
   EXPECT_TRUE(layout_errors(m).empty());
 }
 
@@ -82,14 +83,16 @@ TEST(DbcParser, ReadsAFloatSignalOnlyWhenSigValtypeSaysSo) {
       " SG_ Scaled : 32|32@1- (2,1) [0|0] \"\" ODrive_Axis0\n";
   // 1.5f = 0x3FC00000, -0.25f = 0xBE800000 (IEEE-754 binary32), little endian.
   const can::Frame f = frame(14, {0x00, 0x00, 0xC0, 0x3F, 0x00, 0x00, 0x80, 0xBE});
-  const Database as_float = parse(body + "SIG_VALTYPE_ 14 Input_Torque : 1;\nSIG_VALTYPE_ 14 Scaled : 1;\n");
+  const Database as_float =
+      parse(body + "SIG_VALTYPE_ 14 Input_Torque : 1;\nSIG_VALTYPE_ 14 Scaled : 1;\n");
   const Message& m = message(as_float, "Axis0_Set_Input_Torque");
   EXPECT_EQ(signal(m, "Input_Torque").value_type, ValueType::kFloat32);
   EXPECT_EQ(physical(f, signal(m, "Input_Torque")), 1.5);
   EXPECT_EQ(physical(f, signal(m, "Scaled")), -0.25 * 2 + 1);
   // Without SIG_VALTYPE_ the same bits are an integer: a DBC that forgets it is caught.
   const Database as_int = parse(body);
-  EXPECT_EQ(physical(f, signal(message(as_int, "Axis0_Set_Input_Torque"), "Input_Torque")), 0x3FC00000);
+  EXPECT_EQ(physical(f, signal(message(as_int, "Axis0_Set_Input_Torque"), "Input_Torque")),
+            0x3FC00000);
 }
 
 TEST(DbcParser, ReadsMultiplexedSignalsAndValueTablesAndExtendedIds) {
@@ -121,11 +124,14 @@ TEST(DbcParser, FindsOverlapsAndBitsBeyondTheDlc) {
 
 TEST(DbcParser, ReportsLinesItCannotRead) {
   EXPECT_NONFATAL_FAILURE(parse("BO_ 1 Name 8 Host\n"), "unparsed DBC line");
-  EXPECT_NONFATAL_FAILURE(parse("BO_ 1 M: 8 Host\n SG_ A : 0|8@2+ (1,0) [0|0] \"\" X\n"), "unparsed DBC line");
-  EXPECT_NONFATAL_FAILURE(parse("BO_ 1 M: 8 Host\n SG_ A : 0|8@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 1 B : 1;\n"),
-                          "names no signal");
-  EXPECT_NONFATAL_FAILURE(parse("BO_ 1 M: 8 Host\n SG_ A : 0|16@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 1 A : 1;\n"),
-                          "float32 signal has 32 bits");
+  EXPECT_NONFATAL_FAILURE(parse("BO_ 1 M: 8 Host\n SG_ A : 0|8@2+ (1,0) [0|0] \"\" X\n"),
+                          "unparsed DBC line");
+  EXPECT_NONFATAL_FAILURE(
+      parse("BO_ 1 M: 8 Host\n SG_ A : 0|8@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 1 B : 1;\n"),
+      "names no signal");
+  EXPECT_NONFATAL_FAILURE(
+      parse("BO_ 1 M: 8 Host\n SG_ A : 0|16@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 1 A : 1;\n"),
+      "float32 signal has 32 bits");
 }
 
 }  // namespace

@@ -56,18 +56,18 @@ template <typename T>
 void expect_reads_back(T value) {
   const std::string text = real(value);
   const double back = std::strtod(text.c_str(), nullptr);
-  const double tolerance = 8.0 * static_cast<double>(std::numeric_limits<T>::epsilon()) * std::abs(static_cast<double>(value));
+  const double tolerance = 8.0 * static_cast<double>(std::numeric_limits<T>::epsilon()) *
+                           std::abs(static_cast<double>(value));
   EXPECT_NEAR(back, static_cast<double>(value), tolerance) << text;
 }
 
 TEST(TextBuffer, DecimalReadsBackWithinAFewUlp) {
-  for (double v : {0.30535807521024096, -3.7285594022293944e-01, 6.02214076e23, 1.602176634e-19, 4.9e-324,
-                   std::numeric_limits<double>::max()}) {
+  for (double v : {0.30535807521024096, -3.7285594022293944e-01, 6.02214076e23, 1.602176634e-19,
+                   4.9e-324, std::numeric_limits<double>::max()}) {
     expect_reads_back(v);
   }
   for (float v : {0.305358f, -1.0e-30f, 3.0e38f, 1.0e-45f}) expect_reads_back(v);
 }
-
 
 // put_fixed against glibc's printf, the independent reference: exact ties, signs, widths, and a
 // fixed-seed sweep of magnitudes and decimals.
@@ -83,8 +83,10 @@ std::string printf_fixed(double value, int decimals, int width = 0) {
 }
 
 TEST(TextBuffer, FixedRoundsExactTiesToEvenAsPrintf) {
-  for (double v : {0.125, 0.375, 2.5, 3.5, 0.5, 1.5, -2.5, 1e-9, -0.01, -0.0, 0.0, 458.14939792528256, 0.013271572157156326}) {
-    for (int d = 0; d <= 6; ++d) EXPECT_EQ(fixed(v, d), printf_fixed(v, d)) << v << " with " << d << " decimals";
+  for (double v : {0.125, 0.375, 2.5, 3.5, 0.5, 1.5, -2.5, 1e-9, -0.01, -0.0, 0.0,
+                   458.14939792528256, 0.013271572157156326}) {
+    for (int d = 0; d <= 6; ++d)
+      EXPECT_EQ(fixed(v, d), printf_fixed(v, d)) << v << " with " << d << " decimals";
   }
   EXPECT_EQ(fixed(0.125, 2), "0.12");
   EXPECT_EQ(fixed(0.375, 2), "0.38");
@@ -110,13 +112,15 @@ TEST(TextBuffer, FixedEqualsPrintfOverASweep) {
     const double mantissa = static_cast<double>(x >> 11) / 9007199254740992.0;  // [0, 1)
     const int exponent = static_cast<int>((x >> 3) % 10) - 4;                   // 1e-4 .. 1e5
     double v = mantissa;
-    for (int e = 0; e < (exponent < 0 ? -exponent : exponent); ++e) v = exponent < 0 ? v / 10 : v * 10;
+    for (int e = 0; e < (exponent < 0 ? -exponent : exponent); ++e)
+      v = exponent < 0 ? v / 10 : v * 10;
     if (x & 1u) v = -v;
     const int d = static_cast<int>((x >> 20) % 7);
     ++compared;
     if (fixed(v, d) != printf_fixed(v, d)) {
       ++differing;
-      ADD_FAILURE() << "put_fixed(" << v << ", " << d << ") = " << fixed(v, d) << ", printf: " << printf_fixed(v, d);
+      ADD_FAILURE() << "put_fixed(" << v << ", " << d << ") = " << fixed(v, d)
+                    << ", printf: " << printf_fixed(v, d);
       if (differing > 5) break;
     }
   }

@@ -30,7 +30,8 @@ Direct direct(const std::vector<std::int64_t>& starts, std::int64_t nominal_ns) 
     jitter.push_back(std::abs(p - static_cast<double>(nominal_ns)) / 1e3);
   }
   std::sort(jitter.begin(), jitter.end());
-  return {sum / static_cast<double>(jitter.size()) / 1e3, minorctl::tools::quantile_of_sorted(jitter, 0.5),
+  return {sum / static_cast<double>(jitter.size()) / 1e3,
+          minorctl::tools::quantile_of_sorted(jitter, 0.5),
           minorctl::tools::quantile_of_sorted(jitter, 0.99), jitter.back()};
 }
 
@@ -46,7 +47,8 @@ void expect_matches(const std::vector<std::int64_t>& starts, std::int64_t nomina
   EXPECT_EQ(s.deadline_misses, (starts.size() + 6) / 10);
   EXPECT_NEAR(s.mean_period_us, d.mean_us, 1e-9 * d.mean_us);
   EXPECT_DOUBLE_EQ(s.max_jitter_us, d.max_us);
-  for (const auto& [got, want] : {std::pair{s.p50_jitter_us, d.p50_us}, std::pair{s.p99_jitter_us, d.p99_us}}) {
+  for (const auto& [got, want] :
+       {std::pair{s.p50_jitter_us, d.p50_us}, std::pair{s.p99_jitter_us, d.p99_us}}) {
     EXPECT_GE(got, want);
     EXPECT_LE(got, want + width_us(want) + 1e-9) << "want " << want;
   }
@@ -61,7 +63,7 @@ TEST(CycleStats, MatchesTheSortedPeriodsOnARealTimeLikeRun) {
   for (int i = 0; i < 20'000; ++i) {
     starts.push_back(t);
     std::int64_t p = nominal + static_cast<std::int64_t>(small(rng));
-    if (i % 997 == 0) p += 15'000'000;  // now and then a 15 ms hiccup (the coarse bins)
+    if (i % 997 == 0) p += 15'000'000;    // now and then a 15 ms hiccup (the coarse bins)
     if (i == 12'345) p += 2'000'000'000;  // one 2 s stall (the overflow bin)
     t += p;
   }

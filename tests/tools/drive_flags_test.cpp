@@ -62,19 +62,24 @@ TEST(DriveFlags, SevenJointsOnFourBusesDefaultToNodesOneToSeven) {
 TEST(DriveFlags, MitPresetsAreOneForEveryMotorOrOnePerJoint) {
   DriveFlags one;
   ASSERT_EQ(parse(one, {"--protocol", "mit", "--mit-preset", "ak60-6"}), "");
-  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(one.ranges_of(j).t_max_Nm, minorctl::mit::kAk60_6.t_max_Nm);
+  for (std::size_t j = 0; j < 3; ++j)
+    EXPECT_EQ(one.ranges_of(j).t_max_Nm, minorctl::mit::kAk60_6.t_max_Nm);
   DriveFlags each;
   ASSERT_EQ(parse(each, {"--protocol", "mit", "--mit-preset", "ak70-10,ak80-9,ak60-6"}), "");
   EXPECT_EQ(each.ranges_of(0).t_max_Nm, minorctl::mit::kAk70_10.t_max_Nm);
   EXPECT_EQ(each.ranges_of(1).t_max_Nm, minorctl::mit::kAk80_9.t_max_Nm);
   EXPECT_EQ(each.ranges_of(2).t_max_Nm, minorctl::mit::kAk60_6.t_max_Nm);
   DriveFlags over;  // --mit-ranges overrides every joint's preset
-  ASSERT_EQ(parse(over, {"--protocol", "mit", "--mit-preset", "ak70-10,ak80-9,ak60-6", "--mit-ranges", "12.5,50,600"}), "");
+  ASSERT_EQ(parse(over, {"--protocol", "mit", "--mit-preset", "ak70-10,ak80-9,ak60-6",
+                         "--mit-ranges", "12.5,50,600"}),
+            "");
   for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(over.ranges_of(j).t_max_Nm, 600.0f);
   DriveFlags two;
-  EXPECT_EQ(parse(two, {"--protocol", "mit", "--mit-preset", "ak80-9,ak60-6"}), "--mit-preset: 1 preset (every motor) or 3 (one per joint), got 2");
+  EXPECT_EQ(parse(two, {"--protocol", "mit", "--mit-preset", "ak80-9,ak60-6"}),
+            "--mit-preset: 1 preset (every motor) or 3 (one per joint), got 2");
   DriveFlags bad;
-  EXPECT_EQ(parse(bad, {"--protocol", "mit", "--mit-preset", "ak80-9,ak99,ak60-6"}), "--mit-preset: unknown preset 'ak99' (ak80-9|ak60-6|ak70-10)");
+  EXPECT_EQ(parse(bad, {"--protocol", "mit", "--mit-preset", "ak80-9,ak99,ak60-6"}),
+            "--mit-preset: unknown preset 'ak99' (ak80-9|ak60-6|ak70-10)");
 }
 
 TEST(DriveFlags, BusesMapEachJointAndNodeIdsMayRepeatAcrossBuses) {
@@ -97,13 +102,15 @@ TEST(DriveFlags, RefusesWhatNoBusCanServe) {
       {{"--iface", "vcan0,vcan1", "--buses", "0,1"}, "3 bus indices needed"},
       {{"--iface", "vcan0,vcan0"}, "vcan0 given twice"},
       {{"--iface", "a,b,c,d,e"}, "1 to 4 interfaces"},
-      {{"--iface", "vcan0,vcan1", "--buses", "0,1,1", "--nodes", "1,2,2"}, "id 2 given twice on bus 1 (vcan1)"},
+      {{"--iface", "vcan0,vcan1", "--buses", "0,1,1", "--nodes", "1,2,2"},
+       "id 2 given twice on bus 1 (vcan1)"},
       {{"--nodes", "1,2,2"}, "id 2 given twice on bus 0"},
   };
   for (const Case& c : cases) {
     DriveFlags f;
     const std::string error = parse(f, c.args);
-    EXPECT_NE(error.find(c.says), std::string::npos) << "got '" << error << "', wanted '" << c.says << "'";
+    EXPECT_NE(error.find(c.says), std::string::npos)
+        << "got '" << error << "', wanted '" << c.says << "'";
   }
 }
 

@@ -48,7 +48,8 @@ void expect_valid(std::uint32_t ref_hz, std::uint32_t bitrate_bps, const BitTimi
   EXPECT_GE(tq_per_bit, 8u);
   EXPECT_LE(tq_per_bit, 25u);
   // Bitrate recomputed: ref / (prescaler * tq per bit), exact.
-  EXPECT_EQ(ref_hz % (q.prescaler * tq_per_bit), 0u) << ref_hz << " Hz, " << bitrate_bps << " bit/s";
+  EXPECT_EQ(ref_hz % (q.prescaler * tq_per_bit), 0u)
+      << ref_hz << " Hz, " << bitrate_bps << " bit/s";
   EXPECT_EQ(ref_hz / (q.prescaler * tq_per_bit), bitrate_bps) << ref_hz << " Hz";
   const double sample_point = static_cast<double>(1 + q.tseg1) / tq_per_bit;
   EXPECT_GE(sample_point, 0.75) << ref_hz << " Hz, " << bitrate_bps << " bit/s";
@@ -97,11 +98,11 @@ bool brute_force(std::uint32_t ref_hz, std::uint32_t bitrate, std::uint32_t& sma
 
 TEST(CanBitTiming, AgreesWithBruteForceOnWhenASolutionExists) {
   int solved = 0, unsolved = 0;
-  for (std::uint32_t ref_hz : {7'000'000u, 8'000'000u, 10'000'000u, 16'000'000u, 20'000'000u, 24'000'000u,
-                               33'333'333u, 40'000'000u, 48'000'000u, 50'000'000u, 80'000'000u,
-                               100'000'000u}) {
-    for (std::uint32_t bitrate : {10'000u, 20'000u, 50'000u, 83'333u, 100'000u, 125'000u, 250'000u, 333'333u,
-                                  500'000u, 800'000u, 1'000'000u}) {
+  for (std::uint32_t ref_hz :
+       {7'000'000u, 8'000'000u, 10'000'000u, 16'000'000u, 20'000'000u, 24'000'000u, 33'333'333u,
+        40'000'000u, 48'000'000u, 50'000'000u, 80'000'000u, 100'000'000u}) {
+    for (std::uint32_t bitrate : {10'000u, 20'000u, 50'000u, 83'333u, 100'000u, 125'000u, 250'000u,
+                                  333'333u, 500'000u, 800'000u, 1'000'000u}) {
       std::uint32_t prescaler = 0;
       const bool exists = brute_force(ref_hz, bitrate, prescaler);
       BitTiming t{};
@@ -122,11 +123,13 @@ TEST(CanBitTiming, AgreesWithBruteForceOnWhenASolutionExists) {
 
 TEST(CanBitTiming, RefusesImpossibleRequestsAndLeavesTheOutputAlone) {
   const BitTiming sentinel{1, 2, 3, 0};
-  for (auto [ref_hz, bitrate] : {std::pair{7'000'000u, 1'000'000u},     // 7 tq per bit at most
-                                 std::pair{100'000'001u, 1'000'000u},   // not a whole number of clocks
-                                 std::pair{100'000'000u, 0u}, std::pair{0u, 500'000u}}) {
+  for (auto [ref_hz, bitrate] :
+       {std::pair{7'000'000u, 1'000'000u},    // 7 tq per bit at most
+        std::pair{100'000'001u, 1'000'000u},  // not a whole number of clocks
+        std::pair{100'000'000u, 0u}, std::pair{0u, 500'000u}}) {
     BitTiming t = sentinel;
-    EXPECT_EQ(bit_timing(ref_hz, bitrate, t), CanStatus::kNoBitTiming) << ref_hz << " Hz, " << bitrate;
+    EXPECT_EQ(bit_timing(ref_hz, bitrate, t), CanStatus::kNoBitTiming)
+        << ref_hz << " Hz, " << bitrate;
     EXPECT_EQ(t.btr_value(), sentinel.btr_value());
     EXPECT_EQ(t.brp, sentinel.brp);
   }
@@ -139,7 +142,8 @@ constexpr can::Frame make_frame(std::uint32_t id, std::uint8_t dlc, std::uint8_t
   can::Frame f{};
   f.id = id;
   f.dlc = dlc;
-  for (std::uint8_t i = 0; i < can::kMaxDlc; ++i) f.data[i] = static_cast<std::uint8_t>(first_byte + i);
+  for (std::uint8_t i = 0; i < can::kMaxDlc; ++i)
+    f.data[i] = static_cast<std::uint8_t>(first_byte + i);
   return f;
 }
 
@@ -189,7 +193,8 @@ TEST(CanWordLayout, UnpackRefusesExtendedRemoteAndClampsDlc) {
   EXPECT_FALSE(unpack({0x20000123u, 0, 0, 0}, WordLayout::kQemu72Model, out));
   EXPECT_EQ(out, make_frame(0x42, 2));  // untouched
   // DLC field 15 means 8 bytes in CAN 2.0.
-  ASSERT_TRUE(unpack({0x24600000u, 0xF0000000u, 0x01020304u, 0x05060708u}, WordLayout::kUg1085, out));
+  ASSERT_TRUE(
+      unpack({0x24600000u, 0xF0000000u, 0x01020304u, 0x05060708u}, WordLayout::kUg1085, out));
   EXPECT_EQ(out, make_frame(0x123, 8));
 }
 
@@ -335,7 +340,8 @@ class CanControllerLayout : public ::testing::TestWithParam<WordLayout> {
 INSTANTIATE_TEST_SUITE_P(Layouts, CanControllerLayout,
                          ::testing::Values(WordLayout::kUg1085, WordLayout::kQemu72Model),
                          [](const auto& param_info) {
-                           return param_info.param == WordLayout::kUg1085 ? "Ug1085" : "Qemu72Model";
+                           return param_info.param == WordLayout::kUg1085 ? "Ug1085"
+                                                                          : "Qemu72Model";
                          });
 
 TEST_P(CanControllerLayout, InitResetsProgramsTimingAndEnables) {
@@ -348,8 +354,9 @@ TEST_P(CanControllerLayout, InitResetsProgramsTimingAndEnables) {
   EXPECT_EQ(regs.msr(), 0u);
   EXPECT_EQ(regs.rejected_writes, 0);
   ASSERT_FALSE(regs.writes.empty());
-  EXPECT_EQ(regs.writes.front(), (std::pair<std::uint32_t, std::uint32_t>{0x00, 0x1}));  // SRST first
-  EXPECT_EQ(regs.writes.back(), (std::pair<std::uint32_t, std::uint32_t>{0x00, 0x2}));   // CEN last
+  EXPECT_EQ(regs.writes.front(),
+            (std::pair<std::uint32_t, std::uint32_t>{0x00, 0x1}));  // SRST first
+  EXPECT_EQ(regs.writes.back(), (std::pair<std::uint32_t, std::uint32_t>{0x00, 0x2}));  // CEN last
 }
 
 // The golden words of CanWordLayout, now through the write sequence: ID, DLC, DATA1, DATA2.
@@ -390,7 +397,8 @@ TEST_P(CanControllerLayout, SendsEveryDlcAsTheFakeDecodesIt) {
     EXPECT_EQ(b.dlc, frames[i].dlc);
     EXPECT_FALSE(b.extended || b.remote);
     for (std::uint8_t k = 0; k < 8; ++k) {
-      EXPECT_EQ(b.data[k], k < frames[i].dlc ? frames[i].data[k] : 0u) << "frame " << i << " byte " << int{k};
+      EXPECT_EQ(b.data[k], k < frames[i].dlc ? frames[i].data[k] : 0u)
+          << "frame " << i << " byte " << int{k};
     }
   }
   EXPECT_EQ(can.counters().frames_sent, frames.size());
@@ -446,7 +454,8 @@ TEST_P(CanControllerLayout, FullTxFifoGivesBufferFullAfterABoundedWait) {
   ASSERT_EQ(open(config), CanStatus::kOk);
   regs.hold_tx = true;  // stalled bus
   clock.step_us = 7;
-  for (std::uint32_t i = 0; i < 64; ++i) ASSERT_EQ(can.send(make_frame(i, 1)), can::IoStatus::kOk) << i;
+  for (std::uint32_t i = 0; i < 64; ++i)
+    ASSERT_EQ(can.send(make_frame(i, 1)), can::IoStatus::kOk) << i;
   EXPECT_EQ(regs.tx_pending(), 64u);
   const int words_before = tx_word_writes(regs);
   const std::uint64_t start = clock.now;
@@ -509,7 +518,8 @@ TEST_P(CanControllerLayout, ErrorStatesAreReportedOncePerTransition) {
   ASSERT_EQ(open(), CanStatus::kOk);
   auto next_event = [&] {
     rx = {};
-    return can.receive(rx, 0) == can::IoStatus::kOk ? rx.event : can::BusEvent::kOther;  // kOther: nothing
+    return can.receive(rx, 0) == can::IoStatus::kOk ? rx.event
+                                                    : can::BusEvent::kOther;  // kOther: nothing
   };
   EXPECT_EQ(next_event(), can::BusEvent::kOther);
   regs.set_error_warning(true);
@@ -537,8 +547,8 @@ TEST_P(CanControllerLayout, BusOffIsReportedOnceAndTakesTheCoreOffTheBus) {
   const int words_before = tx_word_writes(regs);
   EXPECT_EQ(can.send(make_frame(0x10, 1)), can::IoStatus::kNotOpen);
   EXPECT_EQ(tx_word_writes(regs), words_before);
-  EXPECT_FALSE(regs.enabled());             // CEN cleared
-  EXPECT_EQ(regs.isr() & (1u << 9), 0u);    // BSOFF cleared
+  EXPECT_FALSE(regs.enabled());           // CEN cleared
+  EXPECT_EQ(regs.isr() & (1u << 9), 0u);  // BSOFF cleared
   EXPECT_TRUE(can.bus_off());
   ASSERT_EQ(open(), CanStatus::kOk);  // init() is the restart
   EXPECT_FALSE(can.bus_off());
@@ -557,7 +567,8 @@ TEST_P(CanControllerLayout, BusOffSeenBySendIsStillReportedByReceive) {
 
 TEST_P(CanControllerLayout, EventsComeBeforeFramesInPriorityOrder) {
   ASSERT_EQ(open(), CanStatus::kOk);
-  for (std::uint32_t i = 0; i < 65; ++i) regs.inject(to_bus(make_frame(i, 1)));  // the 65th overflows
+  for (std::uint32_t i = 0; i < 65; ++i)
+    regs.inject(to_bus(make_frame(i, 1)));  // the 65th overflows
   regs.set_error_warning(true);
   regs.set_error_passive();  // passive outranks the warning
   ASSERT_EQ(can.receive(rx, 0), can::IoStatus::kOk);

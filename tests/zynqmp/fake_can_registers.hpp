@@ -20,8 +20,8 @@
 namespace minorctl::zynqmp::test {
 
 enum class FakeLayout {
-  kUg1085,      // the silicon: standard id in bits 31:21, byte 0 in DATA1 bits 31:24
-  kQemuModel,   // QEMU's model: the ID word is the SocketCAN can_id, byte 0 in DATA1 bits 7:0
+  kUg1085,     // the silicon: standard id in bits 31:21, byte 0 in DATA1 bits 31:24
+  kQemuModel,  // QEMU's model: the ID word is the SocketCAN can_id, byte 0 in DATA1 bits 7:0
 };
 
 // A frame as it is on the bus.
@@ -44,7 +44,8 @@ inline Words encode(const BusFrame& f, FakeLayout layout) {
     if (f.extended) {
       const std::uint32_t base_id = (f.id >> 18) & 0x7FF;  // first 11 bits on the wire
       const std::uint32_t ext_id = f.id & 0x3FFFF;         // the 18 that follow
-      w.id = (base_id << 21) | (1u << 20) /*SRR*/ | (1u << 19) /*IDE*/ | (ext_id << 1) | (f.remote ? 1u : 0u);
+      w.id = (base_id << 21) | (1u << 20) /*SRR*/ | (1u << 19) /*IDE*/ | (ext_id << 1) |
+             (f.remote ? 1u : 0u);
     } else {
       w.id = ((f.id & 0x7FF) << 21) | (f.remote ? (1u << 20) : 0u);
     }
@@ -92,13 +93,13 @@ class FakeCanRegisters {
 
   // --- what the test sets up ---
   FakeLayout layout = FakeLayout::kUg1085;
-  bool hold_tx = false;                   // stalled bus: frames stay in the TX FIFO
-  bool pop_on_id_read = false;            // QEMU: reading RXFIFO_ID pops; silicon: reading DATA2
-  bool config_shows_normal = false;       // QEMU: SR reads CONFIG | NORMAL after a reset
-  bool stuck_in_config = false;           // CEN never takes effect
-  bool filter_busy = false;               // SR.ACFBSY stays set
-  std::optional<std::uint32_t> dead;      // absent core: every read returns this, writes are lost
-  int send_one_after_sr_reads = -1;       // with hold_tx: one frame leaves after this many SR reads
+  bool hold_tx = false;               // stalled bus: frames stay in the TX FIFO
+  bool pop_on_id_read = false;        // QEMU: reading RXFIFO_ID pops; silicon: reading DATA2
+  bool config_shows_normal = false;   // QEMU: SR reads CONFIG | NORMAL after a reset
+  bool stuck_in_config = false;       // CEN never takes effect
+  bool filter_busy = false;           // SR.ACFBSY stays set
+  std::optional<std::uint32_t> dead;  // absent core: every read returns this, writes are lost
+  int send_one_after_sr_reads = -1;   // with hold_tx: one frame leaves after this many SR reads
 
   // --- what the test observes ---
   std::vector<std::pair<std::uint32_t, std::uint32_t>> writes;  // (offset, value), in order
@@ -125,7 +126,10 @@ class FakeCanRegisters {
       case 0x18: return read_sr();
       case 0x1C: return isr_;
       case 0x20: return ier_;
-      case 0x50: case 0x54: case 0x58: case 0x5C: return read_rx(offset);
+      case 0x50:
+      case 0x54:
+      case 0x58:
+      case 0x5C: return read_rx(offset);
       case 0x60: return afr_;
       default: break;
     }
@@ -248,21 +252,21 @@ class FakeCanRegisters {
   std::uint32_t sr_value() const {
     std::uint32_t s = 0;
     if (!enabled()) {
-      s |= 0x1u;                            // CONFIG
-      if (config_shows_normal) s |= 0x8u;   // NORMAL as well (QEMU)
+      s |= 0x1u;                           // CONFIG
+      if (config_shows_normal) s |= 0x8u;  // NORMAL as well (QEMU)
     } else if ((msr_ & 0x2u) != 0) {
-      s |= 0x2u;      // LBACK
+      s |= 0x2u;  // LBACK
     } else if ((msr_ & 0x1u) != 0) {
-      s |= 0x4u;      // SLEEP
+      s |= 0x4u;  // SLEEP
     } else if ((msr_ & 0x4u) != 0) {
-      s |= 0x1000u;   // SNOOP
+      s |= 0x1000u;  // SNOOP
     } else {
-      s |= 0x8u;      // NORMAL
+      s |= 0x8u;  // NORMAL
     }
     if (enabled()) s |= estat_ << 7;
     if (errwrn_) s |= 0x40u;
     if (tx_.size() >= kFifoFrames) s |= 0x400u;  // TXFLL
-    if (filter_busy) s |= 0x800u;               // ACFBSY
+    if (filter_busy) s |= 0x800u;                // ACFBSY
     return s;
   }
 

@@ -28,48 +28,87 @@ int main(int argc, char** argv) {
   using namespace minorctl;
   ctrl::CtrlOptions o;
   std::string method_name = "proposed";
-  CLI::App app{"minorctl-ctrl: the controller, over CiA 402 (CST), ODrive CAN Simple or MIT-mode drives on SocketCAN", "minorctl-ctrl"};
+  CLI::App app{
+      "minorctl-ctrl: the controller, over CiA 402 (CST), ODrive CAN Simple or MIT-mode drives on "
+      "SocketCAN",
+      "minorctl-ctrl"};
   o.drives.add_to(app);
-  app.add_option("--bitrate", o.bitrate, "the buses' bit rate in bit/s, for the load in the summary (the interface's own is set with ip link)")
-      ->capture_default_str()->check(CLI::Range(1e4, 1e7));
-  app.add_option("--motor-torque-limit", o.motor_torque_limit_Nm, "odrive: Set_Input_Torque is clamped to +-this, motor side, N m")
-      ->capture_default_str()->check(CLI::Range(1e-6, 1e9));
-  app.add_option("--arm", o.arm.arm, "planar3 (the paper's 3R) | panda | iiwa14 (the plant's --arm must match)")->capture_default_str();
-  app.add_option("--task", o.arm.task, "position (tool point) | pose (position and orientation; spatial arms)")->capture_default_str();
-  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")->capture_default_str();
-  app.add_option("--rate", o.rate_hz, "control rate in Hz")->capture_default_str()->check(CLI::Range(1.0, 20000.0));
-  app.add_flag("--lockstep", o.lockstep, "no wall clock: each cycle waits for the drives' feedback");
+  app.add_option("--bitrate", o.bitrate,
+                 "the buses' bit rate in bit/s, for the load in the summary (the interface's own "
+                 "is set with ip link)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e4, 1e7));
+  app.add_option("--motor-torque-limit", o.motor_torque_limit_Nm,
+                 "odrive: Set_Input_Torque is clamped to +-this, motor side, N m")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 1e9));
+  app.add_option("--arm", o.arm.arm,
+                 "planar3 (the paper's 3R) | panda | iiwa14 (the plant's --arm must match)")
+      ->capture_default_str();
+  app.add_option("--task", o.arm.task,
+                 "position (tool point) | pose (position and orientation; spatial arms)")
+      ->capture_default_str();
+  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")
+      ->capture_default_str();
+  app.add_option("--rate", o.rate_hz, "control rate in Hz")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 20000.0));
+  app.add_flag("--lockstep", o.lockstep,
+               "no wall clock: each cycle waits for the drives' feedback");
   o.scenario.add_to(app, false);
   o.supervision.add_to(app);
   app.add_option("--passes", o.passes, "traverse the line this many times, forth and back (soaks)")
-      ->capture_default_str()->check(CLI::Range(1, 10000000));
-  app.add_option("--csv", o.csv_path, "write the run (minorctl-sim's columns plus cycle timing) to FILE "
-                                     "(kept in memory until the end; without it the run keeps no per-cycle log)");
-  app.add_option("--boot-timeout", o.boot_timeout_s, "wait this long for every node's boot-up or heartbeat, s")
-      ->capture_default_str()->check(CLI::Range(0.01, 600.0));
-  app.add_option("--tpdo-timeout", o.tpdo_timeout_s, "feedback timeout in s: CiA 402 TPDO1, ODrive estimate age; the wait per cycle in lockstep (0: 10 periods, 0.5 s in lockstep)")
-      ->capture_default_str()->check(CLI::Range(0.0, 60.0));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  app.add_option("--csv", o.csv_path,
+                 "write the run (minorctl-sim's columns plus cycle timing) to FILE "
+                 "(kept in memory until the end; without it the run keeps no per-cycle log)");
+  app.add_option("--boot-timeout", o.boot_timeout_s,
+                 "wait this long for every node's boot-up or heartbeat, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 600.0));
+  app.add_option("--tpdo-timeout", o.tpdo_timeout_s,
+                 "feedback timeout in s: CiA 402 TPDO1, ODrive estimate age; the wait per cycle in "
+                 "lockstep (0: 10 periods, 0.5 s in lockstep)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
   app.add_option("--feedback-tolerance", o.feedback_tolerance_cycles,
-                 "cycles in a row a joint's feedback may be missing (its last values stand in) before the safe stop "
+                 "cycles in a row a joint's feedback may be missing (its last values stand in) "
+                 "before the safe stop "
                  "(default 0; CiA 402 in real time: only --tpdo-timeout)")
       ->check(CLI::Range(0, 1000000));
-  app.add_option("--hold", o.hold_s, "hold time after the trajectory, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  app.add_option("--ramp", o.ramp_s, "torque ramp to zero after the hold, s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority to request (0: none)")->capture_default_str()
+  app.add_option("--hold", o.hold_s, "hold time after the trajectory, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+  app.add_option("--ramp", o.ramp_s, "torque ramp to zero after the hold, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority to request (0: none)")
+      ->capture_default_str()
       ->check(CLI::Range(0, 99));
-  app.add_option("--max-overruns", o.max_overruns,
-                 "real time: safe stop after this many overrun cycles in a row (a start later than "
-                 "--overrun-tolerance, or feedback older than a period when the torque is due; 0: never)")
-      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  app.add_option(
+         "--max-overruns", o.max_overruns,
+         "real time: safe stop after this many overrun cycles in a row (a start later than "
+         "--overrun-tolerance, or feedback older than a period when the torque is due; 0: never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--overrun-tolerance", o.overrun_tolerance_periods,
-                 "real time: a cycle starting later than this many periods after its schedule is an overrun")
-      ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+                 "real time: a cycle starting later than this many periods after its schedule is "
+                 "an overrun")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("!--no-summary", o.summary, "do not print the summary");
-  app.footer("Exit status: 0 done with every bound held, 1 could not start, 2 bad flags, 3 safe stop during the run, "
-             "4 done with --no-supervision and a bound crossed (the summary's status reads `unsupervised`, never `ok`).");
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-ctrl")) return *status;
+  app.footer(
+      "Exit status: 0 done with every bound held, 1 could not start, 2 bad flags, 3 safe stop "
+      "during the run, "
+      "4 done with --no-supervision and a bound crossed (the summary's status reads "
+      "`unsupervised`, never `ok`).");
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-ctrl"))
+    return *status;
   if (!parse_method(method_name, o.method)) {
-    std::fprintf(stderr, "minorctl-ctrl: error: --method: unknown method '%s' (proposed|khatib|hollerbach-suh|rdc)\n",
+    std::fprintf(stderr,
+                 "minorctl-ctrl: error: --method: unknown method '%s' "
+                 "(proposed|khatib|hollerbach-suh|rdc)\n",
                  method_name.c_str());
     return 2;
   }
@@ -86,7 +125,9 @@ int main(int argc, char** argv) {
 #else
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose:
-      std::fprintf(stderr, "minorctl-ctrl: error: --arm %s: built without the spatial arms (MINORCTL_CTRL_SPATIAL=OFF)\n",
+      std::fprintf(stderr,
+                   "minorctl-ctrl: error: --arm %s: built without the spatial arms "
+                   "(MINORCTL_CTRL_SPATIAL=OFF)\n",
                    o.arm.arm.c_str());
       return 2;
 #endif

@@ -13,8 +13,8 @@
 #include "minorctl/bus/controller_sequence.hpp"
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"
-#include "minorctl/mit/mit_bus.hpp"
 #include "minorctl/minorctl.hpp"
+#include "minorctl/mit/mit_bus.hpp"
 #include "minorctl/odrive/odrive_bus.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
@@ -47,7 +47,8 @@ struct LoggedCycle {
 template <typename Sequence>
 class Controller {
  public:
-  Controller(platform::SocketCanSet& can, Sequence& seq) : can_(can), seq_(seq), traffic_(can.size()) {}
+  Controller(platform::SocketCanSet& can, Sequence& seq)
+      : can_(can), seq_(seq), traffic_(can.size()) {}
 
   // Receives for at most timeout_us; feeds the sequence. False on an I/O error of an interface.
   bool pump(std::int32_t timeout_us) {
@@ -125,10 +126,12 @@ class Controller {
 // The fault, naming the node and, where there are several buses, the bus and its interface.
 inline std::string describe(const bus::DriveFault& f, const std::vector<std::string>& ifaces) {
   char where[64] = "";
-  if (ifaces.size() > 1 && f.bus < ifaces.size()) std::snprintf(where, sizeof where, " on bus %u (%s)", f.bus, ifaces[f.bus].c_str());
+  if (ifaces.size() > 1 && f.bus < ifaces.size())
+    std::snprintf(where, sizeof where, " on bus %u (%s)", f.bus, ifaces[f.bus].c_str());
   char buf[260];
   if (f.node != 0) {
-    std::snprintf(buf, sizeof buf, "node %u%s: %s (detail 0x%08X)", f.node, where, f.what, f.detail);
+    std::snprintf(buf, sizeof buf, "node %u%s: %s (detail 0x%08X)", f.node, where, f.what,
+                  f.detail);
   } else {
     std::snprintf(buf, sizeof buf, "bus%s: %s", where, f.what);
   }
@@ -181,23 +184,30 @@ inline const char* safe_stop_words(bus::Protocol p) {
 inline void print_bring_up(const canopen::Cia402Bus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& s = b.node(i).scaling;
-    std::fprintf(stderr, "minorctl-ctrl: node %u%s: rated torque %.3f N m, %u increments per %u revolutions\n", b.node(i).id, on,
-                 s.rated_torque_mNm / 1000.0, s.encoder_increments, s.motor_revolutions);
+    std::fprintf(
+        stderr,
+        "minorctl-ctrl: node %u%s: rated torque %.3f N m, %u increments per %u revolutions\n",
+        b.node(i).id, on, s.rated_torque_mNm / 1000.0, s.encoder_increments, s.motor_revolutions);
   }
 }
 inline void print_bring_up(const odrive::ODriveBus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& j = b.joint(i).cfg;
-    std::fprintf(stderr, "minorctl-ctrl: odrive node %u%s: gear ratio %g, sign %+d, motor torque limit %.3f N m\n", j.node, on,
-                 j.gearing.ratio, j.gearing.sign, j.motor_torque_limit_Nm);
+    std::fprintf(
+        stderr,
+        "minorctl-ctrl: odrive node %u%s: gear ratio %g, sign %+d, motor torque limit %.3f N m\n",
+        j.node, on, j.gearing.ratio, j.gearing.sign, j.motor_torque_limit_Nm);
   }
 }
 inline void print_bring_up(const mit::MitBus<double>& b, const char* on) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& j = b.joint(i).cfg;
-    std::fprintf(stderr, "minorctl-ctrl: mit motor %u%s: p %.2f rad, v %.1f rad/s, t %.2f N m, gear ratio %g, sign %+d\n", j.motor_id, on,
-                 static_cast<double>(j.ranges.p_max_rad), static_cast<double>(j.ranges.v_max_radps),
-                 static_cast<double>(j.ranges.t_max_Nm), static_cast<double>(j.gear_ratio), j.sign);
+    std::fprintf(stderr,
+                 "minorctl-ctrl: mit motor %u%s: p %.2f rad, v %.1f rad/s, t %.2f N m, gear ratio "
+                 "%g, sign %+d\n",
+                 j.motor_id, on, static_cast<double>(j.ranges.p_max_rad),
+                 static_cast<double>(j.ranges.v_max_radps), static_cast<double>(j.ranges.t_max_Nm),
+                 static_cast<double>(j.gear_ratio), j.sign);
   }
 }
 
@@ -224,8 +234,8 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   const double period_s = sc.law.period_s;
   // The trajectory's samples over every pass (t = 0 .. passes T), then the hold.
   const int path_samples = passes * (sc.sample_count() - 1) + 1;
-  const bus::SequenceConfig seq_cfg =
-      bus::run_sequence_config(path_samples, period_s, hold_s, ramp_s, static_cast<std::uint32_t>(boot_timeout_s * 1e6));
+  const bus::SequenceConfig seq_cfg = bus::run_sequence_config(
+      path_samples, period_s, hold_s, ramp_s, static_cast<std::uint32_t>(boot_timeout_s * 1e6));
   Sequence seq(group, seq_cfg);
   Controller<Sequence> ctl(can, seq);
 
@@ -237,8 +247,8 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   }
   ctl.flush();
   if (ctl.io_error()) {
-    std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n", ifaces[ctl.failed_bus()].c_str(),
-                 can[ctl.failed_bus()].error_message());
+    std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n",
+                 ifaces[ctl.failed_bus()].c_str(), can[ctl.failed_bus()].error_message());
     return 1;
   }
   if (seq.phase() == bus::Phase::kFailedToStart) {
@@ -246,11 +256,14 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     if (f.kind == bus::FaultKind::kNoAnswer) {
       // CiA 402 nodes boot (a boot-up message); ODrive axes and MIT motors only answer.
       const bool cia = Bus::kProtocol == bus::Protocol::kCia402;
-      std::fprintf(stderr, "minorctl-ctrl: error: node %u never %s (no %s on %s within %.1f s)\n", f.node, cia ? "booted" : "answered",
-                   cia ? "boot-up or heartbeat" : (Bus::kProtocol == bus::Protocol::kODrive ? "heartbeat" : "reply"), ifaces[f.bus].c_str(),
-                   boot_timeout_s);
+      std::fprintf(stderr, "minorctl-ctrl: error: node %u never %s (no %s on %s within %.1f s)\n",
+                   f.node, cia ? "booted" : "answered",
+                   cia ? "boot-up or heartbeat"
+                       : (Bus::kProtocol == bus::Protocol::kODrive ? "heartbeat" : "reply"),
+                   ifaces[f.bus].c_str(), boot_timeout_s);
     } else {
-      std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n", describe(f, ifaces).c_str());
+      std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n",
+                   describe(f, ifaces).c_str());
     }
     return 1;
   }
@@ -259,7 +272,8 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     print_bring_up(seq.bus(b), on.c_str());
   }
 
-  const tools::RealtimeSetup rt = lockstep ? tools::RealtimeSetup{} : tools::request_realtime(c.o.rt_priority);
+  const tools::RealtimeSetup rt =
+      lockstep ? tools::RealtimeSetup{} : tools::request_realtime(c.o.rt_priority);
   std::vector<LoggedCycle<kN, kM>> log;
   if (!csv_path.empty()) log.reserve(static_cast<std::size_t>(seq_cfg.run_cycles + 4));
   RunSummary<kN, kM> sum;  // over t = 0 .. passes T, as minorctl-sim's; the hold is in the CSV only
@@ -267,15 +281,18 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   tools::CycleStats stats(static_cast<std::int64_t>(period_s * 1e9));
 
   const std::int64_t period_ns = static_cast<std::int64_t>(period_s * 1e9);
-  OverrunMonitor overruns({static_cast<std::int64_t>(overrun_tolerance_periods * period_s * 1e6), max_overruns});
+  OverrunMonitor overruns(
+      {static_cast<std::int64_t>(overrun_tolerance_periods * period_s * 1e6), max_overruns});
   using Path = BackAndForthTrajectory<double, kM>;
   const Path path(sc.path(), passes);
-  bus::CycleTorque<Arm, Path> cycle_torque(sc.arm, method, sc.law, path, period_s, c.supervision_limits, c.o.supervision.enabled);
+  bus::CycleTorque<Arm, Path> cycle_torque(sc.arm, method, sc.law, path, period_s,
+                                           c.supervision_limits, c.o.supervision.enabled);
   const Supervisor<double, kN>& supervisor = cycle_torque.supervisor();
   // --no-supervision: nothing stops the run, so every bound it crosses is named in its summary.
   const bool supervised = c.o.supervision.enabled;
   tools::BoundTally<kN> unsupervised_bounds(c.supervision_limits);
-  Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(), tau = Vec<double, kN>::Zero();
+  Vec<double, kN> q = Vec<double, kN>::Zero(), dq = Vec<double, kN>::Zero(),
+                  tau = Vec<double, kN>::Zero();
   std::uint32_t saturated_mask = 0;
   std::uint64_t stale_cycles = 0;
   std::string stop_reason;
@@ -291,8 +308,10 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     const std::int64_t late_us = lockstep ? 0 : clock.last_late_ns() / 1000;
     if (!lockstep && overruns.start_cycle(late_us) && overruns.tripped()) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "overrun: %d cycles in a row late (this one started %lld us after its schedule)",
-                    overruns.longest_run(), static_cast<long long>(late_us));
+      std::snprintf(
+          buf, sizeof buf,
+          "overrun: %d cycles in a row late (this one started %lld us after its schedule)",
+          overruns.longest_run(), static_cast<long long>(late_us));
       stop_reason = buf;
       break;  // before this cycle's SYNC: nothing more is computed on a schedule that has slipped
     }
@@ -302,11 +321,13 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     first = false;
     seq.begin_cycle(now_us());
     ++cycles;
-    ctl.begin_collection(start_ns);  // first: the traffic of the run counts from this cycle's SYNC on
+    ctl.begin_collection(
+        start_ns);  // first: the traffic of the run counts from this cycle's SYNC on
     ctl.flush();
     // Collect this cycle's feedback: lockstep waits (up to the timeout), real time until half the period.
     const std::int64_t collect_until =
-        start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9) : static_cast<std::int64_t>(period_s * 0.5e9));
+        start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9)
+                             : static_cast<std::int64_t>(period_s * 0.5e9));
     while (!seq.feedback_complete() && !seq.faulted()) {
       const std::int64_t left_us = (collect_until - tools::monotonic_ns()) / 1000;
       if (left_us <= 0) break;
@@ -331,11 +352,13 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     const bus::CycleVerdict verdict =
         cycle_torque.compute(duty, seq.run_index(), seq.hold_position_rad(), q, dq, elapsed_s, tau);
     if (verdict == bus::CycleVerdict::kLawFault) {
-      stop_reason = std::string("law: ") + to_string(method) + " returned " + to_string(cycle_torque.law_status());
+      stop_reason = std::string("law: ") + to_string(method) + " returned " +
+                    to_string(cycle_torque.law_status());
       break;
     }
     if (verdict == bus::CycleVerdict::kBoundCrossed) {
-      stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
+      stop_reason =
+          "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
       break;  // before this cycle's torque goes out: the safe stop sends zero instead
     }
     if (duty == bus::Duty::kRun) {
@@ -348,13 +371,16 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     }
     // A torque computed from a joint state older than one period (the host stalled inside this
     // cycle) is not sent: the drives keep the last command until their RPDO timeout.
-    const bool stale = !lockstep && duty != bus::Duty::kSequence && tools::monotonic_ns() - start_ns > period_ns;
+    const bool stale =
+        !lockstep && duty != bus::Duty::kSequence && tools::monotonic_ns() - start_ns > period_ns;
     if (stale) {
       overruns.on_stale_feedback();
       if (overruns.tripped()) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "overrun: %d cycles in a row late (this one's feedback stale when its torque was due)",
-                      overruns.longest_run());
+        std::snprintf(
+            buf, sizeof buf,
+            "overrun: %d cycles in a row late (this one's feedback stale when its torque was due)",
+            overruns.longest_run());
         stop_reason = buf;
         break;
       }
@@ -363,23 +389,28 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       const std::uint32_t clamped = seq.command(tau, now_us());
       saturated_mask |= clamped;
       if (!supervised && duty == bus::Duty::kRun) unsupervised_bounds.note_clamped(clamped);
-      if (duty == bus::Duty::kRun && cycle_torque.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
-        stop_reason = "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
+      if (duty == bus::Duty::kRun &&
+          cycle_torque.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
+        stop_reason =
+            "supervision: " + tools::describe_breach(supervisor.breach(), cycle_torque.t_s());
         break;
       }
     }
     ctl.flush();
-    if (!log.empty() && duty == bus::Duty::kRun) log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
+    if (!log.empty() && duty == bus::Duty::kRun)
+      log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
     if (seq.faulted()) break;
   }
 
   // A cycle cut short by a fault is counted too when it overran (the host stalled inside it).
-  if (!lockstep && !first && tools::monotonic_ns() - last_start_ns > period_ns) overruns.on_stale_feedback();
+  if (!lockstep && !first && tools::monotonic_ns() - last_start_ns > period_ns)
+    overruns.on_stale_feedback();
   const bool faulted = seq.faulted() || !stop_reason.empty();
   if (faulted) {
     ctl.safe_stop();
     if (stop_reason.empty()) stop_reason = describe(seq.fault(), ifaces);
-    std::fprintf(stderr, "minorctl-ctrl: SAFE STOP: %s; zero torque, %s sent\n", stop_reason.c_str(), safe_stop_words(Bus::kProtocol));
+    std::fprintf(stderr, "minorctl-ctrl: SAFE STOP: %s; zero torque, %s sent\n",
+                 stop_reason.c_str(), safe_stop_words(Bus::kProtocol));
   }
   ctl.flush();
 
@@ -389,7 +420,9 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       std::fprintf(stderr, "minorctl-ctrl: error: --csv: cannot write '%s'\n", csv_path.c_str());
     } else {
       std::fprintf(f, "%s,period_us,compute_us\n", tools::csv_header<kN, kM>().c_str());
-      for (const auto& lc : log) std::fprintf(f, "%s,%.3f,%.3f\n", tools::csv_row(lc.row).c_str(), lc.period_us, lc.compute_us);
+      for (const auto& lc : log)
+        std::fprintf(f, "%s,%.3f,%.3f\n", tools::csv_row(lc.row).c_str(), lc.period_us,
+                     lc.compute_us);
       std::fclose(f);
     }
   }
@@ -397,22 +430,34 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   const tools::TimingSummary ts = stats.summarize();
   if (summary) {
     std::printf("%s", tools::summary_table<kN, kM>({{to_string(method), sum}}, supervised).c_str());
-    std::printf("cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f us, max %.1f us, "
-                "deadline misses %zu, stale cycles %llu, overruns %llu (late starts %llu, stale feedback %llu, "
-                "longest run %d, worst lateness %lld us)%s%s\n",
-                lockstep ? "lockstep" : "real time", rate_hz, ts.cycles, ts.mean_period_us, ts.p50_jitter_us, ts.p99_jitter_us,
-                ts.max_jitter_us, ts.deadline_misses, static_cast<unsigned long long>(stale_cycles),
-                static_cast<unsigned long long>(overruns.overruns()), static_cast<unsigned long long>(overruns.late_starts()),
-                static_cast<unsigned long long>(overruns.stale_feedback()), overruns.longest_run(),
-                static_cast<long long>(overruns.worst_late_us()), rt.fifo ? ", SCHED_FIFO" : "", rt.locked ? ", mlockall" : "");
-    std::printf("bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (joint mask) 0x%X, "
-                "send failures %u, missed feedback %llu, protocol %s\n",
-                seq.group().malformed_frames(), seq.group().foreign_frames(), ctl.bus_events(), saturated_mask, ctl.send_failures(),
-                static_cast<unsigned long long>(seq.group().missed_feedback_cycles()), bus::to_string(Bus::kProtocol));
+    std::printf(
+        "cycle timing (%s, %.0f Hz): %zu cycles, mean period %.1f us, jitter p50 %.1f us, p99 %.1f "
+        "us, max %.1f us, "
+        "deadline misses %zu, stale cycles %llu, overruns %llu (late starts %llu, stale feedback "
+        "%llu, "
+        "longest run %d, worst lateness %lld us)%s%s\n",
+        lockstep ? "lockstep" : "real time", rate_hz, ts.cycles, ts.mean_period_us,
+        ts.p50_jitter_us, ts.p99_jitter_us, ts.max_jitter_us, ts.deadline_misses,
+        static_cast<unsigned long long>(stale_cycles),
+        static_cast<unsigned long long>(overruns.overruns()),
+        static_cast<unsigned long long>(overruns.late_starts()),
+        static_cast<unsigned long long>(overruns.stale_feedback()), overruns.longest_run(),
+        static_cast<long long>(overruns.worst_late_us()), rt.fifo ? ", SCHED_FIFO" : "",
+        rt.locked ? ", mlockall" : "");
+    std::printf(
+        "bus: malformed frames %u, foreign frames %u, bus events %u, torque saturations (joint "
+        "mask) 0x%X, "
+        "send failures %u, missed feedback %llu, protocol %s\n",
+        seq.group().malformed_frames(), seq.group().foreign_frames(), ctl.bus_events(),
+        saturated_mask, ctl.send_failures(),
+        static_cast<unsigned long long>(seq.group().missed_feedback_cycles()),
+        bus::to_string(Bus::kProtocol));
     for (std::size_t b = 0; b < seq.group().buses(); ++b) {
       std::printf("%s", ctl.traffic(b).line(b, ifaces[b], cycles, rate_hz, c.o.bitrate).c_str());
     }
-    std::printf("%s", tools::supervision_summary(supervisor, supervised, faulted, period_s, unsupervised_bounds.crossed(period_s)).c_str());
+    std::printf("%s", tools::supervision_summary(supervisor, supervised, faulted, period_s,
+                                                 unsupervised_bounds.crossed(period_s))
+                          .c_str());
     if (!rt.note.empty() && !lockstep) std::printf("real time: %s\n", rt.note.c_str());
   }
   // 4: completed, but unsupervised and off a bound (main.cpp's exit statuses).
@@ -436,7 +481,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
     // A model with joint limits (the spatial arms): the supervisor watches them too (unsupervised: measures).
     {
       std::array<JointLimits<double>, static_cast<std::size_t>(kN)> model{};
-      for (int j = 0; j < kN; ++j) model[static_cast<std::size_t>(j)] = sc.arm.chain.joints[j].limits;
+      for (int j = 0; j < kN; ++j)
+        model[static_cast<std::size_t>(j)] = sc.arm.chain.joints[j].limits;
       within_joint_limits(supervision_limits, model);
     }
   }
@@ -485,12 +531,17 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
       platform::CanIdFilter filter;
       for (std::size_t j : drive_flags.joints_on(b)) {
         const int node = drive_flags.node_ids[j];
-        (void)oc.add(odrive::JointConfig<double>{static_cast<std::uint8_t>(node),
-                                                 odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)}, motor_torque_limit_Nm});
-        (void)filter.add_masked(static_cast<std::uint32_t>(node) << 5, 0x7E0);  // every command of the node
+        (void)oc.add(odrive::JointConfig<double>{
+            static_cast<std::uint8_t>(node),
+            odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)},
+            motor_torque_limit_Nm});
+        (void)filter.add_masked(static_cast<std::uint32_t>(node) << 5,
+                                0x7E0);  // every command of the node
       }
       oc.max_feedback_age_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
-      oc.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
+      oc.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0
+                                         ? static_cast<std::uint32_t>(feedback_tolerance_cycles)
+                                         : 0u;
       // Lockstep: one estimate per cycle, sent by the plant after its step; real time: the axes
       // are expected to send one per control period (the duplicate-node rule counts against it).
       oc.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>(period_s * 1e6);
@@ -513,9 +564,12 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
         joints.push_back(jc);
       }
       mit::MitBusConfig mcfg;
-      mcfg.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0 ? static_cast<std::uint32_t>(feedback_tolerance_cycles) : 0u;
+      mcfg.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0
+                                           ? static_cast<std::uint32_t>(feedback_tolerance_cycles)
+                                           : 0u;
       platform::CanIdFilter filter;
-      (void)filter.add(mcfg.master_id);  // every reply comes to the master id, the motor id in byte 0
+      (void)filter.add(
+          mcfg.master_id);  // every reply comes to the master id, the motor id in byte 0
       if (!apply_filter(b, filter)) return 1;
       buses.emplace_back(std::span<const mit::JointConfig>(joints), mcfg);
     }
@@ -526,9 +580,11 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
   if (feedback_tolerance_cycles >= 0) {
     mc.feedback_tolerance_cycles = static_cast<std::uint32_t>(feedback_tolerance_cycles);
   } else if (lockstep) {
-    mc.feedback_tolerance_cycles = 0;  // lockstep: every cycle's feedback is waited for, so a missing one is lost
+    mc.feedback_tolerance_cycles =
+        0;  // lockstep: every cycle's feedback is waited for, so a missing one is lost
   }
-  mc.heartbeat_timeout_us = static_cast<std::uint32_t>(mc.heartbeat_ms) * 2500u;  // 2.5 heartbeat periods
+  mc.heartbeat_timeout_us =
+      static_cast<std::uint32_t>(mc.heartbeat_ms) * 2500u;  // 2.5 heartbeat periods
   if (lockstep) canopen::set_lockstep(mc, static_cast<std::uint32_t>(tpdo_timeout_s * 1e6));
   std::vector<canopen::Cia402Bus<double>> buses;
   buses.reserve(n_buses);
@@ -542,7 +598,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
     std::vector<std::uint8_t> node_bytes;
     for (int id : ids) node_bytes.push_back(static_cast<std::uint8_t>(id));
     platform::CanIdFilter filter;
-    for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u}) filter.add_nodes(fc, node_bytes);
+    for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u})
+      filter.add_nodes(fc, node_bytes);
     if (!apply_filter(b, filter)) return 1;
     buses.emplace_back(nodes, mc);
   }

@@ -46,22 +46,27 @@ struct Direction {
 
 void report(const Direction& d) {
   const can::ImpairmentCounts& n = d.impairment.counts();
-  std::fprintf(stderr,
-               "minorctl-impair: %s: frames %llu, passed %llu, dropped %llu, duplicated %llu, reordered %llu, "
-               "corrupted %llu, delayed %llu (queue full %llu, still held %zu), silenced %llu, send failures %llu\n",
-               d.name, static_cast<unsigned long long>(n.frames), static_cast<unsigned long long>(n.passed),
-               static_cast<unsigned long long>(n.dropped), static_cast<unsigned long long>(n.duplicated),
-               static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.corrupted),
-               static_cast<unsigned long long>(n.delayed), static_cast<unsigned long long>(n.overflowed),
-               d.impairment.delayed_pending(), static_cast<unsigned long long>(d.silenced),
-               static_cast<unsigned long long>(d.send_failures));
+  std::fprintf(
+      stderr,
+      "minorctl-impair: %s: frames %llu, passed %llu, dropped %llu, duplicated %llu, reordered "
+      "%llu, "
+      "corrupted %llu, delayed %llu (queue full %llu, still held %zu), silenced %llu, send "
+      "failures %llu\n",
+      d.name, static_cast<unsigned long long>(n.frames), static_cast<unsigned long long>(n.passed),
+      static_cast<unsigned long long>(n.dropped), static_cast<unsigned long long>(n.duplicated),
+      static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.corrupted),
+      static_cast<unsigned long long>(n.delayed), static_cast<unsigned long long>(n.overflowed),
+      d.impairment.delayed_pending(), static_cast<unsigned long long>(d.silenced),
+      static_cast<unsigned long long>(d.send_failures));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"minorctl-impair: drop, duplicate, reorder, corrupt and delay CAN frames between two interfaces",
-               "minorctl-impair"};
+  CLI::App app{
+      "minorctl-impair: drop, duplicate, reorder, corrupt and delay CAN frames between two "
+      "interfaces",
+      "minorctl-impair"};
   std::string ctrl_iface = "vcan4";
   std::string plant_iface = "vcan3";
   std::string direction = "both";
@@ -72,39 +77,59 @@ int main(int argc, char** argv) {
   std::vector<unsigned> silenced_ids;
   app.add_option("--ctrl-iface", ctrl_iface, "the controller's interface")->capture_default_str();
   app.add_option("--plant-iface", plant_iface, "the drives' interface")->capture_default_str();
-  app.add_option("--direction", direction, "which way frames are impaired: both|to-plant|to-ctrl")->capture_default_str();
-  app.add_option("--drop", cfg.drop, "probability that a frame is lost")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  app.add_option("--duplicate", cfg.duplicate, "probability that a frame arrives twice")->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--reorder", cfg.reorder, "probability that a frame arrives after the next one")->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--corrupt", cfg.corrupt, "probability that one bit of a frame's payload flips")->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--delay", cfg.delay, "probability that a frame is held back --delay-cycles cycles")->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--delay-cycles", cfg.delay_cycles, "cycles a delayed frame is held back")->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  app.add_option("--silence", silenced_ids, "identifiers whose every frame is lost (a broken node or cable), comma separated")
-      ->delimiter(',')->check(CLI::Range(0u, 0x7FFu));
-  app.add_option("--seed", cfg.seed, "seed of the impairment draws")->capture_default_str();
-  app.add_option("--cycle-id", cycle_id, "identifier of the frame that marks a cycle, from the controller")
-      ->capture_default_str()->check(CLI::Range(0u, 0x7FFu));
-  app.add_option("--start-after-cycles", start_after_cycles,
-                 "forward unimpaired until this many cycles have passed (the start-up and enabling stay clean)")
+  app.add_option("--direction", direction, "which way frames are impaired: both|to-plant|to-ctrl")
       ->capture_default_str();
-  app.add_option("--run-for", run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-impair")) return *status;
+  app.add_option("--drop", cfg.drop, "probability that a frame is lost")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--duplicate", cfg.duplicate, "probability that a frame arrives twice")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--reorder", cfg.reorder, "probability that a frame arrives after the next one")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--corrupt", cfg.corrupt, "probability that one bit of a frame's payload flips")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--delay", cfg.delay,
+                 "probability that a frame is held back --delay-cycles cycles")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--delay-cycles", cfg.delay_cycles, "cycles a delayed frame is held back")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--silence", silenced_ids,
+                 "identifiers whose every frame is lost (a broken node or cable), comma separated")
+      ->delimiter(',')
+      ->check(CLI::Range(0u, 0x7FFu));
+  app.add_option("--seed", cfg.seed, "seed of the impairment draws")->capture_default_str();
+  app.add_option("--cycle-id", cycle_id,
+                 "identifier of the frame that marks a cycle, from the controller")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, 0x7FFu));
+  app.add_option("--start-after-cycles", start_after_cycles,
+                 "forward unimpaired until this many cycles have passed (the start-up and enabling "
+                 "stay clean)")
+      ->capture_default_str();
+  app.add_option("--run-for", run_for_s,
+                 "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-impair"))
+    return *status;
   if (!can::valid(cfg)) {
     std::fprintf(stderr, "minorctl-impair: error: the rates must add up to at most 1\n");
     return 2;
   }
   if (direction != "both" && direction != "to-plant" && direction != "to-ctrl") {
-    std::fprintf(stderr, "minorctl-impair: error: --direction: '%s' is not both, to-plant or to-ctrl\n", direction.c_str());
+    std::fprintf(stderr,
+                 "minorctl-impair: error: --direction: '%s' is not both, to-plant or to-ctrl\n",
+                 direction.c_str());
     return 2;
   }
   if (ctrl_iface == plant_iface) {
-    std::fprintf(stderr, "minorctl-impair: error: --ctrl-iface and --plant-iface are both '%s'\n", ctrl_iface.c_str());
+    std::fprintf(stderr, "minorctl-impair: error: --ctrl-iface and --plant-iface are both '%s'\n",
+                 ctrl_iface.c_str());
     return 2;
   }
   platform::SocketCan ctrl = platform::SocketCan::open(ctrl_iface);
@@ -118,21 +143,26 @@ int main(int argc, char** argv) {
   const can::ImpairmentConfig none{};
   can::ImpairmentConfig to_ctrl_cfg = cfg;
   to_ctrl_cfg.seed = cfg.seed ^ 0x5DEECE66Dull;  // the two directions draw from their own streams
-  Direction to_plant{"to plant", &ctrl, &plant, can::Impairment<256>(direction == "to-ctrl" ? none : cfg)};
-  Direction to_ctrl{"to ctrl", &plant, &ctrl, can::Impairment<256>(direction == "to-plant" ? none : to_ctrl_cfg)};
+  Direction to_plant{"to plant", &ctrl, &plant,
+                     can::Impairment<256>(direction == "to-ctrl" ? none : cfg)};
+  Direction to_ctrl{"to ctrl", &plant, &ctrl,
+                    can::Impairment<256>(direction == "to-plant" ? none : to_ctrl_cfg)};
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::fprintf(stderr,
-               "minorctl-impair: %s <-> %s (drop %g, duplicate %g, reorder %g, corrupt %g, delay %g x %u cycles, %s, "
+               "minorctl-impair: %s <-> %s (drop %g, duplicate %g, reorder %g, corrupt %g, delay "
+               "%g x %u cycles, %s, "
                "from cycle %llu)\n",
-               ctrl_iface.c_str(), plant_iface.c_str(), cfg.drop, cfg.duplicate, cfg.reorder, cfg.corrupt, cfg.delay,
-               cfg.delay_cycles, direction.c_str(), static_cast<unsigned long long>(start_after_cycles + 1));
+               ctrl_iface.c_str(), plant_iface.c_str(), cfg.drop, cfg.duplicate, cfg.reorder,
+               cfg.corrupt, cfg.delay, cfg.delay_cycles, direction.c_str(),
+               static_cast<unsigned long long>(start_after_cycles + 1));
 
   const std::int64_t start_ns = tools::monotonic_ns();
   int status = 0;
   std::uint64_t cycles = 0;
   while (!g_stop) {
-    if (run_for_s > 0 && static_cast<double>(tools::monotonic_ns() - start_ns) > run_for_s * 1e9) break;
+    if (run_for_s > 0 && static_cast<double>(tools::monotonic_ns() - start_ns) > run_for_s * 1e9)
+      break;
     pollfd fds[2] = {{ctrl.native_handle(), POLLIN, 0}, {plant.native_handle(), POLLIN, 0}};
     if (::poll(fds, 2, 100) < 0) continue;  // EINTR: the signal is seen at the loop's head
     for (Direction* d : {&to_plant, &to_ctrl}) {
@@ -148,21 +178,23 @@ int main(int argc, char** argv) {
         }
         if (cycles <= start_after_cycles) {
           d->send(rx.frame);
-        } else if (std::find(silenced_ids.begin(), silenced_ids.end(), rx.frame.id) != silenced_ids.end()) {
+        } else if (std::find(silenced_ids.begin(), silenced_ids.end(), rx.frame.id) !=
+                   silenced_ids.end()) {
           ++d->silenced;
         } else {
           d->impairment.on_frame(rx.frame, [&](const can::Frame& f) { d->send(f); });
         }
       }
       if (st != can::IoStatus::kTimeout) {
-        std::fprintf(stderr, "minorctl-impair: error: receive on %s failed: %s\n", d->from->interface_name(),
-                     d->from->error_message());
+        std::fprintf(stderr, "minorctl-impair: error: receive on %s failed: %s\n",
+                     d->from->interface_name(), d->from->error_message());
         status = 1;
         g_stop = 1;
       }
     }
   }
-  std::fprintf(stderr, "minorctl-impair: stopped after %llu cycles\n", static_cast<unsigned long long>(cycles));
+  std::fprintf(stderr, "minorctl-impair: stopped after %llu cycles\n",
+               static_cast<unsigned long long>(cycles));
   report(to_plant);
   report(to_ctrl);
   return status;

@@ -43,12 +43,14 @@ int fail(const std::string& message) {
 
 // "a,b,c" -> exactly N finite numbers.
 template <int N>
-bool parse_joint_values(const std::string& flag, const std::string& text, Vec<double, N>& out, std::string& error) {
+bool parse_joint_values(const std::string& flag, const std::string& text, Vec<double, N>& out,
+                        std::string& error) {
   int k = 0;
   std::size_t start = 0;
   while (true) {
     const std::size_t end = text.find(',', start);
-    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string item =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     const char* begin = item.c_str();
     char* stop = nullptr;
     const double v = std::strtod(begin, &stop);
@@ -63,7 +65,8 @@ bool parse_joint_values(const std::string& flag, const std::string& text, Vec<do
     start = end + 1;
   }
   if (k != N) {
-    error = flag + ": the arm has " + std::to_string(N) + " joints, got " + std::to_string(k) + " values";
+    error = flag + ": the arm has " + std::to_string(N) + " joints, got " + std::to_string(k) +
+            " values";
     return false;
   }
   return true;
@@ -103,10 +106,12 @@ int write_header(const Flags& flags, const FlatChain& flat) {
   const StructuralZeroOptions opt{};
   const SerialArm<N, 3> position_arm(chain);
   const auto position_mask = find_structural_zeros(position_arm, opt);
-  const tools::MaskCode position = tools::mask_code<N, 3>(position_mask, largest_minor_ratios(position_arm, opt));
+  const tools::MaskCode position =
+      tools::mask_code<N, 3>(position_mask, largest_minor_ratios(position_arm, opt));
   std::optional<tools::MaskCode> pose;
-  std::string summary = "M = 3: " + std::to_string(position_mask.kCount - position_mask.kept_count()) + " of " +
-                        std::to_string(position_mask.kCount) + " minors left out";
+  std::string summary =
+      "M = 3: " + std::to_string(position_mask.kCount - position_mask.kept_count()) + " of " +
+      std::to_string(position_mask.kCount) + " minors left out";
   if constexpr (N > 6) {
     const SerialArm<N, 6> pose_arm(chain);
     const auto pose_mask = find_structural_zeros(pose_arm, opt);
@@ -116,7 +121,8 @@ int write_header(const Flags& flags, const FlatChain& flat) {
   }
   tools::HeaderSource src;
   src.name = flags.name;
-  src.urdf_file = std::filesystem::path(flags.urdf).filename().string();  // no directories of this machine
+  src.urdf_file =
+      std::filesystem::path(flags.urdf).filename().string();  // no directories of this machine
   src.base = flags.base;
   src.tip = flags.tip;
   for (const auto& j : flat.joints) {
@@ -136,7 +142,8 @@ int write_header(const Flags& flags, const FlatChain& flat) {
   if (!out) return fail("--header " + flags.header + ": cannot write");
   const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size();
   if (std::fclose(out) != 0 || !written) return fail("--header " + flags.header + ": cannot write");
-  std::printf("minorctl-model: wrote %s: %d joints, %s\n", flags.header.c_str(), N, summary.c_str());
+  std::printf("minorctl-model: wrote %s: %d joints, %s\n", flags.header.c_str(), N,
+              summary.c_str());
   return 0;
 }
 
@@ -145,18 +152,21 @@ template <ArmModel Arm>
 int report(const Flags& flags, const std::string& arm_name, const Arm& arm) {
   using JointVector = typename Arm::JointVector;
   if (flags.minors) {
-    std::printf("%s", tools::minors_table(arm_name, flags.task, arm, StructuralZeroOptions{}).c_str());
+    std::printf("%s",
+                tools::minors_table(arm_name, flags.task, arm, StructuralZeroOptions{}).c_str());
     return 0;
   }
   std::string error;
   JointVector q = JointVector::Zero(), dq = JointVector::Zero();
   if (!parse_joint_values<Arm::kJoints>("--q", flags.q, q, error)) return fail(error);
-  if (!flags.dq.empty() && !parse_joint_values<Arm::kJoints>("--dq", flags.dq, dq, error)) return fail(error);
+  if (!flags.dq.empty() && !parse_joint_values<Arm::kJoints>("--dq", flags.dq, dq, error))
+    return fail(error);
   // One key a line, each value compact: readable, and still one JSON object.
   const auto out = tools::evaluate(arm_name, flags.task, arm, q, dq);
   std::string text = "{";
   for (auto it = out.begin(); it != out.end(); ++it) {
-    text += (it == out.begin() ? "\n  " : ",\n  ") + nlohmann::ordered_json(it.key()).dump() + ": " + it.value().dump();
+    text += (it == out.begin() ? "\n  " : ",\n  ") + nlohmann::ordered_json(it.key()).dump() +
+            ": " + it.value().dump();
   }
   std::printf("%s\n}\n", text.c_str());
   return 0;
@@ -166,13 +176,16 @@ int report_shipped(const Flags& flags) {
   const bool pose = flags.task == "pose";
   if (flags.arm == "planar3") {
     if (pose) return fail("--arm planar3 has only --task position (M = 2)");
-    return report(flags, flags.arm, PlanarArm<3>::uniform_rods(1.0, 10.0, 9.81));  // the paper's arm, Sec. 4
+    return report(flags, flags.arm,
+                  PlanarArm<3>::uniform_rods(1.0, 10.0, 9.81));  // the paper's arm, Sec. 4
   }
   if (flags.arm == "panda") {
-    return pose ? report(flags, flags.arm, models::panda<6>()) : report(flags, flags.arm, models::panda<3>());
+    return pose ? report(flags, flags.arm, models::panda<6>())
+                : report(flags, flags.arm, models::panda<3>());
   }
   if (flags.arm == "iiwa14") {
-    return pose ? report(flags, flags.arm, models::iiwa14<6>()) : report(flags, flags.arm, models::iiwa14<3>());
+    return pose ? report(flags, flags.arm, models::iiwa14<6>())
+                : report(flags, flags.arm, models::iiwa14<3>());
   }
   return fail("--arm " + flags.arm + ": unknown arm (planar3, panda, iiwa14)");
 }
@@ -197,40 +210,54 @@ int report_urdf(const Flags& flags, const FlatChain& flat) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"minorctl-model: model headers from URDF, and a model's kinematics, dynamics and minors",
-               "minorctl-model"};
+  CLI::App app{
+      "minorctl-model: model headers from URDF, and a model's kinematics, dynamics and minors",
+      "minorctl-model"};
   Flags flags;
   app.add_option("--urdf", flags.urdf, "URDF file (plain URDF: no xacro)");
   app.add_option("--base", flags.base, "base link of the chain (with --urdf)");
   app.add_option("--tip", flags.tip, "tip link: its frame is the tool (with --urdf)");
-  app.add_option("--name", flags.name, "C++ name of the generated model: NAME_chain, NAME_minor_mask, NAME");
-  app.add_option("--header", flags.header, "write the model header OUT.hpp (needs --urdf --base --tip --name)");
+  app.add_option("--name", flags.name,
+                 "C++ name of the generated model: NAME_chain, NAME_minor_mask, NAME");
+  app.add_option("--header", flags.header,
+                 "write the model header OUT.hpp (needs --urdf --base --tip --name)");
   app.add_option("--arm", flags.arm, "a shipped model: planar3 (the paper's 3R), panda, iiwa14");
-  app.add_option("--task", flags.task, "position (M = 3; M = 2 for planar3) or pose (M = 6)")->capture_default_str();
-  app.add_flag("--eval", flags.eval, "print fk, jacobian, mass_matrix, bias_torque, gravity_torque, minors, "
-                                     "masked and measure at --q [--dq] as JSON");
+  app.add_option("--task", flags.task, "position (M = 3; M = 2 for planar3) or pose (M = 6)")
+      ->capture_default_str();
+  app.add_flag("--eval", flags.eval,
+               "print fk, jacobian, mass_matrix, bias_torque, gravity_torque, minors, "
+               "masked and measure at --q [--dq] as JSON");
   app.add_option("--q", flags.q, "joint angles in rad, comma separated (with --eval)");
-  app.add_option("--dq", flags.dq, "joint velocities in rad/s, comma separated (with --eval; default 0)");
-  app.add_flag("--minors", flags.minors, "print every minor: subset (1-based), kept or left out, largest ratio");
+  app.add_option("--dq", flags.dq,
+                 "joint velocities in rad/s, comma separated (with --eval; default 0)");
+  app.add_flag("--minors", flags.minors,
+               "print every minor: subset (1-based), kept or left out, largest ratio");
   app.footer(
       "Modes (exactly one):\n"
       "  minorctl-model --urdf FILE --base LINK --tip LINK --name NAME --header OUT.hpp\n"
-      "  minorctl-model (--arm NAME | --urdf FILE --base LINK --tip LINK) [--task position|pose] --eval --q a,b,...\n"
+      "  minorctl-model (--arm NAME | --urdf FILE --base LINK --tip LINK) [--task position|pose] "
+      "--eval --q a,b,...\n"
       "                 [--dq a,b,...]\n"
-      "  minorctl-model (--arm NAME | --urdf FILE --base LINK --tip LINK) [--task position|pose] --minors\n"
-      "A URDF chain has 4 to 8 revolute or continuous joints; fixed joints are folded into the next joint's\n"
-      "origin or the tool frame; prismatic joints are not supported. Gravity: 9.81 m/s^2 along -z of the base.\n"
+      "  minorctl-model (--arm NAME | --urdf FILE --base LINK --tip LINK) [--task position|pose] "
+      "--minors\n"
+      "A URDF chain has 4 to 8 revolute or continuous joints; fixed joints are folded into the "
+      "next joint's\n"
+      "origin or the tool frame; prismatic joints are not supported. Gravity: 9.81 m/s^2 along -z "
+      "of the base.\n"
       "Exit status: 0 done, 2 bad flags, values or input.");
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-model")) return *status;
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-model"))
+    return *status;
 
   const bool header = !flags.header.empty();
   if (int(header) + int(flags.eval) + int(flags.minors) != 1) {
     return fail("choose one of --header OUT, --eval, --minors");
   }
   if (flags.arm.empty() == flags.urdf.empty()) return fail("choose one of --arm NAME, --urdf FILE");
-  if (flags.task != "position" && flags.task != "pose") return fail("--task " + flags.task + ": position or pose");
+  if (flags.task != "position" && flags.task != "pose")
+    return fail("--task " + flags.task + ": position or pose");
   if (flags.eval && flags.q.empty()) return fail("--eval needs --q");
-  if (!flags.eval && (!flags.q.empty() || !flags.dq.empty())) return fail("--q and --dq go with --eval");
+  if (!flags.eval && (!flags.q.empty() || !flags.dq.empty()))
+    return fail("--q and --dq go with --eval");
   if (!flags.arm.empty()) {
     if (header) return fail("--header needs --urdf (the shipped models are headers already)");
     if (!flags.base.empty() || !flags.tip.empty() || !flags.name.empty()) {
@@ -239,7 +266,8 @@ int main(int argc, char** argv) {
     return report_shipped(flags);
   }
 
-  if (flags.base.empty() || flags.tip.empty()) return fail("--urdf needs --base LINK and --tip LINK");
+  if (flags.base.empty() || flags.tip.empty())
+    return fail("--urdf needs --base LINK and --tip LINK");
   if (header && !is_identifier(flags.name)) return fail("--header needs --name, a C++ identifier");
   if (!header && !flags.name.empty()) return fail("--name goes with --header");
   FlatChain flat;

@@ -66,8 +66,9 @@ nlohmann::ordered_json masked_subsets(const MinorMask<N, M>& mask) {
 
 // --eval: one kinematics and dynamics pass at (q, dq) through the ArmModel interface.
 template <ArmModel Arm>
-nlohmann::ordered_json evaluate(const std::string& arm_name, const std::string& task, const Arm& arm,
-                                const typename Arm::JointVector& q, const typename Arm::JointVector& dq) {
+nlohmann::ordered_json evaluate(const std::string& arm_name, const std::string& task,
+                                const Arm& arm, const typename Arm::JointVector& q,
+                                const typename Arm::JointVector& dq) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   typename Arm::Data d;
@@ -113,23 +114,28 @@ std::string minors_table(const std::string& arm_name, const std::string& task, c
   const auto ratio = largest_minor_ratios(arm, opt);
   char line[400];
   std::string out;
-  std::snprintf(line, sizeof line, "%s, task %s (M = %d): %d minors of order %d, %d kept, %d left out\n",
-                arm_name.c_str(), task.c_str(), M, S::kCount, M, mask.kept_count(), S::kCount - mask.kept_count());
+  std::snprintf(line, sizeof line,
+                "%s, task %s (M = %d): %d minors of order %d, %d kept, %d left out\n",
+                arm_name.c_str(), task.c_str(), M, S::kCount, M, mask.kept_count(),
+                S::kCount - mask.kept_count());
   out += line;
   std::snprintf(line, sizeof line,
-                "largest |minor| / L^%d over %d poses, q uniform in [%g, %g] rad (L: largest column norm of J);\n"
+                "largest |minor| / L^%d over %d poses, q uniform in [%g, %g] rad (L: largest "
+                "column norm of J);\n"
                 "structural zero: below %g at every pose\n",
                 M, opt.poses, opt.q_lo_rad, opt.q_hi_rad, opt.ratio_threshold);
   out += line;
-  std::snprintf(line, sizeof line, "%-*s  %-8s  %s\n", 3 * M + 2, "subset", "mask", "largest ratio");
+  std::snprintf(line, sizeof line, "%-*s  %-8s  %s\n", 3 * M + 2, "subset", "mask",
+                "largest ratio");
   out += line;
   for (int c = 0; c < S::kCount; ++c) {
     const bool zero = !(ratio[c] > opt.ratio_threshold);
     const char* note = "";
     if (mask.kept[c] && zero) note = "  (kept, but zero at every sampled pose)";
     if (!mask.kept[c] && !zero) note = "  (left out, but non-zero at some sampled pose)";
-    std::snprintf(line, sizeof line, "%-*s  %-8s  %.2e%s\n", 3 * M + 2, subset_label(S::kAll[c]).c_str(),
-                  mask.kept[c] ? "kept" : "left out", ratio[c], note);
+    std::snprintf(line, sizeof line, "%-*s  %-8s  %.2e%s\n", 3 * M + 2,
+                  subset_label(S::kAll[c]).c_str(), mask.kept[c] ? "kept" : "left out", ratio[c],
+                  note);
     out += line;
   }
   return out;

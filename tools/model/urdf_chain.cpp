@@ -21,7 +21,9 @@ using V3 = Vec<double, 3>;
 // tool can say it in its own one-line message, and print nothing meanwhile.
 class FirstError : public console_bridge::OutputHandler {
  public:
-  FirstError() : previous_(console_bridge::getOutputHandler()) { console_bridge::useOutputHandler(this); }
+  FirstError() : previous_(console_bridge::getOutputHandler()) {
+    console_bridge::useOutputHandler(this);
+  }
   ~FirstError() override { console_bridge::useOutputHandler(previous_); }
   FirstError(const FirstError&) = delete;
   FirstError& operator=(const FirstError&) = delete;
@@ -94,8 +96,8 @@ const char* type_name(int type) {
 
 }  // namespace
 
-bool read_urdf_chain(const std::string& path, const std::string& base, const std::string& tip, FlatChain& out,
-                     std::string& error) {
+bool read_urdf_chain(const std::string& path, const std::string& base, const std::string& tip,
+                     FlatChain& out, std::string& error) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     error = "--urdf " + path + ": no such file";
@@ -112,7 +114,8 @@ bool read_urdf_chain(const std::string& path, const std::string& base, const std
     }
     // urdfdom goes on past some errors (an unparsable inertial is dropped): any error is fatal here.
     if (!model || !log.first.empty()) {
-      error = "--urdf " + path + ": not a valid URDF" + (log.first.empty() ? "" : " (" + log.first + ")");
+      error = "--urdf " + path + ": not a valid URDF" +
+              (log.first.empty() ? "" : " (" + log.first + ")");
       std::replace(error.begin(), error.end(), '\n', ' ');
       return false;
     }
@@ -208,8 +211,8 @@ bool read_urdf_chain(const std::string& path, const std::string& base, const std
     const bool finite = j.origin.R.allFinite() && j.origin.p.allFinite() && j.com_m.allFinite() &&
                         j.inertia_kgm2.allFinite() && std::isfinite(j.mass_kg);
     const auto& l = j.limits;
-    if (!finite || std::isnan(l.q_min_rad) || std::isnan(l.q_max_rad) || std::isnan(l.dq_max_radps) ||
-        std::isnan(l.torque_max_Nm)) {
+    if (!finite || std::isnan(l.q_min_rad) || std::isnan(l.q_max_rad) ||
+        std::isnan(l.dq_max_radps) || std::isnan(l.torque_max_Nm)) {
       error = "joint " + j.name + " or link " + j.child_link + ": a number is not finite";
       return false;
     }

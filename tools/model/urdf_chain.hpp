@@ -27,27 +27,28 @@ struct FlatJoint {
   std::string name;        // the URDF joint
   std::string child_link;  // the URDF link it moves
   RigidPose origin;        // previous joint frame (or the base) -> this joint frame at theta = 0
-  Vec<double, 3> axis = Vec<double, 3>::UnitZ();               // unit, in this frame
-  double mass_kg = 0;                                          // the link, with the links welded to it
-  Vec<double, 3> com_m = Vec<double, 3>::Zero();               // in this frame
+  Vec<double, 3> axis = Vec<double, 3>::UnitZ();  // unit, in this frame
+  double mass_kg = 0;                             // the link, with the links welded to it
+  Vec<double, 3> com_m = Vec<double, 3>::Zero();  // in this frame
   Mat<double, 3, 3> inertia_kgm2 = Mat<double, 3, 3>::Zero();  // about the com, axes of this frame
   JointLimits<double> limits{};  // a continuous joint has no position limits (infinite)
   bool continuous = false;
 };
 
 struct FlatChain {
-  std::vector<FlatJoint> joints;          // the revolute and continuous joints, base to tip
-  RigidPose tool;                         // last joint frame -> the tip link's frame
-  std::vector<std::string> folded;        // fixed joints folded into the next joint's origin
-  std::vector<std::string> tool_joints;   // fixed joints after the last revolute joint
-  std::vector<std::string> merged_links;  // links on fixed joints whose inertia was added to a moving link
-  std::vector<std::string> base_links;    // links welded to the base: their inertia plays no part
+  std::vector<FlatJoint> joints;         // the revolute and continuous joints, base to tip
+  RigidPose tool;                        // last joint frame -> the tip link's frame
+  std::vector<std::string> folded;       // fixed joints folded into the next joint's origin
+  std::vector<std::string> tool_joints;  // fixed joints after the last revolute joint
+  std::vector<std::string>
+      merged_links;  // links on fixed joints whose inertia was added to a moving link
+  std::vector<std::string> base_links;  // links welded to the base: their inertia plays no part
 };
 
 // Reads the chain from base to tip; false with a one-line message in error (missing file, not a
 // URDF, unknown link, tip not below base, a joint minorctl cannot model).
-bool read_urdf_chain(const std::string& path, const std::string& base, const std::string& tip, FlatChain& out,
-                     std::string& error);
+bool read_urdf_chain(const std::string& path, const std::string& base, const std::string& tip,
+                     FlatChain& out, std::string& error);
 
 // The chain as the library's constexpr description (the caller checks joints.size() == N).
 template <int N>

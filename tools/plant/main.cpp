@@ -19,22 +19,22 @@
 // "ready pid=P protocol=NAME iface=IFACES mode=lockstep|realtime period_s=T"; callers wait for it.
 // Exit status: 0 stopped by SIGINT/SIGTERM or --run-for, 1 CAN error (or a diverged arm for
 // ODrive and MIT; --ready-file not writable), 2 bad flags.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
 #include <type_traits>
-#include <unistd.h>
 #include <vector>
 
 #include "minorctl/bus/bus_group.hpp"
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/canopen/simulated_drives.hpp"
+#include "minorctl/minorctl.hpp"
 #include "minorctl/mit/simulated_motors.hpp"
 #include "minorctl/odrive/simulated_axes.hpp"
 #include "minorctl/plant/arm_plant.hpp"
-#include "minorctl/minorctl.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
 #include "minorctl/tools/arm_choice.hpp"
@@ -67,14 +67,16 @@ struct Plant {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "the drives take double vectors");
   static constexpr int kN = Arm::kJoints;
 
-  Plant(const Arm& arm, const JointState<Arm>& initial, const bus::BusJointMap<>& joint_map, platform::SocketCanSet& set)
+  Plant(const Arm& arm, const JointState<Arm>& initial, const bus::BusJointMap<>& joint_map,
+        platform::SocketCanSet& set)
       : arm_plant(arm, initial), map(joint_map), can(set), sides(joint_map.buses()) {}
 
   struct Side {
     Drives drives;
     bus::BusOutbox out;
-    bool awaiting = false;        // lockstep, CiA 402: this cycle's SYNC answered, its RPDO1s due
-    bool deferred_sync = false;   // lockstep, CiA 402: the next cycle's SYNC came first; answered after the step
+    bool awaiting = false;  // lockstep, CiA 402: this cycle's SYNC answered, its RPDO1s due
+    bool deferred_sync =
+        false;  // lockstep, CiA 402: the next cycle's SYNC came first; answered after the step
     std::uint32_t sync_us = 0;
   };
 
@@ -89,7 +91,8 @@ struct Plant {
   std::uint32_t send_failures = 0;
 
   void flush() {
-    for (std::size_t b = 0; b < sides.size(); ++b) send_failures += static_cast<std::uint32_t>(sides[b].out.flush(can[b]));
+    for (std::size_t b = 0; b < sides.size(); ++b)
+      send_failures += static_cast<std::uint32_t>(sides[b].out.flush(can[b]));
   }
   const Vec<double, kN>& q() const { return arm_plant.state().q_rad; }
   const Vec<double, kN>& dq() const { return arm_plant.state().dq_radps; }
@@ -118,8 +121,12 @@ struct Plant {
     }
     return true;
   }
-  std::uint32_t malformed_frames() const { return sum([](const Drives& d) { return d.malformed_frames(); }); }
-  std::uint32_t unexpected_frames() const { return sum([](const Drives& d) { return d.unexpected_frames(); }); }
+  std::uint32_t malformed_frames() const {
+    return sum([](const Drives& d) { return d.malformed_frames(); });
+  }
+  std::uint32_t unexpected_frames() const {
+    return sum([](const Drives& d) { return d.unexpected_frames(); });
+  }
   template <typename C>
   std::uint32_t sum(C c) const {
     std::uint32_t n = 0;
@@ -147,7 +154,8 @@ struct Plant {
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", q()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", dq()[j]);
       for (int j = 0; j < kN; ++j) std::fprintf(log, ",%.9g", tau[j]);
-      for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) std::fprintf(log, ",%d", state_code(drive(j)));
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j)
+        std::fprintf(log, ",%d", state_code(drive(j)));
       std::fprintf(log, ",%u\n", braked);
     }
     return ok;
@@ -158,8 +166,8 @@ struct PlantOptions {
   bool lockstep = false;
   double period_s = 0.002;
   double run_for_s = 0;
-  std::string ready_path;   // --ready-file, "" for none
-  std::string ready_line;   // what it holds
+  std::string ready_path;  // --ready-file, "" for none
+  std::string ready_line;  // what it holds
 };
 
 // --ready-file: the line goes to PATH.tmp, then a rename onto PATH, so a caller that sees the file
@@ -171,7 +179,8 @@ bool signal_ready(const PlantOptions& o) {
   const bool written = f != nullptr && std::fputs(o.ready_line.c_str(), f) >= 0;
   const bool closed = f != nullptr && std::fclose(f) == 0;
   if (!written || !closed || std::rename(tmp.c_str(), o.ready_path.c_str()) != 0) {
-    std::fprintf(stderr, "minorctl-plant: error: --ready-file: cannot write '%s'\n", o.ready_path.c_str());
+    std::fprintf(stderr, "minorctl-plant: error: --ready-file: cannot write '%s'\n",
+                 o.ready_path.c_str());
     return false;
   }
   return true;
@@ -201,11 +210,13 @@ std::string log_header(int joints) {
 }
 
 // Waits for the next frame on any bus: up to 1 ms, in real time no later than the next step.
-can::IoStatus receive(platform::SocketCanSet& can, can::Received& rx, std::size_t& b, bool lockstep, std::int64_t next_step_ns) {
+can::IoStatus receive(platform::SocketCanSet& can, can::Received& rx, std::size_t& b, bool lockstep,
+                      std::int64_t next_step_ns) {
   std::int32_t wait_us = 1000;
   if (!lockstep) {
     const std::int64_t left_ns = next_step_ns - tools::monotonic_ns();
-    wait_us = static_cast<std::int32_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
+    wait_us = static_cast<std::int32_t>(
+        std::max<std::int64_t>(0, std::min<std::int64_t>(left_ns / 1000, 1000)));
   }
   return can.receive(rx, b, wait_us);
 }
@@ -230,7 +241,8 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
   auto integrate = [&]() {
     // A diverged arm cannot be reported: every drive faults, the arm stays where it was.
     if (!p.integrate()) {
-      for (auto& s : p.sides) s.drives.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, s.out);
+      for (auto& s : p.sides)
+        s.drives.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, s.out);
     }
   };
   auto answer_sync = [&](std::size_t b, std::uint32_t at_us) {
@@ -282,7 +294,8 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
     } else if (st == can::IoStatus::kOk) {
       // A bus event (error frame): drives on a real bus would see it too; nothing to do here.
     } else if (st != can::IoStatus::kTimeout) {
-      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(), p.can[b].error_message());
+      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(),
+                   p.can[b].error_message());
       exit_status = 1;
       break;
     }
@@ -290,7 +303,8 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
     if (lockstep) {
       bool timed_out = false;
       for (const Side& s : p.sides) {
-        timed_out = timed_out || (s.awaiting && static_cast<std::uint32_t>(tick_us - s.sync_us) >= s.drives[0].config().rpdo_timeout_us);
+        timed_out = timed_out || (s.awaiting && static_cast<std::uint32_t>(tick_us - s.sync_us) >=
+                                                    s.drives[0].config().rpdo_timeout_us);
       }
       if (timed_out) {
         // The RPDO timeout runs from the SYNC; the drives whose RPDO1 did not come fault.
@@ -298,7 +312,8 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
           if (!s.awaiting) continue;
           for (auto& d : s.drives) {
             if (d.state() == canopen::DriveState::kOperationEnabled && !d.has_pending_rpdo()) {
-              d.fault(canopen::emcy_code::kRpdoTimeout, canopen::error_register::kCommunication, s.out);
+              d.fault(canopen::emcy_code::kRpdoTimeout, canopen::error_register::kCommunication,
+                      s.out);
             }
           }
         }
@@ -319,15 +334,21 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
   std::uint32_t faults = 0;
   for (const auto& s : p.sides) faults += s.drives.faults();
   std::fprintf(stderr,
-               "minorctl-plant: stopped after %.3f s simulated, %llu SYNC; malformed frames %u, unexpected frames %u, "
+               "minorctl-plant: stopped after %.3f s simulated, %llu SYNC; malformed frames %u, "
+               "unexpected frames %u, "
                "drive faults %u, send failures %u\n",
-               p.t_s, static_cast<unsigned long long>(syncs), p.malformed_frames(), p.unexpected_frames(), faults, p.send_failures);
+               p.t_s, static_cast<unsigned long long>(syncs), p.malformed_frames(),
+               p.unexpected_frames(), faults, p.send_failures);
   for (std::size_t b = 0; b < p.sides.size(); ++b) {
     const std::string on = p.sides.size() > 1 ? " on " + p.ifaces[b] : "";
     for (const auto& d : p.sides[b].drives) {
-      std::fprintf(stderr, "minorctl-plant: node %u%s: state %d, torque %d permille, faults %u, last fault EMCY 0x%04X%s\n",
-                   d.node(), on.c_str(), static_cast<int>(d.state()), d.applied_torque_permille(), d.faults(),
-                   d.last_fault_code(), d.last_fault_code() == canopen::emcy_code::kRpdoTimeout ? " (RPDO timeout)" : "");
+      std::fprintf(
+          stderr,
+          "minorctl-plant: node %u%s: state %d, torque %d permille, faults %u, last fault EMCY "
+          "0x%04X%s\n",
+          d.node(), on.c_str(), static_cast<int>(d.state()), d.applied_torque_permille(),
+          d.faults(), d.last_fault_code(),
+          d.last_fault_code() == canopen::emcy_code::kRpdoTimeout ? " (RPDO timeout)" : "");
     }
   }
   return exit_status;
@@ -357,7 +378,10 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
   auto integrate = [&]() {
     ++steps;
     if (p.integrate()) return true;
-    std::fprintf(stderr, "minorctl-plant: error: the arm diverged at t = %.3f s; stopping the drives' plant\n", p.t_s);
+    std::fprintf(
+        stderr,
+        "minorctl-plant: error: the arm diverged at t = %.3f s; stopping the drives' plant\n",
+        p.t_s);
     exit_status = 1;
     return false;
   };
@@ -379,14 +403,17 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
         }
       }
     } else if (st != can::IoStatus::kOk && st != can::IoStatus::kTimeout) {
-      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(), p.can[b].error_message());
+      std::fprintf(stderr, "minorctl-plant: error: receive on %s failed: %s\n", p.ifaces[b].c_str(),
+                   p.can[b].error_message());
       exit_status = 1;
       break;
     }
     if (!o.lockstep && tools::monotonic_ns() >= next_step_ns) {
       if (integrate()) {
         for (std::size_t k = 0; k < p.sides.size(); ++k) {
-          p.with_state(k, [](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) { s.drives.set_state(qb, dqb); });
+          p.with_state(k, [](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) {
+            s.drives.set_state(qb, dqb);
+          });
         }
       }
       next_step_ns += clock.period_ns();
@@ -395,9 +422,11 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
     p.flush();
   }
   std::fprintf(stderr,
-               "minorctl-plant: stopped after %.3f s simulated, %llu steps; malformed frames %u, unexpected frames %u, "
+               "minorctl-plant: stopped after %.3f s simulated, %llu steps; malformed frames %u, "
+               "unexpected frames %u, "
                "send failures %u\n",
-               p.t_s, static_cast<unsigned long long>(steps), p.malformed_frames(), p.unexpected_frames(), p.send_failures);
+               p.t_s, static_cast<unsigned long long>(steps), p.malformed_frames(),
+               p.unexpected_frames(), p.send_failures);
   Vec<double, kN> tau = Vec<double, kN>::Zero();
   for (std::size_t b = 0; b < p.sides.size(); ++b) {
     Vec<double, kN> qb, dqb, tb = Vec<double, kN>::Zero();
@@ -406,8 +435,8 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
     p.map.scatter(b, tb, tau);
   }
   for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
-    std::fprintf(stderr, "minorctl-plant: joint %zu: state %d, torque %.3f N m\n", j + 1, state_code(p.drive(j)),
-                 tau[static_cast<int>(j)]);
+    std::fprintf(stderr, "minorctl-plant: joint %zu: state %d, torque %.3f N m\n", j + 1,
+                 state_code(p.drive(j)), tau[static_cast<int>(j)]);
   }
   return exit_status;
 }
@@ -415,8 +444,8 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
 // Everything past the flags for one arm: the sockets, the log, the drives of the protocol, the run.
 // The flags are checked already (main), so a bad flag never waits for a socket.
 template <typename Arm>
-int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string& arm_name, tools::DriveFlags& drive_flags,
-              const PlantFlags& f) {
+int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string& arm_name,
+              tools::DriveFlags& drive_flags, const PlantFlags& f) {
   constexpr int kN = Arm::kJoints;
   tools::CanBuses sockets;
   std::string error;
@@ -440,15 +469,19 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   const double period_s = f.period_s;
   PlantOptions o{lockstep, period_s, f.run_for_s, f.ready_path, ""};
   // The drives' own watchdog: in lockstep on the wall clock (as long as a cycle may wait), else periods.
-  const std::uint32_t watchdog_us = lockstep ? static_cast<std::uint32_t>(f.lockstep_timeout_s * 1e6)
-                                             : static_cast<std::uint32_t>(f.rpdo_timeout_periods * period_s * 1e6);
+  const std::uint32_t watchdog_us =
+      lockstep ? static_cast<std::uint32_t>(f.lockstep_timeout_s * 1e6)
+               : static_cast<std::uint32_t>(f.rpdo_timeout_periods * period_s * 1e6);
   std::string on;
-  for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
-  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s)\n", kN, drive_flags.protocol_name.c_str(),
-               on.c_str(), arm_name.c_str(), lockstep ? "lockstep" : "real time", period_s);
+  for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b)
+    on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
+  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s)\n", kN,
+               drive_flags.protocol_name.c_str(), on.c_str(), arm_name.c_str(),
+               lockstep ? "lockstep" : "real time", period_s);
   char ready[320];
-  std::snprintf(ready, sizeof ready, "ready pid=%ld protocol=%s iface=%s mode=%s period_s=%.6g\n", static_cast<long>(getpid()),
-                drive_flags.protocol_name.c_str(), on.c_str(), lockstep ? "lockstep" : "realtime", period_s);
+  std::snprintf(ready, sizeof ready, "ready pid=%ld protocol=%s iface=%s mode=%s period_s=%.6g\n",
+                static_cast<long>(getpid()), drive_flags.protocol_name.c_str(), on.c_str(),
+                lockstep ? "lockstep" : "realtime", period_s);
   o.ready_line = ready;
   auto setup = [&](auto& p) {
     p.ifaces = drive_flags.ifaces;
@@ -464,9 +497,12 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
       ac.node = static_cast<std::uint8_t>(drive_flags.node_ids[j]);
       ac.heartbeat_period_us = static_cast<std::uint32_t>(f.heartbeat_s * 1e6);
       ac.estimate_period_us =
-          lockstep ? 0u : static_cast<std::uint32_t>((f.estimate_period_s > 0 ? f.estimate_period_s : period_s) * 1e6);
+          lockstep ? 0u
+                   : static_cast<std::uint32_t>(
+                         (f.estimate_period_s > 0 ? f.estimate_period_s : period_s) * 1e6);
       ac.watchdog_timeout_us = watchdog_us;
-      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(ac, odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)});
+      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(
+          ac, odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)});
     }
     status = run_commanded(p, o);
   } else if (drive_flags.protocol == bus::Protocol::kMit) {
@@ -478,7 +514,8 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
       mc.ranges = drive_flags.ranges_of(j);
       mc.lockstep = lockstep;
       mc.command_timeout_us = watchdog_us;
-      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(mc, mit::MotorGearing{static_cast<float>(drive_flags.ratio(j)), drive_flags.sign(j)});
+      (void)p.sides[drive_flags.map.bus_of(j)].drives.add(
+          mc, mit::MotorGearing{static_cast<float>(drive_flags.ratio(j)), drive_flags.sign(j)});
     }
     status = run_commanded(p, o);
   } else {
@@ -495,7 +532,8 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
       for (std::size_t i = 0; i < nodes.size(); ++i) {
         canopen::SimulatedDriveConfig dc;
         dc.node = nodes[i];
-        const double rated_Nm = f.rated_torque_Nm.size() == 1 ? f.rated_torque_Nm[0] : f.rated_torque_Nm[joints[i]];
+        const double rated_Nm =
+            f.rated_torque_Nm.size() == 1 ? f.rated_torque_Nm[0] : f.rated_torque_Nm[joints[i]];
         dc.rated_torque_mNm = static_cast<std::uint32_t>(rated_Nm * 1000.0 + 0.5);
         dc.heartbeat_ms = static_cast<std::uint16_t>(f.heartbeat_s * 1000.0 + 0.5);
         // In lockstep the RPDO timeout is on the wall clock, measured from the SYNC that asked.
@@ -511,13 +549,15 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
 
 // The start pose: --q0 in degrees, or the arm's default in radians when it was not given.
 template <typename Arm>
-JointState<Arm> initial_state(const std::vector<double>& q0_deg, const typename Arm::JointVector& default_rad) {
+JointState<Arm> initial_state(const std::vector<double>& q0_deg,
+                              const typename Arm::JointVector& default_rad) {
   const double deg = M_PI / 180.0;
   JointState<Arm> initial{};
   if (q0_deg.empty()) {
     initial.q_rad = default_rad;
   } else {
-    for (int j = 0; j < Arm::kJoints; ++j) initial.q_rad[j] = q0_deg[static_cast<std::size_t>(j)] * deg;
+    for (int j = 0; j < Arm::kJoints; ++j)
+      initial.q_rad[j] = q0_deg[static_cast<std::size_t>(j)] * deg;
   }
   initial.dq_radps.setZero();
   return initial;
@@ -526,61 +566,89 @@ JointState<Arm> initial_state(const std::vector<double>& q0_deg, const typename 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"minorctl-plant: simulated drives (CiA 402, ODrive CAN Simple or MIT mode) and the arm on a CAN interface",
-               "minorctl-plant"};
+  CLI::App app{
+      "minorctl-plant: simulated drives (CiA 402, ODrive CAN Simple or MIT mode) and the arm on a "
+      "CAN interface",
+      "minorctl-plant"};
   PlantFlags f;
   std::string arm_name = "planar3";
   std::string task_name = "position";
   double gravity = 9.81;
   std::vector<double> q0_deg;  // empty: the arm's default
   tools::DriveFlags drive_flags;
-  app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")->capture_default_str();
-  app.add_option("--task", task_name, "position | pose: whose default start the arm takes (the controller's --task)")
+  app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")
+      ->capture_default_str();
+  app.add_option("--task", task_name,
+                 "position | pose: whose default start the arm takes (the controller's --task)")
       ->capture_default_str();
   drive_flags.add_to(app);
-  app.add_flag("--lockstep", f.lockstep, "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
-                                         "every joint holds a command)");
-  app.add_option("--period", f.period_s, "integration period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
+  app.add_flag("--lockstep", f.lockstep,
+               "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
+               "every joint holds a command)");
+  app.add_option("--period", f.period_s, "integration period in s")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-5, 0.1));
   app.add_option("--gravity", gravity, "gravity in m/s^2, along -y (planar) or -z (spatial arms)")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  app.add_option("--q0", q0_deg, "initial joint angles in degrees, one per joint, comma separated (default: planar3 "
-                                 "140,-50,-10; panda, iiwa14 the start pose of their default scenario)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option(
+         "--q0", q0_deg,
+         "initial joint angles in degrees, one per joint, comma separated (default: planar3 "
+         "140,-50,-10; panda, iiwa14 the start pose of their default scenario)")
       ->delimiter(',');
   app.add_option("--rated-torque", f.rated_torque_Nm,
-                 "cia402: motor rated torque 0x6076 in N m, one value for every drive or one per joint, comma separated")
-      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.001, 4e6));
+                 "cia402: motor rated torque 0x6076 in N m, one value for every drive or one per "
+                 "joint, comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 4e6));
   app.add_option("--rpdo-timeout", f.rpdo_timeout_periods,
-                 "periods without a command before a drive's own watchdog acts, real time (cia402: fault; odrive: IDLE "
+                 "periods without a command before a drive's own watchdog acts, real time (cia402: "
+                 "fault; odrive: IDLE "
                  "with WATCHDOG_TIMER_EXPIRED; mit: limp)")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   app.add_option("--lockstep-timeout", f.lockstep_timeout_s,
-                 "lockstep: wall-clock wait for the commands of a cycle (cia402: after a SYNC), also the drives' watchdog, s")
-      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
-  app.add_option("--heartbeat", f.heartbeat_s, "heartbeat period in s (cia402: the default of 0x1017; odrive: the axis's)")
-      ->capture_default_str()->check(CLI::Range(0.001, 60.0));
-  app.add_option("--estimate-period", f.estimate_period_s, "odrive, real time: encoder estimate period in s (0: one per --period)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  app.add_option("--run-for", f.run_for_s, "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+                 "lockstep: wall-clock wait for the commands of a cycle (cia402: after a SYNC), "
+                 "also the drives' watchdog, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 3600.0));
+  app.add_option("--heartbeat", f.heartbeat_s,
+                 "heartbeat period in s (cia402: the default of 0x1017; odrive: the axis's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 60.0));
+  app.add_option("--estimate-period", f.estimate_period_s,
+                 "odrive, real time: encoder estimate period in s (0: one per --period)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--run-for", f.run_for_s,
+                 "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
   app.add_option("--ready-file", f.ready_path,
-                 "readiness for callers: PATH is removed at start and, once the drives are on the bus (cia402: after their "
-                 "boot-up frames), written in one rename with the line 'ready pid=P protocol=NAME iface=IFACES "
+                 "readiness for callers: PATH is removed at start and, once the drives are on the "
+                 "bus (cia402: after their "
+                 "boot-up frames), written in one rename with the line 'ready pid=P protocol=NAME "
+                 "iface=IFACES "
                  "mode=lockstep|realtime period_s=T'; wait for it to exist, not for a message");
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant")) return *status;
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-plant"))
+    return *status;
   // A file left by an earlier run must not pass for this one's readiness.
   if (!f.ready_path.empty()) std::remove(f.ready_path.c_str());
   // Every flag is checked here, before a socket opens.
   tools::ArmChoice choice{arm_name, task_name};
   std::string error;
-  if (!choice.build(error) || !drive_flags.build(static_cast<std::size_t>(choice.joints()), error)) {
+  if (!choice.build(error) ||
+      !drive_flags.build(static_cast<std::size_t>(choice.joints()), error)) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
     return 2;
   }
   const std::size_t joints = static_cast<std::size_t>(choice.joints());
   if (!q0_deg.empty() && q0_deg.size() != joints) {
-    std::fprintf(stderr, "minorctl-plant: error: --q0: %zu angles needed (one per joint of %s), got %zu\n", joints,
-                 arm_name.c_str(), q0_deg.size());
+    std::fprintf(stderr,
+                 "minorctl-plant: error: --q0: %zu angles needed (one per joint of %s), got %zu\n",
+                 joints, arm_name.c_str(), q0_deg.size());
     return 2;
   }
   for (double v : q0_deg) {
@@ -590,7 +658,9 @@ int main(int argc, char** argv) {
     }
   }
   if (f.rated_torque_Nm.size() != 1 && f.rated_torque_Nm.size() != joints) {
-    std::fprintf(stderr, "minorctl-plant: error: --rated-torque: 1 value (every drive) or %zu (one per joint of %s), got %zu\n",
+    std::fprintf(stderr,
+                 "minorctl-plant: error: --rated-torque: 1 value (every drive) or %zu (one per "
+                 "joint of %s), got %zu\n",
                  joints, arm_name.c_str(), f.rated_torque_Nm.size());
     return 2;
   }
@@ -599,16 +669,19 @@ int main(int argc, char** argv) {
     case tools::ArmKind::kPlanar3: {
       // The paper's arm and start (Sec. 4), as minorctl-ctrl and minorctl-sim take them.
       const PlanarScenario<double, 3> scenario = paper_scenario<double>(gravity);
-      return run_plant(scenario.arm, initial_state<Planar3>(q0_deg, scenario.q0_rad), arm_name, drive_flags, f);
+      return run_plant(scenario.arm, initial_state<Planar3>(q0_deg, scenario.q0_rad), arm_name,
+                       drive_flags, f);
     }
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose: {
       // The dynamics do not depend on the task; the start does (models/scenarios.hpp).
       Scenario<Serial7> scenario = tools::serial7_scenario<3>(arm_name);
-      if (choice.kind == tools::ArmKind::kSerial7Pose) scenario.q0_rad = tools::serial7_scenario<6>(arm_name).q0_rad;
+      if (choice.kind == tools::ArmKind::kSerial7Pose)
+        scenario.q0_rad = tools::serial7_scenario<6>(arm_name).q0_rad;
       // Along -z of the base frame, as minorctl-ctrl's --gravity (tools/scenario_flags.hpp).
       scenario.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity};
-      return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name, drive_flags, f);
+      return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name,
+                       drive_flags, f);
     }
   }
   return 2;

@@ -15,19 +15,23 @@
 #include "minorctl/tools/command_line.hpp"
 #include "study.hpp"
 
-
 int main(int argc, char** argv) {
   using namespace minorctl;
-  CLI::App app{"minorctl-sim: the paper's experiment offline (Sec. 4 of the paper), and the spatial arms", "minorctl-sim"};
+  CLI::App app{
+      "minorctl-sim: the paper's experiment offline (Sec. 4 of the paper), and the spatial arms",
+      "minorctl-sim"};
   std::string method_name = "all";
   std::string arm_name = "planar3";
   std::string task_name = "position";
   std::string csv_dir;
   bool summary = false;
   tools::ScenarioFlags flags;
-  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc|all")->capture_default_str();
-  app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")->capture_default_str();
-  app.add_option("--task", task_name, "position (tool point) | pose (position and orientation; spatial arms)")
+  app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc|all")
+      ->capture_default_str();
+  app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")
+      ->capture_default_str();
+  app.add_option("--task", task_name,
+                 "position (tool point) | pose (position and orientation; spatial arms)")
       ->capture_default_str();
   flags.add_to(app);
   app.add_option("--csv", csv_dir, "write DIR/<method>.csv");
@@ -39,22 +43,37 @@ int main(int argc, char** argv) {
   request.log_kappas = {0.01, 0.1, 1};
   request.speed_kappas = {0.1, 0.3, 1};
   app.add_flag("--study", study,
-               "run the proposed law at every --kappas, --log-kappas and --speed-kappas and the baselines over a "
+               "run the proposed law at every --kappas, --log-kappas and --speed-kappas and the "
+               "baselines over a "
                "seeded ensemble of "
-               "line tasks; print the tables (and write DIR/study.csv with --csv); --q0, --accel, --kappa and "
+               "line tasks; print the tables (and write DIR/study.csv with --csv); --q0, --accel, "
+               "--kappa and "
                "--null-space do not apply");
-  app.add_option("--tasks", request.tasks, "study: number of tasks (0: the arm's default, 1000 planar, 200 spatial)")
-      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  app.add_option("--tasks", request.tasks,
+                 "study: number of tasks (0: the arm's default, 1000 planar, 200 spatial)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--seed", request.seed, "study: seed of the ensemble")->capture_default_str();
   app.add_option("--jobs", request.jobs, "study: worker threads (the result does not depend on it)")
-      ->capture_default_str()->check(CLI::Range(1, 256));
-  app.add_option("--kappas", request.kappas, "study: kappa of the paper's form, comma separated (the first 0: the pairing)")
-      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
-  app.add_option("--log-kappas", request.log_kappas, "study: kappa of the log-measure form in 1/s, comma separated")
-      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
-  app.add_option("--speed-kappas", request.speed_kappas, "study: kappa of the speed-scaled form, comma separated")
-      ->delimiter(',')->capture_default_str()->check(CLI::Range(0.0, 1e3));
-  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-sim")) return *status;
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--kappas", request.kappas,
+                 "study: kappa of the paper's form, comma separated (the first 0: the pairing)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e3));
+  app.add_option("--log-kappas", request.log_kappas,
+                 "study: kappa of the log-measure form in 1/s, comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e3));
+  app.add_option("--speed-kappas", request.speed_kappas,
+                 "study: kappa of the speed-scaled form, comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e3));
+  if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-sim"))
+    return *status;
 
   std::vector<Method> methods;
   if (method_name == "all") {
@@ -62,7 +81,9 @@ int main(int argc, char** argv) {
   } else {
     Method m;
     if (!parse_method(method_name, m)) {
-      std::fprintf(stderr, "minorctl-sim: error: --method: unknown method '%s' (proposed|khatib|hollerbach-suh|rdc|all)\n",
+      std::fprintf(stderr,
+                   "minorctl-sim: error: --method: unknown method '%s' "
+                   "(proposed|khatib|hollerbach-suh|rdc|all)\n",
                    method_name.c_str());
       return 2;
     }
@@ -78,12 +99,14 @@ int main(int argc, char** argv) {
     std::error_code ec;
     std::filesystem::create_directories(csv_dir, ec);
     if (ec) {
-      std::fprintf(stderr, "minorctl-sim: error: --csv: cannot create '%s': %s\n", csv_dir.c_str(), ec.message().c_str());
+      std::fprintf(stderr, "minorctl-sim: error: --csv: cannot create '%s': %s\n", csv_dir.c_str(),
+                   ec.message().c_str());
       return 2;
     }
   }
   if (study) {
-    if (!csv_dir.empty()) request.csv_path = (std::filesystem::path(csv_dir) / "study.csv").string();
+    if (!csv_dir.empty())
+      request.csv_path = (std::filesystem::path(csv_dir) / "study.csv").string();
     switch (choice.kind) {
       case tools::ArmKind::kPlanar3: return sim::study_planar3(flags, request);
       case tools::ArmKind::kSerial7Position: return sim::study_serial7<3>(arm_name, flags, request);
@@ -92,8 +115,10 @@ int main(int argc, char** argv) {
   }
   switch (choice.kind) {
     case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, methods, csv_dir, summary);
-    case tools::ArmKind::kSerial7Position: return sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
-    case tools::ArmKind::kSerial7Pose: return sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary);
+    case tools::ArmKind::kSerial7Position:
+      return sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
+    case tools::ArmKind::kSerial7Pose:
+      return sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary);
   }
   return 2;
 }

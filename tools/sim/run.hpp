@@ -36,8 +36,9 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
   if (csv) std::fprintf(csv, "%s\n", tools::csv_header<N, M>().c_str());
   typename Arm::Data d;
   simulate(sc, method, [&](const Sample<Arm>& s) {
-    const tools::RunRow<N, M> row = make_row(sc.arm, d, s.t_s, s.state.q_rad, s.state.dq_radps, s.output.torque_Nm,
-                                             s.input.target.position_m, s.output.status);
+    const tools::RunRow<N, M> row =
+        make_row(sc.arm, d, s.t_s, s.state.q_rad, s.state.dq_radps, s.output.torque_Nm,
+                 s.input.target.position_m, s.output.status);
     res.summary.add(row);
     res.min_q_rad = res.min_q_rad.cwiseMin(row.q_rad);
     res.max_q_rad = res.max_q_rad.cwiseMax(row.q_rad);
@@ -75,7 +76,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
       std::fprintf(f, "joint,q_min,q_max,dq_max,tau_max\n");
       for (int j = 0; j < N; ++j) {
         const auto& l = sc.arm.chain.joints[j].limits;
-        std::fprintf(f, "%d,%.9g,%.9g,%.9g,%.9g\n", j + 1, l.q_min_rad, l.q_max_rad, l.dq_max_radps, l.torque_max_Nm);
+        std::fprintf(f, "%d,%.9g,%.9g,%.9g,%.9g\n", j + 1, l.q_min_rad, l.q_max_rad, l.dq_max_radps,
+                     l.torque_max_Nm);
       }
       std::fclose(f);
     }
@@ -85,7 +87,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
   for (Method m : methods) {
     std::FILE* csv = nullptr;
     if (!csv_dir.empty()) {
-      const std::string path = (std::filesystem::path(csv_dir) / (std::string(to_string(m)) + ".csv")).string();
+      const std::string path =
+          (std::filesystem::path(csv_dir) / (std::string(to_string(m)) + ".csv")).string();
       csv = std::fopen(path.c_str(), "w");
       if (!csv) {
         std::fprintf(stderr, "minorctl-sim: error: cannot write '%s'\n", path.c_str());
@@ -95,8 +98,10 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
     const RunResult<Arm> r = run_one(sc, m, csv);
     if (csv) std::fclose(csv);
     if (r.faulted) {
-      std::fprintf(stderr, "minorctl-sim: %s: stopped at t = %.3f s: %s (the torque diverged); %d samples written\n",
-                   to_string(m), r.fault_t_s, to_string(r.fault_status), r.summary.samples);
+      std::fprintf(
+          stderr,
+          "minorctl-sim: %s: stopped at t = %.3f s: %s (the torque diverged); %d samples written\n",
+          to_string(m), r.fault_t_s, to_string(r.fault_status), r.summary.samples);
       exit_status = 1;
     }
     table.emplace_back(to_string(m), r.summary);
@@ -108,8 +113,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
       for (int c = 0; c < mask.kCount; ++c) {
         if (!mask.kept[c]) left_out += (left_out.empty() ? "" : " ") + tools::minor_name<N, M>(c);
       }
-      std::printf("%s: %d of %d minors left out (zero by structure): %s\n", arm_name, mask.kCount - mask.kept_count(),
-                  mask.kCount, left_out.c_str());
+      std::printf("%s: %d of %d minors left out (zero by structure): %s\n", arm_name,
+                  mask.kCount - mask.kept_count(), mask.kCount, left_out.c_str());
     }
     std::printf("%s", tools::summary_table<N, M>(table).c_str());
     if constexpr (M != 2) {
@@ -121,7 +126,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
       for (const auto& [name, s] : table) {
         std::printf("%-21s", name.c_str());
         for (int j = 0; j < N; ++j) {
-          const double percent = 100.0 * s.peak_abs_tau_Nm[j] / sc.arm.chain.joints[j].limits.torque_max_Nm;
+          const double percent =
+              100.0 * s.peak_abs_tau_Nm[j] / sc.arm.chain.joints[j].limits.torque_max_Nm;
           std::printf(percent < 1e6 ? " %7.0f" : " %7.0e", percent);
         }
         std::printf("\n");
@@ -137,20 +143,23 @@ struct StudyRequest;  // study.hpp: --study and its flags
 // translation unit per task dimension (run_serial7_m3.cpp: M = 3 position, run_serial7_m6.cpp:
 // M = 6 pose) instantiates the templates of run_serial7.hpp once for both, `arm` choosing the
 // scenario ("panda" or "iiwa14").
-int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
-                bool summary);
-template <int M>
-int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
                 const std::string& csv_dir, bool summary);
+template <int M>
+int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
+                const std::vector<Method>& methods, const std::string& csv_dir, bool summary);
 // minorctl-sim --study on each arm type (study.hpp).
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
 template <int M>
-int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request);
-extern template int run_serial7<3>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&,
-                                   const std::string&, bool);
-extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&,
-                                   const std::string&, bool);
-extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
-extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
+int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
+                  const StudyRequest& request);
+extern template int run_serial7<3>(const std::string&, const tools::ScenarioFlags&,
+                                   const std::vector<Method>&, const std::string&, bool);
+extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&,
+                                   const std::vector<Method>&, const std::string&, bool);
+extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&,
+                                     const StudyRequest&);
+extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&,
+                                     const StudyRequest&);
 
 }  // namespace minorctl::sim

@@ -3,8 +3,8 @@
 
 namespace minorctl::sim {
 
-int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods, const std::string& csv_dir,
-                bool summary) {
+int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+                const std::string& csv_dir, bool summary) {
   return run_all(paper_scenario<double>(), flags, methods, csv_dir, summary, "planar3");
 }
 

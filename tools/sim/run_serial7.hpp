@@ -7,14 +7,16 @@
 namespace minorctl::sim {
 
 template <int M>
-int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-                const std::string& csv_dir, bool summary) {
+int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
+                const std::vector<Method>& methods, const std::string& csv_dir, bool summary) {
   return run_all(tools::serial7_scenario<M>(arm), flags, methods, csv_dir, summary, arm.c_str());
 }
 
 template <int M>
-int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags, const StudyRequest& request) {
-  return study_arm(tools::serial7_scenario<M>(arm), flags, request, spatial_study_config(), arm.c_str());
+int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
+                  const StudyRequest& request) {
+  return study_arm(tools::serial7_scenario<M>(arm), flags, request, spatial_study_config(),
+                   arm.c_str());
 }
 
 }  // namespace minorctl::sim

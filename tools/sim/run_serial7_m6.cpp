@@ -3,8 +3,8 @@
 
 namespace minorctl::sim {
 
-template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&, const std::vector<Method>&, const std::string&,
-                            bool);
+template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&,
+                            const std::vector<Method>&, const std::string&, bool);
 template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 
 }  // namespace minorctl::sim

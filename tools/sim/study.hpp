@@ -24,7 +24,8 @@ namespace minorctl::sim {
 // One SplitMix64 stream per task (the same on every platform, as the standard distributions are not).
 class TaskRandom {
  public:
-  TaskRandom(std::uint64_t seed, std::uint64_t task) : random_(seed * 0x9E3779B97F4A7C15ull + task * 0xD1B54A32D192ED03ull) {}
+  TaskRandom(std::uint64_t seed, std::uint64_t task)
+      : random_(seed * 0x9E3779B97F4A7C15ull + task * 0xD1B54A32D192ED03ull) {}
   double uniform(double lo, double hi) { return lo + (hi - lo) * random_.uniform01(); }
   // A unit vector uniform on the circle (D = 2) or the sphere (D = 3): a normalised Gaussian.
   template <int D>
@@ -66,20 +67,23 @@ struct Variant {
 
 // The proposed law at each kappa of each null-space form (named kappa=K, log:kappa=K,
 // speed:kappa=K), then the three baselines.
-inline std::vector<Variant> study_variants(const std::vector<double>& kappas, const std::vector<double>& log_kappas,
+inline std::vector<Variant> study_variants(const std::vector<double>& kappas,
+                                           const std::vector<double>& log_kappas,
                                            const std::vector<double>& speed_kappas) {
   std::vector<Variant> v;
   char buf[64];
   const std::pair<const char*, const std::vector<double>*> forms[] = {
       {"", &kappas}, {"log:", &log_kappas}, {"speed:", &speed_kappas}};
-  const NullSpaceForm form_of[] = {NullSpaceForm::kMeasure, NullSpaceForm::kLogMeasure, NullSpaceForm::kSpeedScaled};
+  const NullSpaceForm form_of[] = {NullSpaceForm::kMeasure, NullSpaceForm::kLogMeasure,
+                                   NullSpaceForm::kSpeedScaled};
   for (int f = 0; f < 3; ++f) {
     for (double k : *forms[f].second) {
       std::snprintf(buf, sizeof buf, "%skappa=%g", forms[f].first, k);
       v.push_back({buf, Method::kProposed, k, form_of[f]});
     }
   }
-  for (Method m : {Method::kKhatib, Method::kHollerbachSuh, Method::kRdc}) v.push_back({to_string(m), m, 0, {}});
+  for (Method m : {Method::kKhatib, Method::kHollerbachSuh, Method::kRdc})
+    v.push_back({to_string(m), m, 0, {}});
   return v;
 }
 
@@ -97,8 +101,8 @@ struct StudyTask {
 // What one variant did on one task.
 struct StudyOutcome {
   bool fault = false;
-  bool flip = false;             // a kept minor changed sign (an aspect change)
-  bool left_joint_range = false; // spatial arms: some joint left [q_min, q_max]
+  bool flip = false;               // a kept minor changed sign (an aspect change)
+  bool left_joint_range = false;   // spatial arms: some joint left [q_min, q_max]
   bool over_torque_limit = false;  // spatial arms: some |tau_j| above its limit
   double peak_tau_Nm = 0, rms_tau_Nm = 0;
   double final_err_m = 0, max_err_m = 0, max_orient_err_rad = 0;
@@ -137,7 +141,9 @@ struct TaskSpace {
       TaskRandom rng(0, 0);
       for (int i = 0; i < 4096; ++i) {
         Vec<double, N> q;
-        for (int j = 0; j < N; ++j) q[j] = rng.uniform(arm.chain.joints[j].limits.q_min_rad, arm.chain.joints[j].limits.q_max_rad);
+        for (int j = 0; j < N; ++j)
+          q[j] = rng.uniform(arm.chain.joints[j].limits.q_min_rad,
+                             arm.chain.joints[j].limits.q_max_rad);
         arm.compute_frames(d, q);
         reach_m = std::max(reach_m, (d.p_tool - shoulder_m).norm());
       }
@@ -146,14 +152,16 @@ struct TaskSpace {
 };
 
 template <ArmModel Arm>
-Vec<double, StudyTask<Arm>::kLine> tool_point(const Arm& arm, typename Arm::Data& d, const Vec<double, Arm::kJoints>& q) {
+Vec<double, StudyTask<Arm>::kLine> tool_point(const Arm& arm, typename Arm::Data& d,
+                                              const Vec<double, Arm::kJoints>& q) {
   arm.compute_frames(d, q);
   return d.x.template head<StudyTask<Arm>::kLine>();
 }
 
 // Task k of the study.
 template <ArmModel Arm>
-StudyTask<Arm> draw_task(const Arm& arm, const TaskSpace<Arm>& space, const StudyConfig& cfg, double duration_s, int k) {
+StudyTask<Arm> draw_task(const Arm& arm, const TaskSpace<Arm>& space, const StudyConfig& cfg,
+                         double duration_s, int k) {
   constexpr int N = Arm::kJoints;
   StudyTask<Arm> t;
   TaskRandom rng(cfg.seed, static_cast<std::uint64_t>(k));
@@ -233,8 +241,9 @@ inline double counted(const StudyOutcome& o, double x, double if_fault) {
 // The study's tables, the per-task CSV and the tasks where the measure helps most. Returns the
 // exit status (0; 2 on a file that cannot be written).
 template <ArmModel Arm>
-int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vector<Variant>& variants,
-              const std::string& csv_path, const char* arm_name) {
+int run_study(const Scenario<Arm>& base, const StudyConfig& cfg,
+              const std::vector<Variant>& variants, const std::string& csv_path,
+              const char* arm_name) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   constexpr int kLine = StudyTask<Arm>::kLine;
@@ -246,7 +255,8 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
   auto worker = [&] {
     for (int k; (k = next.fetch_add(1)) < cfg.tasks;) {
       tasks[k] = draw_task(base.arm, space, cfg, base.duration_s, k);
-      for (int v = 0; v < V; ++v) out[k * V + v] = run_variant(task_scenario(base, tasks[k], variants[v]), variants[v]);
+      for (int v = 0; v < V; ++v)
+        out[k * V + v] = run_variant(task_scenario(base, tasks[k], variants[v]), variants[v]);
     }
   };
   std::vector<std::thread> pool;
@@ -265,8 +275,10 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
     for (const char* a : {"dir_x", "dir_y", "dir_z"}) {
       if (a[4] != 'z' || kLine == 3) std::fprintf(f, ",%s", a);
     }
-    std::fprintf(f, ",length_m,accel_mps2,fault,flip,left_range,over_torque,peak_tau,rms_tau,final_err,max_err,"
-                    "max_orient_err,smallest_minor,which\n");
+    std::fprintf(
+        f,
+        ",length_m,accel_mps2,fault,flip,left_range,over_torque,peak_tau,rms_tau,final_err,max_err,"
+        "max_orient_err,smallest_minor,which\n");
     for (int k = 0; k < cfg.tasks; ++k) {
       const auto& t = tasks[k];
       for (int v = 0; v < V; ++v) {
@@ -274,10 +286,12 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
         std::fprintf(f, "%d,%s", k, variants[v].name.c_str());
         for (int j = 0; j < N; ++j) std::fprintf(f, ",%.9g", t.q0_rad[j]);
         for (int a = 0; a < kLine; ++a) std::fprintf(f, ",%.9g", t.direction[a]);
-        std::fprintf(f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", t.length_m, t.accel_mps2, o.fault,
-                     o.flip, o.left_joint_range, o.over_torque_limit, o.peak_tau_Nm, o.rms_tau_Nm, o.final_err_m,
-                     o.max_err_m, o.max_orient_err_rad, o.smallest_minor,
-                     o.smallest_minor_index < 0 ? "-" : tools::minor_name<N, M>(o.smallest_minor_index).c_str());
+        std::fprintf(
+            f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", t.length_m,
+            t.accel_mps2, o.fault, o.flip, o.left_joint_range, o.over_torque_limit, o.peak_tau_Nm,
+            o.rms_tau_Nm, o.final_err_m, o.max_err_m, o.max_orient_err_rad, o.smallest_minor,
+            o.smallest_minor_index < 0 ? "-"
+                                       : tools::minor_name<N, M>(o.smallest_minor_index).c_str());
       }
     }
     std::fclose(f);
@@ -286,14 +300,16 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
   // The table: one line per variant, percentages of the tasks and quantiles over them.
   int rejected = 0;
   for (const auto& t : tasks) rejected += t.rejected_poses;
-  std::printf("study: %s, %d tasks, seed %llu, lines %.2f..%.2f m over T = %g s, dt = %g s (%d start poses or lines "
-              "redrawn)\n",
-              arm_name, cfg.tasks, static_cast<unsigned long long>(cfg.seed), cfg.min_length_m, cfg.max_length_m,
-              base.duration_s, base.law.period_s, rejected);
+  std::printf(
+      "study: %s, %d tasks, seed %llu, lines %.2f..%.2f m over T = %g s, dt = %g s (%d start poses "
+      "or lines "
+      "redrawn)\n",
+      arm_name, cfg.tasks, static_cast<unsigned long long>(cfg.seed), cfg.min_length_m,
+      cfg.max_length_m, base.duration_s, base.law.period_s, rejected);
   std::printf("%-16s %6s %6s", "variant", "fault%", "flip%");
   if constexpr (M != 2) std::printf(" %6s %6s", "range%", "torq%");
-  std::printf(" %10s %10s %10s %10s %10s %10s %10s\n", "p50|tau|", "p90|tau|", "p50final", "p90final", "p50maxerr",
-              "p90maxerr", "p10minor");
+  std::printf(" %10s %10s %10s %10s %10s %10s %10s\n", "p50|tau|", "p90|tau|", "p50final",
+              "p90final", "p50maxerr", "p90maxerr", "p10minor");
   // A run that stopped on a fault counts as infinite torque and error and a zero minor.
   auto column = [&](int v, auto get, double if_fault) {
     std::vector<double> c;
@@ -315,12 +331,17 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
     }
     std::printf("%-16s %6.1f %6.1f", variants[v].name.c_str(), faults * percent, flips * percent);
     if constexpr (M != 2) std::printf(" %6.1f %6.1f", range * percent, torque * percent);
-    const auto tau = column(v, [](const StudyOutcome& o) { return o.peak_tau_Nm; }, INFINITY);
-    const auto fin = column(v, [](const StudyOutcome& o) { return o.final_err_m; }, INFINITY);
-    const auto mx = column(v, [](const StudyOutcome& o) { return o.max_err_m; }, INFINITY);
-    const auto mn = column(v, [](const StudyOutcome& o) { return o.smallest_minor; }, 0.0);
-    const double row[] = {quantile(tau, 0.5), quantile(tau, 0.9), quantile(fin, 0.5), quantile(fin, 0.9),
-                          quantile(mx, 0.5),  quantile(mx, 0.9),  quantile(mn, 0.1)};
+    const auto tau = column(
+        v, [](const StudyOutcome& o) { return o.peak_tau_Nm; }, INFINITY);
+    const auto fin = column(
+        v, [](const StudyOutcome& o) { return o.final_err_m; }, INFINITY);
+    const auto mx = column(
+        v, [](const StudyOutcome& o) { return o.max_err_m; }, INFINITY);
+    const auto mn = column(
+        v, [](const StudyOutcome& o) { return o.smallest_minor; }, 0.0);
+    const double row[] = {quantile(tau, 0.5), quantile(tau, 0.9), quantile(fin, 0.5),
+                          quantile(fin, 0.9), quantile(mx, 0.5),  quantile(mx, 0.9),
+                          quantile(mn, 0.1)};
     for (double x : row) {
       if (std::isinf(x)) {
         std::printf(" %10s", "inf");
@@ -332,7 +353,8 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
   }
 
   // Where the torque goes: the peak |tau| of the tasks whose aspect changed and of the others.
-  std::printf("%-16s %14s %14s %14s %14s\n", "peak|tau| by", "p50 changed", "p90 changed", "p50 kept", "p90 kept");
+  std::printf("%-16s %14s %14s %14s %14s\n", "peak|tau| by", "p50 changed", "p90 changed",
+              "p50 kept", "p90 kept");
   for (int v = 0; v < V; ++v) {
     std::vector<double> changed, kept;
     for (int k = 0; k < cfg.tasks; ++k) {
@@ -340,7 +362,8 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
       (o.flip ? changed : kept).push_back(counted(o, o.peak_tau_Nm, INFINITY));
     }
     std::printf("%-16s", variants[v].name.c_str());
-    for (double x : {quantile(changed, 0.5), quantile(changed, 0.9), quantile(kept, 0.5), quantile(kept, 0.9)}) {
+    for (double x : {quantile(changed, 0.5), quantile(changed, 0.9), quantile(kept, 0.5),
+                     quantile(kept, 0.9)}) {
       if (std::isnan(x) || std::isinf(x)) {
         std::printf(" %14s", std::isnan(x) ? "-" : "inf");
       } else {
@@ -353,15 +376,19 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
   // Paired against kappa = 0 (the first variant when the kappas start with 0): on how many tasks a
   // variant keeps the aspect where the minimum-norm velocity alone changes it, and the reverse.
   if (!variants.empty() && variants[0].method == Method::kProposed && variants[0].kappa == 0) {
-    std::printf("paired with %s: tasks where a variant keeps the aspect that %s changes (kept), the reverse (lost)\n",
-                variants[0].name.c_str(), variants[0].name.c_str());
+    std::printf(
+        "paired with %s: tasks where a variant keeps the aspect that %s changes (kept), the "
+        "reverse (lost)\n",
+        variants[0].name.c_str(), variants[0].name.c_str());
     auto faults_of = [&](int v) {
       int n = 0;
       for (int k = 0; k < cfg.tasks; ++k) n += out[k * V + v].fault;
       return n;
     };
     auto p90_tau_of = [&](int v) {
-      return quantile(column(v, [](const StudyOutcome& o) { return o.peak_tau_Nm; }, INFINITY), 0.9);
+      return quantile(column(
+                          v, [](const StudyOutcome& o) { return o.peak_tau_Nm; }, INFINITY),
+                      0.9);
     };
     const int faults0 = faults_of(0);
     const double p90_tau0 = p90_tau_of(0);
@@ -377,7 +404,9 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
       }
       const bool affordable = faults_of(v) <= faults0 && p90_tau_of(v) <= 2 * p90_tau0;
       std::printf("%-16s kept %4d lost %4d%s\n", variants[v].name.c_str(), kept, lost,
-                  variants[v].method == Method::kProposed && !affordable ? "  (more faults or over 2x p90|tau|)" : "");
+                  variants[v].method == Method::kProposed && !affordable
+                      ? "  (more faults or over 2x p90|tau|)"
+                      : "");
       // The best variant of the proposed law: the largest kept - lost among those with no more
       // faults than kappa = 0 and at most twice its 90th percentile of peak |tau|.
       if (variants[v].method == Method::kProposed && affordable && kept - lost > best_net) {
@@ -386,9 +415,11 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
       }
     }
     if (best < 0) {
-      std::printf("best: none (no variant of the proposed law keeps more aspects than %s with no more faults and at "
-                  "most 2x its p90 peak|tau|)\n",
-                  variants[0].name.c_str());
+      std::printf(
+          "best: none (no variant of the proposed law keeps more aspects than %s with no more "
+          "faults and at "
+          "most 2x its p90 peak|tau|)\n",
+          variants[0].name.c_str());
       return 0;
     }
     std::printf("best: %s\n", variants[best].name.c_str());
@@ -399,8 +430,9 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
       const StudyOutcome &zero = out[k * V], &o = out[k * V + best];
       if (zero.flip && !o.fault && !o.flip) helped.push_back(k);
     }
-    std::stable_sort(helped.begin(), helped.end(),
-                     [&](int a, int b) { return out[a * V + best].smallest_minor > out[b * V + best].smallest_minor; });
+    std::stable_sort(helped.begin(), helped.end(), [&](int a, int b) {
+      return out[a * V + best].smallest_minor > out[b * V + best].smallest_minor;
+    });
     for (std::size_t i = 0; i < helped.size() && i < 3; ++i) {
       const int k = helped[i];
       const auto& t = tasks[k];
@@ -414,9 +446,10 @@ int run_study(const Scenario<Arm>& base, const StudyConfig& cfg, const std::vect
         std::snprintf(buf, sizeof buf, "%s%.6f", a ? "," : "", t.accel_mps2 * t.direction[a]);
         accel += buf;
       }
-      std::printf("helped: task %d --q0 %s --accel %s (smallest kept minor %.3g with %s, %.3g with %s)\n", k,
-                  q0.c_str(), accel.c_str(), out[k * V + best].smallest_minor, variants[best].name.c_str(),
-                  out[k * V].smallest_minor, variants[0].name.c_str());
+      std::printf(
+          "helped: task %d --q0 %s --accel %s (smallest kept minor %.3g with %s, %.3g with %s)\n",
+          k, q0.c_str(), accel.c_str(), out[k * V + best].smallest_minor,
+          variants[best].name.c_str(), out[k * V].smallest_minor, variants[0].name.c_str());
     }
   }
   return 0;
@@ -446,8 +479,8 @@ struct StudyRequest {
 // One arm's study: its scenario (after the shared flags) as the base of every task, the arm's
 // defaults in cfg, the request over them.
 template <ArmModel Arm>
-int study_arm(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const StudyRequest& req, StudyConfig cfg,
-              const char* arm_name) {
+int study_arm(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const StudyRequest& req,
+              StudyConfig cfg, const char* arm_name) {
   std::string error;
   if (!flags.build(sc, error)) {
     std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
@@ -456,7 +489,8 @@ int study_arm(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const StudyRe
   if (req.tasks > 0) cfg.tasks = req.tasks;
   cfg.seed = req.seed;
   cfg.jobs = req.jobs;
-  return run_study(sc, cfg, study_variants(req.kappas, req.log_kappas, req.speed_kappas), req.csv_path, arm_name);
+  return run_study(sc, cfg, study_variants(req.kappas, req.log_kappas, req.speed_kappas),
+                   req.csv_path, arm_name);
 }
 
 }  // namespace minorctl::sim

@@ -16,9 +16,9 @@
 
 #include "control_step.hpp"
 #include "minorctl/bus/controller_sequence.hpp"
+#include "minorctl/can/loopback.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"
 #include "minorctl/canopen/simulated_drives.hpp"
-#include "minorctl/can/loopback.hpp"
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/hold_torque.hpp"
 #include "minorctl/core/minors.hpp"
@@ -65,13 +65,14 @@ struct ExperimentResult {
   Scalar final_task_err_m = 0;
   Scalar max_task_err_m = 0;
   std::uint32_t torque_digest = 0;
-  std::uint32_t frames = 0;               // every frame on the bus, both directions
+  std::uint32_t frames = 0;  // every frame on the bus, both directions
   // The same frames by kind (COB-ID function code): SYNC, TPDO1, TPDO2, RPDO1, SDO, heartbeat, NMT, EMCY.
-  std::uint32_t sync_frames = 0, tpdo1_frames = 0, tpdo2_frames = 0, rpdo1_frames = 0, sdo_frames = 0,
-                heartbeat_frames = 0, nmt_frames = 0, emcy_frames = 0;
-  std::uint32_t torque_saturations = 0;   // RPDO1 torques clamped to +-32767 per mille
-  std::uint32_t rx_overruns = 0;          // must stay 0: the loopback FIFOs are large enough
-  std::uint32_t step_stack_peak_bytes = 0;  // deepest stack of one control step (painted; 0 on the host)
+  std::uint32_t sync_frames = 0, tpdo1_frames = 0, tpdo2_frames = 0, rpdo1_frames = 0,
+                sdo_frames = 0, heartbeat_frames = 0, nmt_frames = 0, emcy_frames = 0;
+  std::uint32_t torque_saturations = 0;  // RPDO1 torques clamped to +-32767 per mille
+  std::uint32_t rx_overruns = 0;         // must stay 0: the loopback FIFOs are large enough
+  std::uint32_t step_stack_peak_bytes =
+      0;  // deepest stack of one control step (painted; 0 on the host)
 };
 
 class ClosedLoop {
@@ -102,11 +103,13 @@ class ClosedLoop {
     if (seq_.phase() != bus::Phase::kDone) safe_stop();
     result_.bus_fault = master_.fault();
     result_.enable_cycles = seq_.enable_cycles();
-    result_.completed = seq_.phase() == bus::Phase::kDone && !is_fault(result_.worst_status) && result_.samples == sc_.sample_count();
+    result_.completed = seq_.phase() == bus::Phase::kDone && !is_fault(result_.worst_status) &&
+                        result_.samples == sc_.sample_count();
     result_.torque_digest = digest_.value();
     result_.frames = bus_.counters(0).frames_sent + bus_.counters(1).frames_sent;
     result_.rx_overruns = bus_.counters(0).rx_overruns + bus_.counters(1).rx_overruns;
-    for (std::size_t i = 0; i < master_.size(); ++i) result_.torque_saturations += master_.node(i).torque_saturations;
+    for (std::size_t i = 0; i < master_.size(); ++i)
+      result_.torque_saturations += master_.node(i).torque_saturations;
     return result_;
   }
 
@@ -193,7 +196,8 @@ class ClosedLoop {
     drives_.torques_Nm(tau);
     // As minorctl-plant: a diverged arm faults every drive and stays where it was.
     if (!arm_plant_.step(tau, drives_.braked_mask(), sc_.law.period_s)) {
-      drives_.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric, plant_out_);
+      drives_.fault_all(canopen::emcy_code::kGeneric, canopen::error_register::kGeneric,
+                        plant_out_);
     }
   }
 
@@ -225,7 +229,8 @@ class ClosedLoop {
     const bus::Duty duty = seq_.end_collection(now_us_, q, dq);
     if (duty == bus::Duty::kStop) return false;
     // The drives enable while the controller holds the arm (minorctl-ctrl does the same).
-    if (duty == bus::Duty::kHold) tau = hold_torque(sc_.arm, q, dq, seq_.hold_position_rad(), sc_.law.joint);
+    if (duty == bus::Duty::kHold)
+      tau = hold_torque(sc_.arm, q, dq, seq_.hold_position_rad(), sc_.law.joint);
     if (duty == bus::Duty::kRun && !law_step(q, dq, tau)) return false;
     (void)seq_.command(tau, now_us_);
     flush_controller();

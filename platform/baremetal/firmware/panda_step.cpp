@@ -7,7 +7,10 @@ namespace minorctl::firmware::panda {
 StepStatus control_step(Law& law, const StepIn& in, StepOut& out) { return law.step(in, out); }
 
 StepStatus null_step(Law& law, const StepIn& in, StepOut& out) {
-  asm volatile("" : : "r"(&law), "r"(&in), "r"(&out) : "memory");  // keeps the call and its arguments
+  asm volatile(""
+               :
+               : "r"(&law), "r"(&in), "r"(&out)
+               : "memory");  // keeps the call and its arguments
   return StepStatus::kOk;
 }
 

@@ -72,7 +72,8 @@ int main() {
   const Scalar tolerance = Scalar(100) * Eigen::NumTraits<Scalar>::epsilon();
   check("J * pinv(J) = I", ((j * j_pinv) - Matrix2::Identity()).cwiseAbs().maxCoeff() < tolerance);
   check("LDLT solve = inverse product", (y - jjt_inv * xd_m_s).cwiseAbs().maxCoeff() < tolerance);
-  check("minimum-norm qd reproduces xd", (j * (j_pinv * xd_m_s) - xd_m_s).cwiseAbs().maxCoeff() < tolerance);
+  check("minimum-norm qd reproduces xd",
+        (j * (j_pinv * xd_m_s) - xd_m_s).cwiseAbs().maxCoeff() < tolerance);
 
   // A frame through the in-memory bus, as the CANopen codec will send it.
   minorctl::can::LoopbackBus<4> bus;
@@ -86,8 +87,10 @@ int main() {
   const bool sent_ok = controller.send(sent) == minorctl::can::IoStatus::kOk;
   minorctl::can::Received got{};
   const bool got_ok = drive.receive(got, 0) == minorctl::can::IoStatus::kOk;
-  check("loopback frame delivered", sent_ok && got_ok && got.frame == sent && got.timestamp_ns == 2'000'000u);
-  check("sender does not see its own frame", controller.receive(got, 0) == minorctl::can::IoStatus::kTimeout);
+  check("loopback frame delivered",
+        sent_ok && got_ok && got.frame == sent && got.timestamp_ns == 2'000'000u);
+  check("sender does not see its own frame",
+        controller.receive(got, 0) == minorctl::can::IoStatus::kTimeout);
 
   print_line("stack_peak_bytes", static_cast<std::int64_t>(minorctl::board::stack_peak_bytes()));
   minorctl::board::print(g_all_ok ? "SMOKE PASSED\n" : "SMOKE FAILED\n");

@@ -32,7 +32,8 @@ firmware::StepCounter<firmware::Arm, kSteps> g_counter(firmware::control_step, f
 
 int main() {
   using board::print_line;
-  const PlanarScenario<firmware::Scalar, firmware::kJoints> sc = paper_scenario<firmware::Scalar>(firmware::Scalar(9.81));
+  const PlanarScenario<firmware::Scalar, firmware::kJoints> sc =
+      paper_scenario<firmware::Scalar>(firmware::Scalar(9.81));
   board::print("stepcount_arm = 3r\n");
   print_line("stepcount_steps", static_cast<std::int64_t>(kSteps));
   print_line("stepcount_first_sample", static_cast<std::int64_t>(kFirst));

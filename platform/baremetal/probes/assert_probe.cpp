@@ -5,7 +5,8 @@
 #include "minorctl/board/board.hpp"
 
 int main() {
-  Eigen::Matrix<minorctl::board::Scalar, 3, 1> v = Eigen::Matrix<minorctl::board::Scalar, 3, 1>::Zero();
+  Eigen::Matrix<minorctl::board::Scalar, 3, 1> v =
+      Eigen::Matrix<minorctl::board::Scalar, 3, 1>::Zero();
   volatile int index = 3;  // one past the end, unknown to the compiler
   v(index) = minorctl::board::Scalar(1);
   minorctl::board::print("not reached: the assert did not fire\n");

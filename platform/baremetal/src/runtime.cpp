@@ -31,7 +31,8 @@ void stack_repaint(std::size_t margin_bytes) noexcept {
   std::uintptr_t sp = 0;
   asm volatile("mov %0, sp" : "=r"(sp));
   const std::uintptr_t limit = sp - margin_bytes;
-  for (volatile std::uint32_t* word = __stack_start; reinterpret_cast<std::uintptr_t>(word) < limit; ++word) {
+  for (volatile std::uint32_t* word = __stack_start; reinterpret_cast<std::uintptr_t>(word) < limit;
+       ++word) {
     *word = kStackPaint;
   }
 }
@@ -40,7 +41,8 @@ void stack_repaint(std::size_t margin_bytes) noexcept {
 
 extern "C" {
 
-void minorctl_assert_handler(const char* file, int line, const char* function, const char* expression) noexcept {
+void minorctl_assert_handler(const char* file, int line, const char* function,
+                             const char* expression) noexcept {
   using namespace minorctl::board;
   command_zero_torque();  // first: the drives must not keep the last torque while we report
   TextBuffer<16> number;
@@ -62,7 +64,8 @@ void minorctl_assert_handler(const char* file, int line, const char* function, c
 
 // newlib's assert() (and so Eigen's eigen_assert) calls this; newlib's own version prints with fiprintf,
 // which links the heap.
-[[noreturn]] void __assert_func(const char* file, int line, const char* function, const char* expression) {
+[[noreturn]] void __assert_func(const char* file, int line, const char* function,
+                                const char* expression) {
   minorctl_assert_handler(file, line, function, expression);
 }
 
@@ -73,7 +76,9 @@ int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
 void* __dso_handle = nullptr;
 
 // A pure virtual call or a std::terminate is a bug like a failed assert.
-[[noreturn]] void __cxa_pure_virtual() { minorctl_assert_handler("?", 0, nullptr, "pure virtual call"); }
+[[noreturn]] void __cxa_pure_virtual() {
+  minorctl_assert_handler("?", 0, nullptr, "pure virtual call");
+}
 [[noreturn]] void abort() { minorctl_assert_handler("?", 0, nullptr, "abort()"); }
 
 }  // extern "C"
@@ -81,7 +86,15 @@ void* __dso_handle = nullptr;
 // A class with a virtual destructor makes the compiler emit a deleting destructor that references
 // operator delete; newlib's would pull in free() and trip the heap guard. Nothing is ever deleted
 // (nothing can be allocated), so reaching one of these is a bug.
-void operator delete(void*) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete"); }
-void operator delete(void*, std::size_t) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete"); }
-void operator delete[](void*) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete[]"); }
-void operator delete[](void*, std::size_t) noexcept { minorctl_assert_handler("?", 0, nullptr, "operator delete[]"); }
+void operator delete(void*) noexcept {
+  minorctl_assert_handler("?", 0, nullptr, "operator delete");
+}
+void operator delete(void*, std::size_t) noexcept {
+  minorctl_assert_handler("?", 0, nullptr, "operator delete");
+}
+void operator delete[](void*) noexcept {
+  minorctl_assert_handler("?", 0, nullptr, "operator delete[]");
+}
+void operator delete[](void*, std::size_t) noexcept {
+  minorctl_assert_handler("?", 0, nullptr, "operator delete[]");
+}

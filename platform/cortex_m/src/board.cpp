@@ -11,12 +11,14 @@ void write(const char* text) noexcept { semihosting::call(semihosting::kSysWrite
 
 void exit(ExitCode code) noexcept {
   // SYS_EXIT_EXTENDED takes {reason, status}; QEMU exits with `status` for ApplicationExit.
-  const std::uint32_t block[2] = {semihosting::kAdpStoppedApplicationExit, static_cast<std::uint32_t>(code)};
+  const std::uint32_t block[2] = {semihosting::kAdpStoppedApplicationExit,
+                                  static_cast<std::uint32_t>(code)};
   semihosting::call(semihosting::kSysExitExtended, block);
   // Only reached if the host ignored the extended call: plain SYS_EXIT, any failure becomes status 1.
   semihosting::call(semihosting::kSysExit,
-                    reinterpret_cast<const void*>(code == ExitCode::kSuccess ? semihosting::kAdpStoppedApplicationExit
-                                                                              : semihosting::kAdpStoppedInternalError));
+                    reinterpret_cast<const void*>(code == ExitCode::kSuccess
+                                                      ? semihosting::kAdpStoppedApplicationExit
+                                                      : semihosting::kAdpStoppedInternalError));
   for (;;) asm volatile("wfi");
 }
 

@@ -7,7 +7,8 @@
 
 extern "C" {
 // Linker-script symbols (mps2.ld).
-extern std::uint32_t __data_start__[], __data_end__[], __data_load__[], __bss_start__[], __bss_end__[];
+extern std::uint32_t __data_start__[], __data_end__[], __data_load__[], __bss_start__[],
+    __bss_end__[];
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
@@ -112,7 +113,10 @@ extern "C" void minorctl_fault_report(const std::uint32_t* frame) noexcept {
   TextBuffer<200> text;
   text.put("FAULT: ").put(exception_name(number)).put(" (exception ").put_uint(number).put(")");
   text.put(" pc=").put_hex(frame[6]).put(" lr=").put_hex(frame[5]);
-  text.put(" cfsr=").put_hex(read_register(0xE000ED28)).put(" hfsr=").put_hex(read_register(0xE000ED2C));
+  text.put(" cfsr=")
+      .put_hex(read_register(0xE000ED28))
+      .put(" hfsr=")
+      .put_hex(read_register(0xE000ED2C));
   text.put(" bfar=").put_hex(read_register(0xE000ED38)).put('\n');
   write(text.c_str());
   exit(ExitCode::kFault);
@@ -129,10 +133,12 @@ struct VectorTable {
 constexpr std::array<Vector, 15 + kExternalInterrupts> make_handlers() {
   std::array<Vector, 15 + kExternalInterrupts> table{};
   for (auto& entry : table) entry = minorctl_fault_trampoline;
-  table[0] = Reset_Handler;                                          // exception 1
-  for (int reserved : {7, 8, 9, 10, 13}) table[reserved - 1] = nullptr;  // reserved exception numbers
+  table[0] = Reset_Handler;  // exception 1
+  for (int reserved : {7, 8, 9, 10, 13})
+    table[reserved - 1] = nullptr;  // reserved exception numbers
   return table;
 }
 }  // namespace
 
-[[gnu::section(".vectors"), gnu::used]] const VectorTable g_vector_table{__stack_end, make_handlers()};
+[[gnu::section(".vectors"), gnu::used]] const VectorTable g_vector_table{__stack_end,
+                                                                         make_handlers()};

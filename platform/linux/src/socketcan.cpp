@@ -27,9 +27,12 @@ static_assert(kCanErrTxTimeout == CAN_ERR_TX_TIMEOUT && kCanErrLostArbitration =
               kCanErrTransceiver == CAN_ERR_TRX && kCanErrNoAck == CAN_ERR_ACK &&
               kCanErrBusOff == CAN_ERR_BUSOFF && kCanErrBusError == CAN_ERR_BUSERROR &&
               kCanErrRestarted == CAN_ERR_RESTARTED && kCanErrAll == CAN_ERR_MASK);
-static_assert(kCanErrCrtlRxOverflow == CAN_ERR_CRTL_RX_OVERFLOW && kCanErrCrtlTxOverflow == CAN_ERR_CRTL_TX_OVERFLOW &&
-              kCanErrCrtlRxWarning == CAN_ERR_CRTL_RX_WARNING && kCanErrCrtlTxWarning == CAN_ERR_CRTL_TX_WARNING &&
-              kCanErrCrtlRxPassive == CAN_ERR_CRTL_RX_PASSIVE && kCanErrCrtlTxPassive == CAN_ERR_CRTL_TX_PASSIVE &&
+static_assert(kCanErrCrtlRxOverflow == CAN_ERR_CRTL_RX_OVERFLOW &&
+              kCanErrCrtlTxOverflow == CAN_ERR_CRTL_TX_OVERFLOW &&
+              kCanErrCrtlRxWarning == CAN_ERR_CRTL_RX_WARNING &&
+              kCanErrCrtlTxWarning == CAN_ERR_CRTL_TX_WARNING &&
+              kCanErrCrtlRxPassive == CAN_ERR_CRTL_RX_PASSIVE &&
+              kCanErrCrtlTxPassive == CAN_ERR_CRTL_TX_PASSIVE &&
               kCanErrCrtlActive == CAN_ERR_CRTL_ACTIVE);
 static_assert(sizeof(can_frame) == CAN_MTU);
 
@@ -97,13 +100,15 @@ const char* to_string(SocketCanError error) {
   return "unknown error";
 }
 
-can::BusEvent decode_bus_event(std::uint32_t error_class, const std::array<std::uint8_t, can::kMaxDlc>& data) {
+can::BusEvent decode_bus_event(std::uint32_t error_class,
+                               const std::array<std::uint8_t, can::kMaxDlc>& data) {
   using can::BusEvent;
   const std::uint8_t crtl = (error_class & CAN_ERR_CRTL) ? data[1] : std::uint8_t{0};
   if (error_class & CAN_ERR_BUSOFF) return BusEvent::kBusOff;
   if (crtl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) return BusEvent::kErrorPassive;
   if (crtl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) return BusEvent::kErrorWarning;
-  if ((error_class & CAN_ERR_RESTARTED) || (crtl & CAN_ERR_CRTL_ACTIVE)) return BusEvent::kRestarted;
+  if ((error_class & CAN_ERR_RESTARTED) || (crtl & CAN_ERR_CRTL_ACTIVE))
+    return BusEvent::kRestarted;
   if (error_class & (CAN_ERR_CRTL | CAN_ERR_TX_TIMEOUT)) return BusEvent::kControllerProblem;
   if (error_class & CAN_ERR_LOSTARB) return BusEvent::kLostArbitration;
   if (error_class & CAN_ERR_ACK) return BusEvent::kNoAck;
@@ -168,11 +173,12 @@ SocketCanError SocketCan::fail(SocketCanError error, int error_number, const cha
   error_ = error;
   errno_ = error_number;
   // A message that does not fit is cut, never overrun: the interface name comes first.
-  const int written = error_number != 0
-                          ? std::snprintf(message_.data(), message_.size(), "CAN interface \"%s\": %s (%s)",
-                                          name_.data(), what, std::strerror(error_number))
-                          : std::snprintf(message_.data(), message_.size(), "CAN interface \"%s\": %s",
-                                          name_.data(), what);
+  const int written =
+      error_number != 0
+          ? std::snprintf(message_.data(), message_.size(), "CAN interface \"%s\": %s (%s)",
+                          name_.data(), what, std::strerror(error_number))
+          : std::snprintf(message_.data(), message_.size(), "CAN interface \"%s\": %s",
+                          name_.data(), what);
   if (written < 0) message_[0] = '\0';
   return error;
 }
@@ -190,7 +196,8 @@ SocketCan SocketCan::open(std::string_view interface_name, const SocketCanOption
 
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
-    bus.fail(SocketCanError::kNoCanSupport, errno, "cannot open a CAN_RAW socket: no CAN support in this kernel?");
+    bus.fail(SocketCanError::kNoCanSupport, errno,
+             "cannot open a CAN_RAW socket: no CAN support in this kernel?");
     return bus;
   }
   // Owned by bus from here on, so every early return closes it.
@@ -216,7 +223,8 @@ SocketCan SocketCan::open(std::string_view interface_name, const SocketCanOption
     return give_up(SocketCanError::kNoSuchInterface, errno, "cannot read the interface flags");
   }
   if ((ifr.ifr_flags & IFF_UP) == 0) {
-    return give_up(SocketCanError::kInterfaceDown, 0, "interface is down (ip link set up dev <name>)");
+    return give_up(SocketCanError::kInterfaceDown, 0,
+                   "interface is down (ip link set up dev <name>)");
   }
 
   const can_err_mask_t err_mask = options.error_mask & CAN_ERR_MASK;
@@ -249,10 +257,12 @@ SocketCan SocketCan::open(std::string_view interface_name, const SocketCanOption
   addr.can_ifindex = ifindex;
   if (bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) < 0) {
     const int err = errno;
-    if (err == ENODEV) return give_up(SocketCanError::kNoSuchInterface, err, "interface vanished before bind");
+    if (err == ENODEV)
+      return give_up(SocketCanError::kNoSuchInterface, err, "interface vanished before bind");
     return give_up(SocketCanError::kBindFailed, err, "bind");
   }
-  if (std::snprintf(bus.message_.data(), bus.message_.size(), "CAN interface \"%s\": open", bus.name_.data()) < 0) {
+  if (std::snprintf(bus.message_.data(), bus.message_.size(), "CAN interface \"%s\": open",
+                    bus.name_.data()) < 0) {
     bus.message_[0] = '\0';
   }
   return bus;
@@ -260,7 +270,8 @@ SocketCan SocketCan::open(std::string_view interface_name, const SocketCanOption
 
 SocketCanError SocketCan::set_filter(const CanIdFilter& filter) {
   if (fd_ < 0) return SocketCanError::kNotOpen;
-  if (!filter.valid()) return fail(SocketCanError::kBadFilter, 0, "filter overflowed or holds an ID beyond 11 bits");
+  if (!filter.valid())
+    return fail(SocketCanError::kBadFilter, 0, "filter overflowed or holds an ID beyond 11 bits");
   std::array<can_filter, CanIdFilter::kCapacity> raw{};
   std::size_t i = 0;
   for (const auto& e : filter.entries()) {
@@ -306,20 +317,24 @@ can::IoStatus SocketCan::send(const can::Frame& frame) {
   std::memcpy(raw.data, frame.data.data(), frame.dlc);
   PosixSendSys sys{fd_};
   int err = 0;
-  const can::IoStatus status = detail::send_with_retry(sys, &raw, sizeof(raw), options_.send_retry, counters_, err);
+  const can::IoStatus status =
+      detail::send_with_retry(sys, &raw, sizeof(raw), options_.send_retry, counters_, err);
   if (status != can::IoStatus::kOk) errno_ = err;
   return status;
 }
 
 can::IoStatus SocketCan::receive(can::Received& received, std::int32_t timeout_us) {
   if (fd_ < 0) return can::IoStatus::kNotOpen;
-  const std::int64_t deadline_ns = monotonic_ns() + std::int64_t{std::max<std::int32_t>(timeout_us, 0)} * kNsPerUs;
+  const std::int64_t deadline_ns =
+      monotonic_ns() + std::int64_t{std::max<std::int32_t>(timeout_us, 0)} * kNsPerUs;
 
   for (;;) {
     can_frame raw{};
     iovec iov{&raw, sizeof(raw)};
     // Room for SCM_TIMESTAMPNS and SO_RXQ_OVFL.
-    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))> control{};
+    alignas(cmsghdr)
+        std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+            control{};
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -360,7 +375,8 @@ can::IoStatus SocketCan::receive(can::Received& received, std::int32_t timeout_u
       if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
         timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-        stamp_ns = static_cast<std::uint64_t>(ts.tv_sec) * kNsPerS + static_cast<std::uint64_t>(ts.tv_nsec);
+        stamp_ns = static_cast<std::uint64_t>(ts.tv_sec) * kNsPerS +
+                   static_cast<std::uint64_t>(ts.tv_nsec);
       } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
         std::memcpy(&counters_.rx_kernel_drops, CMSG_DATA(c), sizeof(std::uint32_t));
       }

@@ -22,7 +22,7 @@ namespace minorctl::firmware {
 // minorctl-ctrl's defaults (tools/ctrl/main.cpp), so that the two runs can be compared.
 struct CanMasterConfig {
   Method method = Method::kProposed;
-  std::uint8_t first_node = 1;             // nodes first_node .. first_node + 2, joints 1..3
+  std::uint8_t first_node = 1;  // nodes first_node .. first_node + 2, joints 1..3
   std::uint32_t boot_timeout_us = 3'000'000;
   std::uint32_t feedback_wait_us = 500'000;  // lockstep: a cycle waits this long for its TPDO1s
   double hold_s = 0.2;
@@ -32,31 +32,31 @@ struct CanMasterConfig {
 };
 
 enum class CanMasterOutcome : std::uint8_t {
-  kDone,           // every sample ran and every bound held; the drives disabled in order
-  kNotStarted,     // a node never booted, or its configuration failed (fault())
-  kSafeStopped,    // a drive or bus fault, the law's fault or a crossed bound: the safe stop was sent
+  kDone,         // every sample ran and every bound held; the drives disabled in order
+  kNotStarted,   // a node never booted, or its configuration failed (fault())
+  kSafeStopped,  // a drive or bus fault, the law's fault or a crossed bound: the safe stop was sent
 };
 
 struct CanMasterResult {
   CanMasterOutcome outcome = CanMasterOutcome::kNotStarted;
-  bus::DriveFault fault{};                 // kNotStarted / kSafeStopped by the bus
+  bus::DriveFault fault{};  // kNotStarted / kSafeStopped by the bus
   bus::CycleVerdict stop_verdict = bus::CycleVerdict::kTorque;  // kLawFault / kBoundCrossed stops
   StepStatus law_status = StepStatus::kOk;
-  RunSummary<3, 2> summary{};              // over t = 0 .. T, as minorctl-ctrl's
+  RunSummary<3, 2> summary{};  // over t = 0 .. T, as minorctl-ctrl's
   int enable_cycles = 0;
   std::uint32_t cycles = 0;
   std::uint32_t torque_saturation_mask = 0;
   std::uint32_t send_failures = 0;
   std::uint32_t bus_events = 0;
   can::BusEvent first_bus_event = can::BusEvent::kNone;  // what the controller reported first
-  can::IoStatus io_error = can::IoStatus::kOk;          // the first failed receive, if any
+  can::IoStatus io_error = can::IoStatus::kOk;           // the first failed receive, if any
   std::uint32_t frames_in = 0, frames_out = 0;
   // Before the run: what had queued up while the controller was off (the drives' heartbeats; under
   // QEMU the bridge hands them over late, all at once, and they can overflow the RX FIFO).
   std::uint32_t stale_frames = 0, stale_events = 0;
   std::uint64_t missed_feedback_cycles = 0;
   std::uint32_t malformed_frames = 0, foreign_frames = 0;
-  std::uint64_t run_us = 0;                // from the first cycle to the end
+  std::uint64_t run_us = 0;  // from the first cycle to the end
 };
 
 template <can::Transport Transport, typename Clock>
@@ -68,11 +68,18 @@ class CanMaster {
   using Sequence = bus::ControllerSequence<Master, V>;
   using Path = BackAndForthTrajectory<double, 2>;  // one pass: minorctl-ctrl's path
 
-  CanMaster(Transport& can, Clock& clock, const PlanarScenario<double, 3>& sc, const CanMasterConfig& cfg)
-      : can_(can), clock_(clock), sc_(sc), cfg_(cfg), master_(nodes(cfg), master_config(cfg)),
+  CanMaster(Transport& can, Clock& clock, const PlanarScenario<double, 3>& sc,
+            const CanMasterConfig& cfg)
+      : can_(can),
+        clock_(clock),
+        sc_(sc),
+        cfg_(cfg),
+        master_(nodes(cfg), master_config(cfg)),
         seq_(master_, sequence_config(sc, cfg)),
         cycle_(sc.arm, cfg.method, sc.law,
-               Path(StraightLineTrajectory<double, 2>(sc.arm.forward_kinematics(sc.q0_rad), sc.accel_mps2, sc.duration_s), 1),
+               Path(StraightLineTrajectory<double, 2>(sc.arm.forward_kinematics(sc.q0_rad),
+                                                      sc.accel_mps2, sc.duration_s),
+                    1),
                sc.law.period_s, cfg.bounds.limits<3>(sc.law.period_s), cfg.supervise) {}
 
   CanMasterResult run() {
@@ -118,7 +125,8 @@ class CanMaster {
       const std::uint32_t clamped = seq_.command(tau, now_us());
       r.torque_saturation_mask |= clamped;
       flush(r);
-      if (duty == bus::Duty::kRun && cycle_.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
+      if (duty == bus::Duty::kRun &&
+          cycle_.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
         r.stop_verdict = bus::CycleVerdict::kBoundCrossed;
         stopped = true;
         break;  // the drives clamped the torque for longer than the saturation bound
@@ -159,8 +167,10 @@ class CanMaster {
     canopen::set_lockstep(mc, cfg.feedback_wait_us);
     return mc;
   }
-  static bus::SequenceConfig sequence_config(const PlanarScenario<double, 3>& sc, const CanMasterConfig& cfg) {
-    return bus::run_sequence_config(sc.sample_count(), sc.law.period_s, cfg.hold_s, cfg.ramp_s, cfg.boot_timeout_us);
+  static bus::SequenceConfig sequence_config(const PlanarScenario<double, 3>& sc,
+                                             const CanMasterConfig& cfg) {
+    return bus::run_sequence_config(sc.sample_count(), sc.law.period_s, cfg.hold_s, cfg.ramp_s,
+                                    cfg.boot_timeout_us);
   }
 
   std::uint32_t now_us() { return static_cast<std::uint32_t>(clock_.now_us()); }
@@ -198,7 +208,8 @@ class CanMaster {
       }
     } else if (st != can::IoStatus::kTimeout) {
       if (r.io_error == can::IoStatus::kOk) r.io_error = st;
-      seq_.on_bus_event(can::BusEvent::kControllerProblem);  // the controller is gone: the bus faults
+      seq_.on_bus_event(
+          can::BusEvent::kControllerProblem);  // the controller is gone: the bus faults
     }
     flush(r);
   }

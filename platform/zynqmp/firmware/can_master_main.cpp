@@ -28,8 +28,9 @@ using board::print_line;
 constexpr std::uint32_t kCanRefClock_hz = 100'000'000;
 // QEMU 7.2's model does not lay out the ID and data words as UG1085 does (can_registers.hpp); an
 // image for the silicon is built with MINORCTL_ZYNQMP_CAN_QEMU_LAYOUT=0.
-constexpr zynqmp::WordLayout kLayout =
-    MINORCTL_ZYNQMP_CAN_QEMU_LAYOUT ? zynqmp::WordLayout::kQemu72Model : zynqmp::WordLayout::kUg1085;
+constexpr zynqmp::WordLayout kLayout = MINORCTL_ZYNQMP_CAN_QEMU_LAYOUT
+                                           ? zynqmp::WordLayout::kQemu72Model
+                                           : zynqmp::WordLayout::kUg1085;
 
 void print_text_line(const board::TextBuffer<200>& line) {
   print(line.c_str());
@@ -65,14 +66,28 @@ template <typename Can>
 void print_can(Can& can0, const firmware::CanMasterResult& r) {
   board::TextBuffer<200> line;
   const zynqmp::ErrorCounters ec = can0.error_counters();
-  line.put("can0: frames out ").put_uint(can0.counters().frames_sent).put(", in ").put_uint(can0.counters().frames_received)
-      .put(", TX FIFO full waits ").put_uint(can0.counters().tx_full_waits).put(", RX overflows ")
-      .put_uint(can0.counters().rx_overflows).put(", TEC ").put_uint(ec.tec).put(", REC ").put_uint(ec.rec);
+  line.put("can0: frames out ")
+      .put_uint(can0.counters().frames_sent)
+      .put(", in ")
+      .put_uint(can0.counters().frames_received)
+      .put(", TX FIFO full waits ")
+      .put_uint(can0.counters().tx_full_waits)
+      .put(", RX overflows ")
+      .put_uint(can0.counters().rx_overflows)
+      .put(", TEC ")
+      .put_uint(ec.tec)
+      .put(", REC ")
+      .put_uint(ec.rec);
   if (r.bus_events > 0) line.put(", first bus event: ").put(can::to_string(r.first_bus_event));
   if (r.stale_frames + r.stale_events > 0) {
-    line.put(", discarded before the run: ").put_uint(r.stale_frames).put(" frames, ").put_uint(r.stale_events).put(" events");
+    line.put(", discarded before the run: ")
+        .put_uint(r.stale_frames)
+        .put(" frames, ")
+        .put_uint(r.stale_events)
+        .put(" events");
   }
-  if (r.io_error != can::IoStatus::kOk) line.put(", receive failed: ").put(can::to_string(r.io_error));
+  if (r.io_error != can::IoStatus::kOk)
+    line.put(", receive failed: ").put(can::to_string(r.io_error));
   print_text_line(line);
 }
 
@@ -80,9 +95,19 @@ void print_can(Can& can0, const firmware::CanMasterResult& r) {
 // formats, from TextBuffer instead of printf (which the heap guard keeps out of the image).
 void print_table(const char* method, const RunSummary<3, 2>& s) {
   board::TextBuffer<200> line;
-  line.put_padded("method", 15).put(' ').put_padded("peak|tau|", -10).put(' ').put_padded("rms|tau|", -10);
+  line.put_padded("method", 15)
+      .put(' ')
+      .put_padded("peak|tau|", -10)
+      .put(' ')
+      .put_padded("rms|tau|", -10);
   for (const char* name : {"min|d12|", "min|d13|", "min|d23|"}) line.put(' ').put_padded(name, -9);
-  line.put(' ').put_padded("flip", -6).put(' ').put_padded("final_err", -11).put(' ').put_padded("max_err", -11).put(" status");
+  line.put(' ')
+      .put_padded("flip", -6)
+      .put(' ')
+      .put_padded("final_err", -11)
+      .put(' ')
+      .put_padded("max_err", -11)
+      .put(" status");
   print_text_line(line);
   line.clear();
   line.put_padded(method, 15).put(' ');
@@ -92,8 +117,14 @@ void print_table(const char* method, const RunSummary<3, 2>& s) {
     line.put_real(s.peak_tau_norm_Nm, 6).put(' ').put_real(s.rms_tau_norm_Nm(), 6);
   }
   for (int c = 0; c < 3; ++c) line.put(' ').put_fixed(s.smallest_abs_minor[c], 4, 9);
-  line.put(' ').put_padded(s.minor_sign_changed ? "yes" : "no", -6).put(' ').put_fixed(s.final_task_err_m, 4, 9).put(" m ")
-      .put_fixed(s.max_task_err_m, 4, 9).put(" m ").put(s.stopped ? "stopped" : to_string(s.worst_status));
+  line.put(' ')
+      .put_padded(s.minor_sign_changed ? "yes" : "no", -6)
+      .put(' ')
+      .put_fixed(s.final_task_err_m, 4, 9)
+      .put(" m ")
+      .put_fixed(s.max_task_err_m, 4, 9)
+      .put(" m ")
+      .put(s.stopped ? "stopped" : to_string(s.worst_status));
   print_text_line(line);
 }
 
@@ -112,7 +143,8 @@ int main() {
   can_cfg.layout = kLayout;
   board::TextBuffer<200> line;
   line.put("minorctl-can-master: Cortex-R5F, CAN0 at 1 Mbit/s (")
-      .put(kLayout == zynqmp::WordLayout::kQemu72Model ? "QEMU 7.2 model's word layout" : "UG1085 word layout")
+      .put(kLayout == zynqmp::WordLayout::kQemu72Model ? "QEMU 7.2 model's word layout"
+                                                       : "UG1085 word layout")
       .put("), method ")
       .put(to_string(cfg.method))
       .put(", CiA 402 nodes 1-3, lockstep");
@@ -130,8 +162,13 @@ int main() {
 
   if (r.outcome == firmware::CanMasterOutcome::kNotStarted) {
     line.clear();
-    line.put("minorctl-can-master: error: node ").put_uint(r.fault.node).put(": ").put(r.fault.what)
-        .put(" (no boot-up, or its configuration failed, within ").put_uint(cfg.boot_timeout_us / 1000u).put(" ms)");
+    line.put("minorctl-can-master: error: node ")
+        .put_uint(r.fault.node)
+        .put(": ")
+        .put(r.fault.what)
+        .put(" (no boot-up, or its configuration failed, within ")
+        .put_uint(cfg.boot_timeout_us / 1000u)
+        .put(" ms)");
     print_text_line(line);
     print_can(can0, r);
     board::exit(board::ExitCode::kNotStarted);
@@ -144,7 +181,13 @@ int main() {
     } else if (r.stop_verdict == bus::CycleVerdict::kBoundCrossed) {
       line.put("supervision: ").put(to_string(master.cycle_torque().supervisor().breach().what));
     } else if (r.fault.node != 0) {
-      line.put("node ").put_uint(r.fault.node).put(": ").put(r.fault.what).put(" (detail ").put_hex(r.fault.detail).put(")");
+      line.put("node ")
+          .put_uint(r.fault.node)
+          .put(": ")
+          .put(r.fault.what)
+          .put(" (detail ")
+          .put_hex(r.fault.detail)
+          .put(")");
     } else {
       line.put("bus: ").put(r.fault.what);
     }
@@ -162,23 +205,37 @@ int main() {
   print_line("run.stack_peak_bytes", static_cast<std::int64_t>(board::stack_peak_bytes()));
   // minorctl-ctrl's "bus:" line.
   line.clear();
-  line.put("bus: malformed frames ").put_uint(r.malformed_frames).put(", foreign frames ").put_uint(r.foreign_frames)
-      .put(", bus events ").put_uint(r.bus_events).put(", torque saturations (joint mask) ").put_hex(r.torque_saturation_mask, 1)
-      .put(", send failures ").put_uint(r.send_failures).put(", missed feedback ").put_uint(r.missed_feedback_cycles)
+  line.put("bus: malformed frames ")
+      .put_uint(r.malformed_frames)
+      .put(", foreign frames ")
+      .put_uint(r.foreign_frames)
+      .put(", bus events ")
+      .put_uint(r.bus_events)
+      .put(", torque saturations (joint mask) ")
+      .put_hex(r.torque_saturation_mask, 1)
+      .put(", send failures ")
+      .put_uint(r.send_failures)
+      .put(", missed feedback ")
+      .put_uint(r.missed_feedback_cycles)
       .put(", protocol cia402");
   print_text_line(line);
   print_can(can0, r);
   const Supervisor<double, 3>& sup = master.cycle_torque().supervisor();
   line.clear();
   line.put("supervision: ")
-      .put(sup.breached() ? "BOUND CROSSED" : r.summary.stopped ? "no bound crossed before the safe stop (see its cause)"
-                                                                 : "every bound held")
-      .put("; ").put_uint(static_cast<std::uint64_t>(sup.cycles())).put(" cycles checked, near-singular ")
-      .put_uint(static_cast<std::uint64_t>(sup.near_singular_cycles())).put(", torque-saturated ")
+      .put(sup.breached()      ? "BOUND CROSSED"
+           : r.summary.stopped ? "no bound crossed before the safe stop (see its cause)"
+                               : "every bound held")
+      .put("; ")
+      .put_uint(static_cast<std::uint64_t>(sup.cycles()))
+      .put(" cycles checked, near-singular ")
+      .put_uint(static_cast<std::uint64_t>(sup.near_singular_cycles()))
+      .put(", torque-saturated ")
       .put_uint(static_cast<std::uint64_t>(sup.saturated_cycles()));
   print_text_line(line);
   line.clear();
   line.put("minorctl-can-master: ").put(outcome_name(r.outcome));
   print_text_line(line);
-  board::exit(r.outcome == firmware::CanMasterOutcome::kDone ? board::ExitCode::kSuccess : board::ExitCode::kSafeStop);
+  board::exit(r.outcome == firmware::CanMasterOutcome::kDone ? board::ExitCode::kSuccess
+                                                             : board::ExitCode::kSafeStop);
 }

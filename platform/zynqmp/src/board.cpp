@@ -21,8 +21,9 @@ void exit(ExitCode code) noexcept {
   const std::uint32_t block[2] = {sh::kAdpStoppedApplicationExit, static_cast<std::uint32_t>(code)};
   sh::call(sh::kSysExitExtended, block);
   // Only reached if the host ignored the extended call: plain SYS_EXIT, any failure becomes status 1.
-  sh::call(sh::kSysExit, reinterpret_cast<const void*>(code == ExitCode::kSuccess ? sh::kAdpStoppedApplicationExit
-                                                                                  : sh::kAdpStoppedInternalError));
+  sh::call(sh::kSysExit, reinterpret_cast<const void*>(code == ExitCode::kSuccess
+                                                           ? sh::kAdpStoppedApplicationExit
+                                                           : sh::kAdpStoppedInternalError));
   for (;;) asm volatile("wfi");
 }
 

@@ -7,7 +7,8 @@
 #include "minorctl/zynqmp/startup_constants.h"
 #include "minorctl/zynqmp/uart.hpp"
 
-static_assert(STACK_PAINT == minorctl::board::kStackPaint, "startup.S paints what stack_peak_bytes looks for");
+static_assert(STACK_PAINT == minorctl::board::kStackPaint,
+              "startup.S paints what stack_peak_bytes looks for");
 
 extern "C" {
 // Linker-script symbols (zynqmp_r5.ld).
@@ -83,8 +84,10 @@ extern "C" void minorctl_fault_report(std::uint32_t vector, std::uint32_t spsr, 
   TextBuffer<200> text;
   text.put("FAULT: ").put(exception_name(vector)).put(" (vector ").put_hex(vector, 2).put(")");
   text.put(" pc=").put_hex(pc).put(" lr=").put_hex(lr).put(" spsr=").put_hex(spsr);
-  if (vector == FAULT_DATA_ABORT) text.put(" dfsr=").put_hex(read_dfsr()).put(" dfar=").put_hex(read_dfar());
-  if (vector == FAULT_PREFETCH_ABORT) text.put(" ifsr=").put_hex(read_ifsr()).put(" ifar=").put_hex(read_ifar());
+  if (vector == FAULT_DATA_ABORT)
+    text.put(" dfsr=").put_hex(read_dfsr()).put(" dfar=").put_hex(read_dfar());
+  if (vector == FAULT_PREFETCH_ABORT)
+    text.put(" ifsr=").put_hex(read_ifsr()).put(" ifar=").put_hex(read_ifar());
   text.put('\n');
   write(text.c_str());
   exit(ExitCode::kFault);

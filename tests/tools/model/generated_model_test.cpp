@@ -56,11 +56,13 @@ void expect_chains_equal(const SerialChain<N, double>& gen, const SerialChain<N,
 }
 
 template <typename Derived1, typename Derived2>
-void expect_matrix_near(const Eigen::MatrixBase<Derived1>& a, const Eigen::MatrixBase<Derived2>& b, double tol,
-                        const std::string& what) {
+void expect_matrix_near(const Eigen::MatrixBase<Derived1>& a, const Eigen::MatrixBase<Derived2>& b,
+                        double tol, const std::string& what) {
   ASSERT_EQ(a.rows(), b.rows());
   ASSERT_EQ(a.cols(), b.cols());
-  EXPECT_LE((a - b).cwiseAbs().maxCoeff(), tol) << what << "\ngenerated:\n" << a << "\nshipped:\n" << b;
+  EXPECT_LE((a - b).cwiseAbs().maxCoeff(), tol) << what << "\ngenerated:\n"
+                                                << a << "\nshipped:\n"
+                                                << b;
 }
 
 // The same quantities at 50 random states within the shipped joint limits.

@@ -28,23 +28,23 @@ using Serial7Pose = SerialArm<7, 6, double>;      // ... and its orientation
 
 // The templates compiled per arm type, written once for the declarations below and the
 // definitions in lib/arms/ (EXTERN is `extern` or empty).
-#define MINORCTL_ARM_LAWS(EXTERN, Arm)                                                                          \
-  EXTERN template class ::minorctl::ProposedStep<Arm>;                                                         \
-  EXTERN template class ::minorctl::KhatibStep<Arm>;                                                           \
-  EXTERN template class ::minorctl::HollerbachSuhStep<Arm>;                                                    \
-  EXTERN template class ::minorctl::RdcStep<Arm>;                                                              \
-  EXTERN template typename Arm::JointVector minorctl::forward_dynamics<Arm>(                                 \
-      const Arm&, typename Arm::Data&, const typename Arm::JointVector&, const typename Arm::JointVector&,     \
-      const typename Arm::JointVector&, unsigned);                                                             \
-  EXTERN template ::minorctl::JointState<Arm> minorctl::rk4_step<Arm>(                                          \
-      const Arm&, typename Arm::Data&, ::minorctl::JointState<Arm>, const typename Arm::JointVector&,          \
-      typename Arm::Scalar, unsigned)
+#define MINORCTL_ARM_LAWS(EXTERN, Arm)                                               \
+  EXTERN template class ::minorctl::ProposedStep<Arm>;                               \
+  EXTERN template class ::minorctl::KhatibStep<Arm>;                                 \
+  EXTERN template class ::minorctl::HollerbachSuhStep<Arm>;                          \
+  EXTERN template class ::minorctl::RdcStep<Arm>;                                    \
+  EXTERN template typename Arm::JointVector minorctl::forward_dynamics<Arm>(         \
+      const Arm&, typename Arm::Data&, const typename Arm::JointVector&,             \
+      const typename Arm::JointVector&, const typename Arm::JointVector&, unsigned); \
+  EXTERN template ::minorctl::JointState<Arm> minorctl::rk4_step<Arm>(               \
+      const Arm&, typename Arm::Data&, ::minorctl::JointState<Arm>,                  \
+      const typename Arm::JointVector&, typename Arm::Scalar, unsigned)
 // A run's row (double arms: RunRow is in double).
-#define MINORCTL_ARM_ROW(EXTERN, Arm)                                                                           \
-  EXTERN template ::minorctl::RunRow<Arm::kJoints, Arm::kTaskDim> minorctl::make_row<Arm>(                      \
-      const Arm&, typename Arm::Data&, double, const typename Arm::JointVector&,                               \
-      const typename Arm::JointVector&, const typename Arm::JointVector&, const typename Arm::TaskVector&,     \
-      ::minorctl::StepStatus)
+#define MINORCTL_ARM_ROW(EXTERN, Arm)                                                      \
+  EXTERN template ::minorctl::RunRow<Arm::kJoints, Arm::kTaskDim> minorctl::make_row<Arm>( \
+      const Arm&, typename Arm::Data&, double, const typename Arm::JointVector&,           \
+      const typename Arm::JointVector&, const typename Arm::JointVector&,                  \
+      const typename Arm::TaskVector&, ::minorctl::StepStatus)
 
 MINORCTL_ARM_LAWS(extern, ::minorctl::arms::Planar3);
 MINORCTL_ARM_ROW(extern, ::minorctl::arms::Planar3);

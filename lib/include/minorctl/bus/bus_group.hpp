@@ -52,7 +52,9 @@ class BusGroup {
   const Bus& bus(std::size_t b) const { return *buses_[b]; }
   const Map& map() const { return map_; }
   std::size_t size() const { return valid_ ? map_.joints() : 0; }
-  std::uint8_t node_of(std::size_t joint) const { return bus(map_.bus_of(joint)).node_of(map_.local(joint)); }
+  std::uint8_t node_of(std::size_t joint) const {
+    return bus(map_.bus_of(joint)).node_of(map_.local(joint));
+  }
 
   // --- bring-up --------------------------------------------------------------------------------
   void start(std::uint32_t now_us, Outboxes& out) {
@@ -86,7 +88,9 @@ class BusGroup {
   }
 
   // --- frames and time -------------------------------------------------------------------------
-  void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us, Outboxes& out) { bus(b).on_frame(rx, now_us, out[b]); }
+  void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us, Outboxes& out) {
+    bus(b).on_frame(rx, now_us, out[b]);
+  }
   void on_bus_event(std::size_t b, can::BusEvent e) { bus(b).on_bus_event(e); }
   void poll(std::uint32_t now_us, Outboxes& out) {
     for (std::size_t b = 0; b < buses(); ++b) bus(b).poll(now_us, out[b]);
@@ -173,7 +177,9 @@ class BusGroup {
         return f;
       }
     }
-    if (!valid_) return DriveFault{FaultKind::kController, kProtocol, 0, 0, 0, 0, "the buses do not match the joint map"};
+    if (!valid_)
+      return DriveFault{
+          FaultKind::kController, kProtocol, 0, 0, 0, 0, "the buses do not match the joint map"};
     return DriveFault{};
   }
   // A fault found by the caller, recorded on the bus it names (f.bus).
@@ -181,10 +187,12 @@ class BusGroup {
     if (buses() > 0) bus(f.bus < buses() ? f.bus : 0).raise(f);
   }
   std::uint32_t malformed_frames() const {
-    return static_cast<std::uint32_t>(sum([](const Bus& x) -> std::uint64_t { return x.malformed_frames(); }));
+    return static_cast<std::uint32_t>(
+        sum([](const Bus& x) -> std::uint64_t { return x.malformed_frames(); }));
   }
   std::uint32_t foreign_frames() const {
-    return static_cast<std::uint32_t>(sum([](const Bus& x) -> std::uint64_t { return x.foreign_frames(); }));
+    return static_cast<std::uint32_t>(
+        sum([](const Bus& x) -> std::uint64_t { return x.foreign_frames(); }));
   }
   std::uint64_t missed_feedback_cycles() const {
     return sum([](const Bus& x) -> std::uint64_t { return x.missed_feedback_cycles(); });

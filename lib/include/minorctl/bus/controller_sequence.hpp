@@ -36,8 +36,8 @@ struct SequenceConfig {
 // The sequence of a run of path_samples law cycles plus hold_s at period_s, then ramp_s of ramp:
 // the cycle counts rounded to the nearest, 5 s for the drives to enable. minorctl-ctrl and the
 // firmware's CAN master both take their sequence from here.
-inline SequenceConfig run_sequence_config(int path_samples, double period_s, double hold_s, double ramp_s,
-                                          std::uint32_t boot_timeout_us) {
+inline SequenceConfig run_sequence_config(int path_samples, double period_s, double hold_s,
+                                          double ramp_s, std::uint32_t boot_timeout_us) {
   SequenceConfig c;
   c.boot_timeout_us = boot_timeout_us;
   c.max_enable_cycles = static_cast<int>(5.0 / period_s);
@@ -85,7 +85,7 @@ enum class Duty : std::uint8_t {
 };
 
 template <typename Bus, typename Vector, std::size_t MaxBuses = 1>
-  requires DriveBus<Bus, Vector>
+requires DriveBus<Bus, Vector>
 class ControllerSequence {
   using Scalar = std::remove_cvref_t<decltype(std::declval<Vector&>()[0])>;
 
@@ -105,12 +105,13 @@ class ControllerSequence {
   Phase phase() const { return phase_; }
   bool faulted() const { return bus_.faulted(); }
   DriveFault fault() const { return bus_.drive_fault(); }
-  int run_index() const { return run_index_; }        // the law's cycle, 0 at t = 0
+  int run_index() const { return run_index_; }  // the law's cycle, 0 at t = 0
   int enable_cycles() const { return enable_cycles_; }
   const Vector& hold_position_rad() const { return q_hold_; }
   // A cycle is due: bring-up is over and no end has been reached.
   bool cycling() const {
-    return phase_ == Phase::kEnabling || phase_ == Phase::kRunning || phase_ == Phase::kRamp || phase_ == Phase::kDisable;
+    return phase_ == Phase::kEnabling || phase_ == Phase::kRunning || phase_ == Phase::kRamp ||
+           phase_ == Phase::kDisable;
   }
 
   // --- bring-up --------------------------------------------------------------------------------
@@ -120,7 +121,9 @@ class ControllerSequence {
     bus_.start(now_us, out_);
   }
   void on_frame(const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(0, rx, now_us, out_); }
-  void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(b, rx, now_us, out_); }
+  void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us) {
+    bus_.on_frame(b, rx, now_us, out_);
+  }
   void on_bus_event(can::BusEvent e) { bus_.on_bus_event(0, e); }
   void on_bus_event(std::size_t b, can::BusEvent e) { bus_.on_bus_event(b, e); }
   // Time-driven bring-up: call between frames until the phase is kEnabling or kFailedToStart.
@@ -136,9 +139,11 @@ class ControllerSequence {
     } else if (static_cast<std::uint32_t>(now_us - start_us_) > cfg_.boot_timeout_us) {
       std::size_t silent_bus = 0;
       const std::uint8_t silent = bus_.first_silent_node(silent_bus);
-      bus_.raise(DriveFault{silent != 0 ? FaultKind::kNoAnswer : FaultKind::kConfiguration, Bus::kProtocol, silent,
-                            static_cast<std::uint8_t>(silent_bus), 0, static_cast<std::uint32_t>(now_us - start_us_),
-                            silent != 0 ? "no answer within the boot timeout" : "configuration not finished within the boot timeout"});
+      bus_.raise(DriveFault{silent != 0 ? FaultKind::kNoAnswer : FaultKind::kConfiguration,
+                            Bus::kProtocol, silent, static_cast<std::uint8_t>(silent_bus), 0,
+                            static_cast<std::uint32_t>(now_us - start_us_),
+                            silent != 0 ? "no answer within the boot timeout"
+                                        : "configuration not finished within the boot timeout"});
       phase_ = Phase::kFailedToStart;
     }
     return phase_;
@@ -154,14 +159,16 @@ class ControllerSequence {
     (void)bus_.end_collection(now_us);
     bus_.poll(now_us, out_);
     if (!bus_.faulted() && !bus_.joint_state(q_rad, dq_radps)) {
-      bus_.raise(DriveFault{FaultKind::kController, Bus::kProtocol, 0, 0, 0, 0, "joint state not convertible"});
+      bus_.raise(DriveFault{FaultKind::kController, Bus::kProtocol, 0, 0, 0, 0,
+                            "joint state not convertible"});
     }
     if (bus_.faulted()) return fail();
     switch (phase_) {
       case Phase::kEnabling:
         if (enable_cycles_ == 0) q_hold_ = q_rad;
         if (++enable_cycles_ > cfg_.max_enable_cycles) {
-          bus_.raise(DriveFault{FaultKind::kEnableFailed, Bus::kProtocol, 0, 0, 0, static_cast<std::uint32_t>(enable_cycles_),
+          bus_.raise(DriveFault{FaultKind::kEnableFailed, Bus::kProtocol, 0, 0, 0,
+                                static_cast<std::uint32_t>(enable_cycles_),
                                 "drives not enabled within the enabling cycles"});
           return fail();
         }
@@ -178,7 +185,8 @@ class ControllerSequence {
     switch (phase_) {
       case Phase::kEnabling:
         clamped = bus_.send_torques(torque_Nm, now_us, out_);
-        if (bus_.all_enabled()) phase_ = cfg_.run_cycles > 0 ? Phase::kRunning : next_after_run();  // next cycle is t = 0
+        if (bus_.all_enabled())
+          phase_ = cfg_.run_cycles > 0 ? Phase::kRunning : next_after_run();  // next cycle is t = 0
         break;
       case Phase::kRunning:
         clamped = bus_.send_torques(torque_Nm, now_us, out_);
@@ -188,7 +196,8 @@ class ControllerSequence {
       case Phase::kRamp: {
         ++ramp_index_;
         // In the vector's own scalar: a float target has no double arithmetic (no soft-float helper).
-        const Scalar s = Scalar(1) - static_cast<Scalar>(ramp_index_) / static_cast<Scalar>(cfg_.ramp_cycles);
+        const Scalar s =
+            Scalar(1) - static_cast<Scalar>(ramp_index_) / static_cast<Scalar>(cfg_.ramp_cycles);
         const Scalar scale = s > Scalar(0) ? s : Scalar(0);
         Vector tau = last_tau_;
         for (int j = 0; j < static_cast<int>(bus_.size()); ++j) tau[j] = scale * tau[j];
@@ -215,7 +224,8 @@ class ControllerSequence {
   // One step per call (the caller flushes out() between calls); true once the drives are released.
   bool safe_stop(std::uint32_t now_us) {
     if (phase_ == Phase::kStopped || phase_ == Phase::kDone) return true;
-    if (phase_ == Phase::kIdle || phase_ == Phase::kBringUp || phase_ == Phase::kFailedToStart) {  // nothing enabled yet
+    if (phase_ == Phase::kIdle || phase_ == Phase::kBringUp ||
+        phase_ == Phase::kFailedToStart) {  // nothing enabled yet
       phase_ = Phase::kStopped;
       return true;
     }

@@ -36,15 +36,21 @@ class CycleTorque {
 
   // supervise = false: the supervisor still counts and measures (for the summary) but a breach does
   // not stop the run.
-  CycleTorque(const Arm& arm, Method method, const LawConfig<Scalar, N>& law, const Path& path, Scalar period_s,
-              const SupervisionLimits<Scalar, N>& limits, bool supervise)
-      : arm_(arm), law_(method, arm, law), joint_gains_(law.joint), path_(path), period_s_(period_s),
-        supervisor_(limits), supervise_(supervise) {}
+  CycleTorque(const Arm& arm, Method method, const LawConfig<Scalar, N>& law, const Path& path,
+              Scalar period_s, const SupervisionLimits<Scalar, N>& limits, bool supervise)
+      : arm_(arm),
+        law_(method, arm, law),
+        joint_gains_(law.joint),
+        path_(path),
+        period_s_(period_s),
+        supervisor_(limits),
+        supervise_(supervise) {}
 
   // elapsed_s: the time since the previous cycle (one period in lockstep; the clock's in real time,
   // so a late cycle's larger position change is not taken for a jump).
-  CycleVerdict compute(Duty duty, int run_index, const JointVector& hold_q_rad, const JointVector& q_rad,
-                       const JointVector& dq_radps, Scalar elapsed_s, JointVector& tau_Nm) {
+  CycleVerdict compute(Duty duty, int run_index, const JointVector& hold_q_rad,
+                       const JointVector& q_rad, const JointVector& dq_radps, Scalar elapsed_s,
+                       JointVector& tau_Nm) {
     if (duty == Duty::kHold) {
       tau_Nm = hold_torque(arm_, q_rad, dq_radps, hold_q_rad, joint_gains_);
       return CycleVerdict::kTorque;
@@ -56,15 +62,18 @@ class CycleTorque {
     in_.target = path_.at(t_s_);
     law_status_ = law_.step(in_, out_);
     if (is_fault(law_status_)) return CycleVerdict::kLawFault;
-    row_ = make_row(arm_, data_, t_s_, q_rad, dq_radps, out_.torque_Nm, in_.target.position_m, law_status_);
+    row_ = make_row(arm_, data_, t_s_, q_rad, dq_radps, out_.torque_Nm, in_.target.position_m,
+                    law_status_);
     bool held;
     if constexpr (M == 6) {
-      held = supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m), Scalar(row_.orient_err_rad), out_, elapsed_s);
+      held = supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m),
+                               Scalar(row_.orient_err_rad), out_, elapsed_s);
     } else {
       held = supervisor_.check(q_rad, dq_radps, Scalar(row_.task_err_m), out_, elapsed_s);
     }
     if (!held && supervise_) {
-      return CycleVerdict::kBoundCrossed;  // before the torque goes out: the safe stop sends zero instead
+      return CycleVerdict::
+          kBoundCrossed;  // before the torque goes out: the safe stop sends zero instead
     }
     tau_Nm = out_.torque_Nm;
     return CycleVerdict::kTorque;

@@ -42,8 +42,9 @@ inline constexpr std::size_t kOutboxCapacity = 32;
 using BusOutbox = can::Outbox<kOutboxCapacity>;
 
 template <typename B, typename Vector>
-concept DriveBus = requires(B& b, const B& cb, const can::Frame& rx, can::BusEvent event, std::uint32_t now_us,
-                            BusOutbox& out, const Vector& tau, Vector& q, Vector& dq, const DriveFault& f) {
+concept DriveBus = requires(B& b, const B& cb, const can::Frame& rx, can::BusEvent event,
+                            std::uint32_t now_us, BusOutbox& out, const Vector& tau, Vector& q,
+                            Vector& dq, const DriveFault& f) {
   { B::kProtocol } -> std::convertible_to<Protocol>;
   { cb.size() } -> std::convertible_to<std::size_t>;
   { cb.node_of(std::size_t{}) } -> std::convertible_to<std::uint8_t>;
@@ -58,11 +59,15 @@ concept DriveBus = requires(B& b, const B& cb, const can::Frame& rx, can::BusEve
   // The cycle.
   { b.begin_cycle(now_us, out) } -> std::same_as<void>;
   { cb.feedback_complete() } -> std::same_as<bool>;
-  { b.end_collection(now_us) } -> std::convertible_to<std::size_t>;  // joints without fresh feedback
-  { cb.joint_state(q, dq) } -> std::same_as<bool>;                    // rad, rad/s; false: not convertible
+  {
+    b.end_collection(now_us)
+    } -> std::convertible_to<std::size_t>;          // joints without fresh feedback
+  { cb.joint_state(q, dq) } -> std::same_as<bool>;  // rad, rad/s; false: not convertible
   { b.start_enabling(now_us, out) } -> std::same_as<void>;
   { cb.all_enabled() } -> std::same_as<bool>;
-  { b.send_torques(tau, now_us, out) } -> std::convertible_to<std::uint32_t>;  // mask of clamped joints
+  {
+    b.send_torques(tau, now_us, out)
+    } -> std::convertible_to<std::uint32_t>;  // mask of clamped joints
   // The end.
   { b.disable(now_us, out) } -> std::same_as<void>;
   { b.safe_stop(now_us, out) } -> std::same_as<bool>;  // true when its last frame is queued

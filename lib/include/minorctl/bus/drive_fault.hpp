@@ -51,11 +51,11 @@ constexpr const char* to_string(Protocol p) {
 struct DriveFault {
   FaultKind kind = FaultKind::kNone;
   Protocol protocol = Protocol::kCia402;
-  std::uint8_t node = 0;       // 0: the bus itself
-  std::uint8_t bus = 0;        // which bus, where there are several
-  std::uint32_t code = 0;      // the protocol's own fault enum value
-  std::uint32_t detail = 0;    // abort code, EMCY code, axis error, statusword, cycles missed, ...
-  const char* what = "none";   // the protocol's own words for code (static storage)
+  std::uint8_t node = 0;      // 0: the bus itself
+  std::uint8_t bus = 0;       // which bus, where there are several
+  std::uint32_t code = 0;     // the protocol's own fault enum value
+  std::uint32_t detail = 0;   // abort code, EMCY code, axis error, statusword, cycles missed, ...
+  const char* what = "none";  // the protocol's own words for code (static storage)
 };
 
 }  // namespace minorctl::bus

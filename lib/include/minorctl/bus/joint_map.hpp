@@ -12,10 +12,10 @@ namespace minorctl::bus {
 
 enum class JointMapStatus : std::uint8_t {
   kOk = 0,
-  kTooManyJoints,  // more joints than MaxJoints
-  kBusOutOfRange,  // a bus index at or beyond MaxBuses
+  kTooManyJoints,     // more joints than MaxJoints
+  kBusOutOfRange,     // a bus index at or beyond MaxBuses
   kBusWithoutJoints,  // a bus below the highest index serves no joint
-  kTooManyOnOneBus,  // more joints on one bus than MaxPerBus
+  kTooManyOnOneBus,   // more joints on one bus than MaxPerBus
 };
 
 constexpr const char* to_string(JointMapStatus s) {
@@ -73,12 +73,14 @@ class JointMap {
   // The bus's joints out of the arm's vector, in the bus's order.
   template <typename ArmVector, typename BusVector>
   void gather(std::size_t bus, const ArmVector& arm, BusVector& on_bus) const {
-    for (std::size_t l = 0; l < per_bus_[bus]; ++l) on_bus[static_cast<int>(l)] = arm[static_cast<int>(joint_[bus][l])];
+    for (std::size_t l = 0; l < per_bus_[bus]; ++l)
+      on_bus[static_cast<int>(l)] = arm[static_cast<int>(joint_[bus][l])];
   }
   // The bus's joints back into the arm's vector.
   template <typename BusVector, typename ArmVector>
   void scatter(std::size_t bus, const BusVector& on_bus, ArmVector& arm) const {
-    for (std::size_t l = 0; l < per_bus_[bus]; ++l) arm[static_cast<int>(joint_[bus][l])] = on_bus[static_cast<int>(l)];
+    for (std::size_t l = 0; l < per_bus_[bus]; ++l)
+      arm[static_cast<int>(joint_[bus][l])] = on_bus[static_cast<int>(l)];
   }
   // A mask over the bus's joints as a mask over the arm's.
   std::uint32_t arm_mask(std::size_t bus, std::uint32_t bus_mask) const {

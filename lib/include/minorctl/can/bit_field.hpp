@@ -16,7 +16,8 @@ using Payload = std::array<std::uint8_t, kMaxDlc>;
 inline constexpr std::size_t kPayloadBits = 8u * kMaxDlc;
 
 constexpr bool be_field_fits(std::size_t first_bit, std::size_t width) {
-  return width >= 1 && width <= kPayloadBits && first_bit < kPayloadBits && width <= kPayloadBits - first_bit;
+  return width >= 1 && width <= kPayloadBits && first_bit < kPayloadBits &&
+         width <= kPayloadBits - first_bit;
 }
 
 namespace detail {
@@ -31,11 +32,14 @@ constexpr void store_word(Payload& d, std::uint64_t w) {
     w >>= 8;
   }
 }
-constexpr std::uint64_t low_mask(std::size_t width) { return width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1u; }
+constexpr std::uint64_t low_mask(std::size_t width) {
+  return width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1u;
+}
 }  // namespace detail
 
 // Reads the field [first_bit, first_bit + width) into out (zero-extended). False: it does not fit.
-constexpr bool get_be_bits(const Payload& d, std::size_t first_bit, std::size_t width, std::uint64_t& out) {
+constexpr bool get_be_bits(const Payload& d, std::size_t first_bit, std::size_t width,
+                           std::uint64_t& out) {
   if (!be_field_fits(first_bit, width)) return false;
   const std::size_t shift = kPayloadBits - first_bit - width;
   out = (detail::payload_word(d) >> shift) & detail::low_mask(width);
@@ -44,7 +48,8 @@ constexpr bool get_be_bits(const Payload& d, std::size_t first_bit, std::size_t 
 
 // Writes the low `width` bits of value into the field (the bits above are dropped: modular, as a
 // C shift-and-mask packer does); the other bits of d stay. False: it does not fit, d unchanged.
-constexpr bool put_be_bits(Payload& d, std::size_t first_bit, std::size_t width, std::uint64_t value) {
+constexpr bool put_be_bits(Payload& d, std::size_t first_bit, std::size_t width,
+                           std::uint64_t value) {
   if (!be_field_fits(first_bit, width)) return false;
   const std::size_t shift = kPayloadBits - first_bit - width;
   const std::uint64_t mask = detail::low_mask(width) << shift;

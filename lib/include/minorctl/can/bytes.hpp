@@ -17,16 +17,22 @@ constexpr std::uint16_t get_u16(const Bytes& d, std::size_t at) {
 }
 constexpr std::uint32_t get_u32(const Bytes& d, std::size_t at) {
   return static_cast<std::uint32_t>(d[at]) | (static_cast<std::uint32_t>(d[at + 1]) << 8) |
-         (static_cast<std::uint32_t>(d[at + 2]) << 16) | (static_cast<std::uint32_t>(d[at + 3]) << 24);
+         (static_cast<std::uint32_t>(d[at + 2]) << 16) |
+         (static_cast<std::uint32_t>(d[at + 3]) << 24);
 }
 // The first n (0..4) bytes from at, zero-extended.
 constexpr std::uint32_t get_uN(const Bytes& d, std::size_t at, std::size_t n) {
   std::uint32_t v = 0;
-  for (std::size_t i = 0; i < n && i < 4; ++i) v |= static_cast<std::uint32_t>(d[at + i]) << (8 * i);
+  for (std::size_t i = 0; i < n && i < 4; ++i)
+    v |= static_cast<std::uint32_t>(d[at + i]) << (8 * i);
   return v;
 }
-constexpr std::int16_t get_i16(const Bytes& d, std::size_t at) { return static_cast<std::int16_t>(get_u16(d, at)); }
-constexpr std::int32_t get_i32(const Bytes& d, std::size_t at) { return static_cast<std::int32_t>(get_u32(d, at)); }
+constexpr std::int16_t get_i16(const Bytes& d, std::size_t at) {
+  return static_cast<std::int16_t>(get_u16(d, at));
+}
+constexpr std::int32_t get_i32(const Bytes& d, std::size_t at) {
+  return static_cast<std::int32_t>(get_u32(d, at));
+}
 
 constexpr void put_u16(Bytes& d, std::size_t at, std::uint16_t v) {
   d[at] = static_cast<std::uint8_t>(v & 0xFFu);
@@ -35,7 +41,11 @@ constexpr void put_u16(Bytes& d, std::size_t at, std::uint16_t v) {
 constexpr void put_u32(Bytes& d, std::size_t at, std::uint32_t v) {
   for (std::size_t i = 0; i < 4; ++i) d[at + i] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFu);
 }
-constexpr void put_i16(Bytes& d, std::size_t at, std::int16_t v) { put_u16(d, at, static_cast<std::uint16_t>(v)); }
-constexpr void put_i32(Bytes& d, std::size_t at, std::int32_t v) { put_u32(d, at, static_cast<std::uint32_t>(v)); }
+constexpr void put_i16(Bytes& d, std::size_t at, std::int16_t v) {
+  put_u16(d, at, static_cast<std::uint16_t>(v));
+}
+constexpr void put_i32(Bytes& d, std::size_t at, std::int32_t v) {
+  put_u32(d, at, static_cast<std::uint32_t>(v));
+}
 
 }  // namespace minorctl::can::le

@@ -21,12 +21,13 @@
 namespace minorctl::can {
 
 struct ImpairmentConfig {
-  double drop = 0;       // probability per frame
+  double drop = 0;  // probability per frame
   double duplicate = 0;
   double reorder = 0;
   double corrupt = 0;
   double delay = 0;
-  std::uint32_t delay_cycles = 1;  // a delayed frame goes out at the delay_cycles-th tick after it came
+  std::uint32_t delay_cycles =
+      1;  // a delayed frame goes out at the delay_cycles-th tick after it came
   std::uint64_t seed = 1;
 };
 
@@ -35,12 +36,13 @@ constexpr bool valid(const ImpairmentConfig& c) {
   for (const double p : {c.drop, c.duplicate, c.reorder, c.corrupt, c.delay}) {
     if (!(p >= 0.0 && p <= 1.0)) return false;  // also NaN
   }
-  return c.drop + c.duplicate + c.reorder + c.corrupt + c.delay <= 1.0 && (c.delay == 0.0 || c.delay_cycles > 0);
+  return c.drop + c.duplicate + c.reorder + c.corrupt + c.delay <= 1.0 &&
+         (c.delay == 0.0 || c.delay_cycles > 0);
 }
 
 struct ImpairmentCounts {
-  std::uint64_t frames = 0;      // frames that came in
-  std::uint64_t passed = 0;      // forwarded at once, unchanged
+  std::uint64_t frames = 0;  // frames that came in
+  std::uint64_t passed = 0;  // forwarded at once, unchanged
   std::uint64_t dropped = 0;
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
@@ -49,7 +51,14 @@ struct ImpairmentCounts {
   std::uint64_t overflowed = 0;  // delayed frames that found the queue full and went out at once
 };
 
-enum class Impaired : std::uint8_t { kPassed, kDropped, kDuplicated, kReordered, kCorrupted, kDelayed };
+enum class Impaired : std::uint8_t {
+  kPassed,
+  kDropped,
+  kDuplicated,
+  kReordered,
+  kCorrupted,
+  kDelayed
+};
 
 template <std::size_t DelayCapacity = 64>
 class Impairment {
@@ -110,7 +119,8 @@ class Impairment {
           ++counts_.overflowed;
           send(f);
         } else {
-          delayed_[(delayed_first_ + delayed_count_) % DelayCapacity] = Held{f, tick_ + cfg_.delay_cycles};
+          delayed_[(delayed_first_ + delayed_count_) % DelayCapacity] =
+              Held{f, tick_ + cfg_.delay_cycles};
           ++delayed_count_;
         }
         break;

@@ -31,7 +31,8 @@ class Outbox {
   template <Transport T>
   std::size_t flush(T& t) {
     std::size_t failed = 0;
-    for (std::size_t i = 0; i < count_; ++i) failed += t.send(frames_[i]) == IoStatus::kOk ? 0u : 1u;
+    for (std::size_t i = 0; i < count_; ++i)
+      failed += t.send(frames_[i]) == IoStatus::kOk ? 0u : 1u;
     count_ = 0;
     return failed;
   }

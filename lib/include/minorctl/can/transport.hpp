@@ -11,10 +11,10 @@ namespace minorctl::can {
 
 enum class IoStatus : std::uint8_t {
   kOk = 0,
-  kTimeout,      // nothing arrived within the timeout: not an error by itself
-  kBufferFull,   // transmit queue full after the bounded retries
-  kNotOpen,      // interface missing, down or never opened
-  kIoError,      // any other driver or OS error
+  kTimeout,     // nothing arrived within the timeout: not an error by itself
+  kBufferFull,  // transmit queue full after the bounded retries
+  kNotOpen,     // interface missing, down or never opened
+  kIoError,     // any other driver or OS error
 };
 
 constexpr const char* to_string(IoStatus s) {

@@ -90,15 +90,23 @@ constexpr Status decode_statusword(std::uint16_t sw, DriveState& state) {
 // The command a controlword carries (bits 0..3 and 7; bits 4..6, 8 and up are mode-specific or
 // halt and do not change the state). With bit 7 set the word is the fault-reset command, acted on
 // only at its 0->1 edge in the fault state; in every other state it is no command (kNone).
-enum class Command : std::uint8_t { kNone, kShutdown, kSwitchOn, kEnableOperation, kDisableVoltage, kQuickStop, kFaultReset };
+enum class Command : std::uint8_t {
+  kNone,
+  kShutdown,
+  kSwitchOn,
+  kEnableOperation,
+  kDisableVoltage,
+  kQuickStop,
+  kFaultReset
+};
 
 constexpr Command decode_controlword(std::uint16_t cw) {
   if (cw & controlword::kFaultResetBit) return Command::kFaultReset;
-  if ((cw & 0x02u) == 0) return Command::kDisableVoltage;       // x x 0 x
-  if ((cw & 0x06u) == 0x02u) return Command::kQuickStop;        // x 0 1 x
-  if ((cw & 0x07u) == 0x06u) return Command::kShutdown;         // x 1 1 0
-  if ((cw & 0x0Fu) == 0x07u) return Command::kSwitchOn;         // 0 1 1 1 (also disable operation)
-  return Command::kEnableOperation;                             // 1 1 1 1
+  if ((cw & 0x02u) == 0) return Command::kDisableVoltage;  // x x 0 x
+  if ((cw & 0x06u) == 0x02u) return Command::kQuickStop;   // x 0 1 x
+  if ((cw & 0x07u) == 0x06u) return Command::kShutdown;    // x 1 1 0
+  if ((cw & 0x0Fu) == 0x07u) return Command::kSwitchOn;    // 0 1 1 1 (also disable operation)
+  return Command::kEnableOperation;                        // 1 1 1 1
 }
 
 }  // namespace minorctl::canopen

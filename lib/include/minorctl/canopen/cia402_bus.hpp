@@ -23,9 +23,9 @@
 namespace minorctl::canopen {
 
 struct Cia402BusConfig {
-  std::uint16_t heartbeat_ms = 100;             // written to each drive's 0x1017
+  std::uint16_t heartbeat_ms = 100;              // written to each drive's 0x1017
   std::uint32_t heartbeat_timeout_us = 250'000;  // 2.5 heartbeat periods without one: lost
-  std::uint32_t tpdo_timeout_us = 20'000;      // no TPDO1 this long while cyclic: lost
+  std::uint32_t tpdo_timeout_us = 20'000;        // no TPDO1 this long while cyclic: lost
   std::uint32_t sdo_timeout_us = 200'000;
   // A node whose TPDO1s outnumber the SYNCs by this many over the last kFeedbackWindow cycles:
   // two drives answer to its id. A late frame only moves one from a cycle to the next (0, then 2),
@@ -46,12 +46,17 @@ struct Cia402BusConfig {
 // the heartbeat timeout allows one lost heartbeat plus those waits, and at least 2.5 periods.
 inline void set_lockstep(Cia402BusConfig& c, std::uint32_t feedback_wait_us) {
   c.tpdo_timeout_us = 0xFFFF'FFFFu;
-  const std::uint64_t in_a_row = static_cast<std::uint64_t>(c.feedback_tolerance_cycles < 1'000'000u ? c.feedback_tolerance_cycles : 1'000'000u) + 1u;
+  const std::uint64_t in_a_row = static_cast<std::uint64_t>(c.feedback_tolerance_cycles < 1'000'000u
+                                                                ? c.feedback_tolerance_cycles
+                                                                : 1'000'000u) +
+                                 1u;
   const std::uint64_t waits_us = 2u * in_a_row * feedback_wait_us;
-  const std::uint64_t lockstep_us = static_cast<std::uint64_t>(c.heartbeat_ms) * 2000u + (waits_us < 4'000'000'000u ? waits_us : 4'000'000'000u);
+  const std::uint64_t lockstep_us = static_cast<std::uint64_t>(c.heartbeat_ms) * 2000u +
+                                    (waits_us < 4'000'000'000u ? waits_us : 4'000'000'000u);
   const std::uint64_t lost_us = static_cast<std::uint64_t>(c.heartbeat_ms) * 2500u;
   const std::uint64_t timeout_us = lost_us > lockstep_us ? lost_us : lockstep_us;
-  c.heartbeat_timeout_us = static_cast<std::uint32_t>(timeout_us < 0xFFFF'FFFFu ? timeout_us : 0xFFFF'FFFFu);
+  c.heartbeat_timeout_us =
+      static_cast<std::uint32_t>(timeout_us < 0xFFFF'FFFFu ? timeout_us : 0xFFFF'FFFFu);
 }
 
 enum class NodePhase : std::uint8_t { kSilent, kBooted, kConfiguring, kConfigured, kFailed };
@@ -60,7 +65,8 @@ template <typename Scalar, std::size_t MaxNodes = bus::kMaxJointsPerBus>
 class Cia402Bus {
  public:
   using Nodes = canopen::NodeList<MaxNodes>;
-  static constexpr std::size_t kFeedbackWindow = 8;  // cycles over which TPDO1s are counted against SYNCs
+  static constexpr std::size_t kFeedbackWindow =
+      8;  // cycles over which TPDO1s are counted against SYNCs
 
   struct Node {
     std::uint8_t id = 0;
@@ -72,8 +78,8 @@ class Cia402Bus {
     std::uint8_t config_step = 0;
     canopen::DriveScaling scaling{};
     canopen::Tpdo1 tpdo1{};
-    bool tpdo1_fresh = false;  // received since the last SYNC
-    std::uint8_t tpdo1_count = 0;  // received since the last SYNC
+    bool tpdo1_fresh = false;                                      // received since the last SYNC
+    std::uint8_t tpdo1_count = 0;                                  // received since the last SYNC
     std::array<std::uint8_t, kFeedbackWindow - 1> tpdo1_counts{};  // of the cycles before, a ring
     std::uint8_t counts_filled = 0;  // how many of tpdo1_counts hold a finished cycle
     std::uint8_t counts_next = 0;    // the ring's oldest entry
@@ -152,13 +158,15 @@ class Cia402Bus {
         n.torque_actual_permille = m.tpdo2.torque_actual_permille;
         canopen::DriveState ds{};
         if (canopen::decode_statusword(n.statusword, ds) == canopen::Status::kOk &&
-            (ds == canopen::DriveState::kFault || ds == canopen::DriveState::kFaultReactionActive)) {
+            (ds == canopen::DriveState::kFault ||
+             ds == canopen::DriveState::kFaultReactionActive)) {
           raise(BusFault::kDriveFault, n.id, n.statusword);
         }
         break;
       }
       case canopen::MessageType::kEmcy:
-        if (m.emcy.error_code != canopen::emcy_code::kNoError) raise(BusFault::kEmergency, n.id, m.emcy.error_code);
+        if (m.emcy.error_code != canopen::emcy_code::kNoError)
+          raise(BusFault::kEmergency, n.id, m.emcy.error_code);
         break;
       default:
         ++foreign_;  // our own kinds of frame echoed by another master, or RPDOs of another controller
@@ -237,9 +245,11 @@ class Cia402Bus {
       }
       if (n.phase == NodePhase::kConfigured &&
           static_cast<std::uint32_t>(now_us - n.last_heartbeat_us) > cfg_.heartbeat_timeout_us) {
-        raise(BusFault::kHeartbeatLost, n.id, static_cast<std::uint32_t>(now_us - n.last_heartbeat_us));
+        raise(BusFault::kHeartbeatLost, n.id,
+              static_cast<std::uint32_t>(now_us - n.last_heartbeat_us));
       }
-      if (cyclic && n.tpdo1_seen && static_cast<std::uint32_t>(now_us - n.last_tpdo1_us) > cfg_.tpdo_timeout_us) {
+      if (cyclic && n.tpdo1_seen &&
+          static_cast<std::uint32_t>(now_us - n.last_tpdo1_us) > cfg_.tpdo_timeout_us) {
         raise(BusFault::kTpdoTimeout, n.id, static_cast<std::uint32_t>(now_us - n.last_tpdo1_us));
       }
     }
@@ -291,7 +301,8 @@ class Cia402Bus {
       }
       ++missing;
       ++n.missed_cycles;
-      if (++n.missed_in_row > cfg_.feedback_tolerance_cycles) raise(BusFault::kTpdoTimeout, n.id, n.missed_in_row);
+      if (++n.missed_in_row > cfg_.feedback_tolerance_cycles)
+        raise(BusFault::kTpdoTimeout, n.id, n.missed_in_row);
     }
     return missing;
   }
@@ -317,9 +328,11 @@ class Cia402Bus {
       const Node& n = node_[i];
       Scalar q = 0;
       Scalar dq = 0;
-      if (canopen::increments_to_rad<Scalar>(n.tpdo1.position_actual_inc, n.scaling, q) != canopen::Status::kOk) return false;
-      if (canopen::increments_per_s_to_rad_per_s<Scalar>(n.tpdo1.velocity_actual_inc_per_s, n.scaling, dq) !=
-          canopen::Status::kOk) {
+      if (canopen::increments_to_rad<Scalar>(n.tpdo1.position_actual_inc, n.scaling, q) !=
+          canopen::Status::kOk)
+        return false;
+      if (canopen::increments_per_s_to_rad_per_s<Scalar>(n.tpdo1.velocity_actual_inc_per_s,
+                                                         n.scaling, dq) != canopen::Status::kOk) {
         return false;
       }
       q_rad[static_cast<int>(i)] = q;
@@ -343,7 +356,8 @@ class Cia402Bus {
   // and the torque in N m, converted with the drive's rated torque. Saturation at +-32767
   // per-mille is counted per node and reported through the return value (a bit per node).
   template <typename Vector>
-  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t now_us, bus::BusOutbox& out, int override_controlword) {
+  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t now_us, bus::BusOutbox& out,
+                             int override_controlword) {
     std::uint32_t saturated = 0;
     for (std::size_t i = 0; i < size(); ++i) {
       Node& n = node_[i];
@@ -353,13 +367,18 @@ class Cia402Bus {
       } else {
         cw = n.enabler.step(n.statusword, now_us);
         if (n.enabler.phase() == canopen::EnablePhase::kFailed) {
-          raise(n.enabler.failure() == canopen::EnableFailure::kDroppedOut ? BusFault::kDroppedOut : BusFault::kEnableFailed,
-                n.id, n.enabler.failure() == canopen::EnableFailure::kDroppedOut ? n.statusword
-                                                                                   : static_cast<std::uint32_t>(n.enabler.failure()));
+          raise(n.enabler.failure() == canopen::EnableFailure::kDroppedOut
+                    ? BusFault::kDroppedOut
+                    : BusFault::kEnableFailed,
+                n.id,
+                n.enabler.failure() == canopen::EnableFailure::kDroppedOut
+                    ? n.statusword
+                    : static_cast<std::uint32_t>(n.enabler.failure()));
         }
       }
       canopen::Saturating<std::int16_t> permille{};
-      if (canopen::torque_Nm_to_permille<Scalar>(torque_Nm[static_cast<int>(i)], n.scaling, permille) != canopen::Status::kOk) {
+      if (canopen::torque_Nm_to_permille<Scalar>(torque_Nm[static_cast<int>(i)], n.scaling,
+                                                 permille) != canopen::Status::kOk) {
         permille = {};  // NaN or no scaling: zero torque
       }
       if (permille.saturated) {
@@ -427,8 +446,9 @@ class Cia402Bus {
   // leave a drive enabled, and each followed by a SYNC: the RPDO1 is synchronous, so a drive acts
   // on it only at the next SYNC (docs/protocol.md). One step per call: the caller flushes between.
   bool safe_stop(std::uint32_t now_us, bus::BusOutbox& out) {
-    static constexpr std::uint16_t kWords[] = {canopen::controlword::kQuickStop, canopen::controlword::kQuickStop,
-                                               canopen::controlword::kDisableVoltage, canopen::controlword::kDisableVoltage};
+    static constexpr std::uint16_t kWords[] = {
+        canopen::controlword::kQuickStop, canopen::controlword::kQuickStop,
+        canopen::controlword::kDisableVoltage, canopen::controlword::kDisableVoltage};
     if (safe_stop_step_ < 4) {
       zero_torques(kWords[safe_stop_step_++], now_us, out);
       out.push(canopen::sync_frame());
@@ -436,10 +456,13 @@ class Cia402Bus {
     return safe_stop_step_ >= 4;
   }
   // Every node to pre-operational: no PDOs any more.
-  void release(std::uint32_t /*now_us*/, bus::BusOutbox& out) { broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, out); }
+  void release(std::uint32_t /*now_us*/, bus::BusOutbox& out) {
+    broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, out);
+  }
   // A fault raised through the seam is reported as it was raised; the master's own in its terms.
   bus::DriveFault drive_fault() const {
-    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_ : to_drive_fault(fault_);
+    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_
+                                                           : to_drive_fault(fault_);
   }
   // A fault raised through the seam (the sequence's own: a boot or enabling timeout, a joint state
   // that does not convert) carries no CiA 402 code; it is kept as raised, and the master records
@@ -493,15 +516,18 @@ class Cia402Bus {
     can::Frame tx;
     const canopen::Status s =
         st.action == StartupAction::kWrite
-            ? n.sdo.start_download(n.id, st.index, st.sub, st.use == StartupUse::kHeartbeatPeriod ? cfg_.heartbeat_ms : st.value,
-                                   st.size, now_us, tx)
+            ? n.sdo.start_download(
+                  n.id, st.index, st.sub,
+                  st.use == StartupUse::kHeartbeatPeriod ? cfg_.heartbeat_ms : st.value, st.size,
+                  now_us, tx)
             : n.sdo.start_upload(n.id, st.index, st.sub, st.size, now_us, tx);
     if (s == canopen::Status::kOk) out.push(tx);
   }
 
   void advance_configuration(Node& n, std::uint32_t now_us, bus::BusOutbox& out) {
     if (n.phase != NodePhase::kConfiguring) return;
-    if (n.sdo.state() == canopen::SdoClientState::kServerAborted || n.sdo.state() == canopen::SdoClientState::kClientAborted) {
+    if (n.sdo.state() == canopen::SdoClientState::kServerAborted ||
+        n.sdo.state() == canopen::SdoClientState::kClientAborted) {
       n.phase = NodePhase::kFailed;
       raise(BusFault::kSdoAborted, n.id, static_cast<std::uint32_t>(n.sdo.abort_code()));
       return;
@@ -535,7 +561,8 @@ class Cia402Bus {
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
   bool cycle_open_ = false;  // begin_cycle() has been called: a cycle is running
-  bool started_ = false, configuration_started_ = false, nodes_started_ = false, cycles_begun_ = false;
+  bool started_ = false, configuration_started_ = false, nodes_started_ = false,
+       cycles_begun_ = false;
   std::uint8_t safe_stop_step_ = 0;
   bus::DriveFault controller_fault_{};
 };

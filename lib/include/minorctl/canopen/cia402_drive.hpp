@@ -35,7 +35,9 @@ class Cia402Drive {
     return static_cast<std::uint16_t>(statusword_bits(state_) | (flags_ & ~statusword::kStateBits));
   }
   // Bits outside 0x006F that the drive reports (bit 4 voltage enabled, 7 warning, 9 remote, ...).
-  constexpr void set_flags(std::uint16_t flags) { flags_ = static_cast<std::uint16_t>(flags & ~statusword::kStateBits); }
+  constexpr void set_flags(std::uint16_t flags) {
+    flags_ = static_cast<std::uint16_t>(flags & ~statusword::kStateBits);
+  }
   // Whether the power stage may apply torque.
   constexpr bool torque_enabled() const { return state_ == DriveState::kOperationEnabled; }
 
@@ -49,13 +51,16 @@ class Cia402Drive {
         return 0;
       case DriveState::kReadyToSwitchOn:
         if (c == Command::kSwitchOn) return go(DriveState::kSwitchedOn, 3);
-        if (c == Command::kEnableOperation) return go(DriveState::kOperationEnabled, 4);  // 3 then 4
-        if (c == Command::kDisableVoltage || c == Command::kQuickStop) return go(DriveState::kSwitchOnDisabled, 7);
+        if (c == Command::kEnableOperation)
+          return go(DriveState::kOperationEnabled, 4);  // 3 then 4
+        if (c == Command::kDisableVoltage || c == Command::kQuickStop)
+          return go(DriveState::kSwitchOnDisabled, 7);
         return 0;
       case DriveState::kSwitchedOn:
         if (c == Command::kEnableOperation) return go(DriveState::kOperationEnabled, 4);
         if (c == Command::kShutdown) return go(DriveState::kReadyToSwitchOn, 6);
-        if (c == Command::kDisableVoltage || c == Command::kQuickStop) return go(DriveState::kSwitchOnDisabled, 10);
+        if (c == Command::kDisableVoltage || c == Command::kQuickStop)
+          return go(DriveState::kSwitchOnDisabled, 10);
         return 0;
       case DriveState::kOperationEnabled:
         if (c == Command::kSwitchOn) return go(DriveState::kSwitchedOn, 5);

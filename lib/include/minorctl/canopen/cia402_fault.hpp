@@ -10,20 +10,20 @@ namespace minorctl::canopen {
 // Why the bus is not usable; the first one met is kept with the node it concerns.
 enum class BusFault : std::uint8_t {
   kNone = 0,
-  kSdoAborted,        // a drive refused a configuration transfer (detail: abort code)
-  kSdoTimeout,        // a drive did not answer an SDO request (detail: object index)
-  kModeNotAccepted,   // 0x6061 did not read back 10 (detail: the mode read)
-  kBadScaling,        // 0x6076 or 0x608F read as zero
-  kHeartbeatLost,     // no heartbeat within the timeout
-  kTpdoTimeout,       // no TPDO1 within the timeout
-  kEmergency,         // the drive sent an EMCY (detail: error code)
-  kDriveFault,        // the statusword reports fault or fault reaction
-  kEnableFailed,      // the CiA 402 enabling sequence failed (detail: EnableFailure)
-  kDroppedOut,        // a running drive left operation enabled (detail: statusword)
-  kBusOff,            // the CAN controller went bus-off
-  kErrorPassive,      // the CAN controller is error passive
-  kController,        // the CAN controller reported a problem (overflow, ...)
-  kDuplicateFeedback, // a node sent more TPDO1s than it had SYNCs (detail: the surplus)
+  kSdoAborted,         // a drive refused a configuration transfer (detail: abort code)
+  kSdoTimeout,         // a drive did not answer an SDO request (detail: object index)
+  kModeNotAccepted,    // 0x6061 did not read back 10 (detail: the mode read)
+  kBadScaling,         // 0x6076 or 0x608F read as zero
+  kHeartbeatLost,      // no heartbeat within the timeout
+  kTpdoTimeout,        // no TPDO1 within the timeout
+  kEmergency,          // the drive sent an EMCY (detail: error code)
+  kDriveFault,         // the statusword reports fault or fault reaction
+  kEnableFailed,       // the CiA 402 enabling sequence failed (detail: EnableFailure)
+  kDroppedOut,         // a running drive left operation enabled (detail: statusword)
+  kBusOff,             // the CAN controller went bus-off
+  kErrorPassive,       // the CAN controller is error passive
+  kController,         // the CAN controller reported a problem (overflow, ...)
+  kDuplicateFeedback,  // a node sent more TPDO1s than it had SYNCs (detail: the surplus)
 };
 
 constexpr const char* to_string(BusFault f) {
@@ -42,15 +42,16 @@ constexpr const char* to_string(BusFault f) {
     case BusFault::kBusOff: return "CAN bus-off";
     case BusFault::kErrorPassive: return "CAN error passive";
     case BusFault::kController: return "CAN controller problem";
-    case BusFault::kDuplicateFeedback: return "two feedback frames per cycle from one node (duplicate node id?)";
+    case BusFault::kDuplicateFeedback:
+      return "two feedback frames per cycle from one node (duplicate node id?)";
   }
   return "unknown";
 }
 
 struct BusFaultInfo {
   BusFault fault = BusFault::kNone;
-  std::uint8_t node = 0;      // 0: the bus itself
-  std::uint32_t detail = 0;   // abort code, EMCY code, object index, statusword, ...
+  std::uint8_t node = 0;     // 0: the bus itself
+  std::uint32_t detail = 0;  // abort code, EMCY code, object index, statusword, ...
 };
 
 // The protocol-neutral kind of each CiA 402 fault.
@@ -76,8 +77,9 @@ constexpr bus::FaultKind kind_of(BusFault f) {
 }
 
 constexpr bus::DriveFault to_drive_fault(const BusFaultInfo& f) {
-  return bus::DriveFault{kind_of(f.fault), bus::Protocol::kCia402, f.node, 0, static_cast<std::uint32_t>(f.fault), f.detail,
-                         to_string(f.fault)};
+  return bus::DriveFault{
+      kind_of(f.fault), bus::Protocol::kCia402, f.node, 0, static_cast<std::uint32_t>(f.fault),
+      f.detail,         to_string(f.fault)};
 }
 
 }  // namespace minorctl::canopen

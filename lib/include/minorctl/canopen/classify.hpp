@@ -101,13 +101,34 @@ constexpr Status classify(const can::Frame& frame, const NodeList<C>& nodes, Cla
   MessageType type{};
   std::uint8_t dlc = 0;
   switch (function_of(frame.id)) {
-    case static_cast<std::uint32_t>(FunctionCode::kEmcy): type = MessageType::kEmcy; dlc = kEmcyDlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kTpdo1): type = MessageType::kTpdo1; dlc = kTpdo1Dlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kRpdo1): type = MessageType::kRpdo1; dlc = kRpdo1Dlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kTpdo2): type = MessageType::kTpdo2; dlc = kTpdo2Dlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kSdoTx): type = MessageType::kSdoResponse; dlc = kSdoDlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kSdoRx): type = MessageType::kSdoRequest; dlc = kSdoDlc; break;
-    case static_cast<std::uint32_t>(FunctionCode::kHeartbeat): type = MessageType::kHeartbeat; dlc = kHeartbeatDlc; break;
+    case static_cast<std::uint32_t>(FunctionCode::kEmcy):
+      type = MessageType::kEmcy;
+      dlc = kEmcyDlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kTpdo1):
+      type = MessageType::kTpdo1;
+      dlc = kTpdo1Dlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kRpdo1):
+      type = MessageType::kRpdo1;
+      dlc = kRpdo1Dlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kTpdo2):
+      type = MessageType::kTpdo2;
+      dlc = kTpdo2Dlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kSdoTx):
+      type = MessageType::kSdoResponse;
+      dlc = kSdoDlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kSdoRx):
+      type = MessageType::kSdoRequest;
+      dlc = kSdoDlc;
+      break;
+    case static_cast<std::uint32_t>(FunctionCode::kHeartbeat):
+      type = MessageType::kHeartbeat;
+      dlc = kHeartbeatDlc;
+      break;
     default: return Status::kUnknownCobId;
   }
   const std::uint8_t node = node_of(frame.id);

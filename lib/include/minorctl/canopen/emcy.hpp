@@ -4,8 +4,8 @@
 #include <array>
 #include <cstdint>
 
-#include "minorctl/can/frame.hpp"
 #include "minorctl/can/bytes.hpp"
+#include "minorctl/can/frame.hpp"
 #include "minorctl/canopen/cob_id.hpp"
 #include "minorctl/canopen/status.hpp"
 
@@ -59,7 +59,9 @@ constexpr Status encode_emcy(const Emcy& e, can::Frame& frame) {
 
 constexpr Status decode_emcy(const can::Frame& frame, Emcy& e) {
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kEmcy, kEmcyDlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kEmcy, kEmcyDlc, node);
+      s != Status::kOk)
+    return s;
   Emcy out{};
   out.node = node;
   out.error_code = can::le::get_u16(frame.data, 0);

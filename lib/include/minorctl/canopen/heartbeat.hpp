@@ -19,13 +19,16 @@ struct Heartbeat {
   constexpr bool operator==(const Heartbeat&) const = default;
 };
 
-constexpr bool is_nmt_state(std::uint8_t v) { return v == 0x00 || v == 0x04 || v == 0x05 || v == 0x7F; }
+constexpr bool is_nmt_state(std::uint8_t v) {
+  return v == 0x00 || v == 0x04 || v == 0x05 || v == 0x7F;
+}
 
 constexpr Heartbeat boot_up(std::uint8_t node) { return Heartbeat{node, NmtState::kBootUp}; }
 
 constexpr Status encode_heartbeat(const Heartbeat& hb, can::Frame& frame) {
   std::uint32_t id = 0;
-  if (const Status s = make_cob_id(FunctionCode::kHeartbeat, hb.node, id); s != Status::kOk) return s;
+  if (const Status s = make_cob_id(FunctionCode::kHeartbeat, hb.node, id); s != Status::kOk)
+    return s;
   if (!is_nmt_state(static_cast<std::uint8_t>(hb.state))) return Status::kReservedNmtState;
   can::Frame f{};
   f.id = id;
@@ -37,7 +40,8 @@ constexpr Status encode_heartbeat(const Heartbeat& hb, can::Frame& frame) {
 
 constexpr Status decode_heartbeat(const can::Frame& frame, Heartbeat& hb) {
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kHeartbeat, kHeartbeatDlc, node); s != Status::kOk) {
+  if (const Status s = check_node_frame(frame, FunctionCode::kHeartbeat, kHeartbeatDlc, node);
+      s != Status::kOk) {
     return s;
   }
   if (!is_nmt_state(frame.data[0])) return Status::kReservedNmtState;

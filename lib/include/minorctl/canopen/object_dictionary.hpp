@@ -55,8 +55,8 @@ struct ObjectInfo {
 // write gets the value zero-extended from size_of(info.type) bytes and may refuse it with an abort
 // code (value range, device state).
 template <typename T>
-concept ObjectDictionary = requires(T& od, const T& cod, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
-                                    std::uint32_t& out, ObjectInfo& info) {
+concept ObjectDictionary = requires(T& od, const T& cod, std::uint16_t index, std::uint8_t sub,
+                                    std::uint32_t value, std::uint32_t& out, ObjectInfo& info) {
   { cod.find(index, sub, info) } -> std::same_as<SdoAbortCode>;
   { cod.read(index, sub, out) } -> std::same_as<SdoAbortCode>;
   { od.write(index, sub, value) } -> std::same_as<SdoAbortCode>;
@@ -66,7 +66,7 @@ struct ObjectEntry {
   std::uint16_t index = 0;
   std::uint8_t subindex = 0;
   ObjectInfo info{};
-  std::uint32_t raw = 0;  // zero-extended value
+  std::uint32_t raw = 0;                                        // zero-extended value
   std::int64_t min = std::numeric_limits<std::int64_t>::min();  // accepted range of SDO writes
   std::int64_t max = std::numeric_limits<std::int64_t>::max();
 };

@@ -7,8 +7,8 @@
 // one means the two ends disagree on the mapping, which this project treats as an error too.
 #include <cstdint>
 
-#include "minorctl/can/frame.hpp"
 #include "minorctl/can/bytes.hpp"
+#include "minorctl/can/frame.hpp"
 #include "minorctl/canopen/cob_id.hpp"
 #include "minorctl/canopen/status.hpp"
 
@@ -56,7 +56,9 @@ constexpr Status encode_rpdo1(const Rpdo1& p, can::Frame& frame) {
 
 constexpr Status decode_rpdo1(const can::Frame& frame, Rpdo1& p) {
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kRpdo1, kRpdo1Dlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kRpdo1, kRpdo1Dlc, node);
+      s != Status::kOk)
+    return s;
   p = Rpdo1{node, can::le::get_u16(frame.data, 0), can::le::get_i16(frame.data, 2)};
   return Status::kOk;
 }
@@ -75,7 +77,9 @@ constexpr Status encode_tpdo1(const Tpdo1& p, can::Frame& frame) {
 
 constexpr Status decode_tpdo1(const can::Frame& frame, Tpdo1& p) {
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kTpdo1, kTpdo1Dlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kTpdo1, kTpdo1Dlc, node);
+      s != Status::kOk)
+    return s;
   p = Tpdo1{node, can::le::get_i32(frame.data, 0), can::le::get_i32(frame.data, 4)};
   return Status::kOk;
 }
@@ -94,7 +98,9 @@ constexpr Status encode_tpdo2(const Tpdo2& p, can::Frame& frame) {
 
 constexpr Status decode_tpdo2(const can::Frame& frame, Tpdo2& p) {
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kTpdo2, kTpdo2Dlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kTpdo2, kTpdo2Dlc, node);
+      s != Status::kOk)
+    return s;
   p = Tpdo2{node, can::le::get_u16(frame.data, 0), can::le::get_i16(frame.data, 2)};
   return Status::kOk;
 }

@@ -10,8 +10,8 @@
 // kUnsupportedTransfer (a server answers them with abort 0x05040001).
 #include <cstdint>
 
-#include "minorctl/can/frame.hpp"
 #include "minorctl/can/bytes.hpp"
+#include "minorctl/can/frame.hpp"
 #include "minorctl/canopen/cob_id.hpp"
 #include "minorctl/canopen/sdo_abort.hpp"
 #include "minorctl/canopen/status.hpp"
@@ -43,8 +43,8 @@ struct SdoResponse {
   SdoResponseType type = SdoResponseType::kDownloadAck;
   std::uint16_t index = 0;
   std::uint8_t subindex = 0;
-  std::uint8_t size = 0;    // upload data: 1..4 bytes, 0 = size not indicated
-  std::uint32_t value = 0;  // upload data, zero-extended
+  std::uint8_t size = 0;                          // upload data: 1..4 bytes, 0 = size not indicated
+  std::uint32_t value = 0;                        // upload data, zero-extended
   SdoAbortCode abort_code = SdoAbortCode::kNone;  // abort only
 
   constexpr bool operator==(const SdoResponse&) const = default;
@@ -52,16 +52,19 @@ struct SdoResponse {
 
 namespace sdo_detail {
 // Command specifier field (bits 5..7).
-inline constexpr std::uint8_t kCcsDownloadSegment = 0, kCcsInitiateDownload = 1, kCcsInitiateUpload = 2,
-                              kCcsUploadSegment = 3, kCsAbort = 4, kCcsBlockUpload = 5, kCcsBlockDownload = 6;
-inline constexpr std::uint8_t kScsUploadSegment = 0, kScsDownloadSegment = 1, kScsInitiateUpload = 2,
-                              kScsInitiateDownload = 3, kScsBlockDownload = 5, kScsBlockUpload = 6;
+inline constexpr std::uint8_t kCcsDownloadSegment = 0, kCcsInitiateDownload = 1,
+                              kCcsInitiateUpload = 2, kCcsUploadSegment = 3, kCsAbort = 4,
+                              kCcsBlockUpload = 5, kCcsBlockDownload = 6;
+inline constexpr std::uint8_t kScsUploadSegment = 0, kScsDownloadSegment = 1,
+                              kScsInitiateUpload = 2, kScsInitiateDownload = 3,
+                              kScsBlockDownload = 5, kScsBlockUpload = 6;
 inline constexpr std::uint8_t kExpedited = 0x02, kSizeIndicated = 0x01;
 
 // Command byte of an expedited initiate with the given size (0 = not indicated).
 constexpr std::uint8_t expedited_command(std::uint8_t cs, std::uint8_t size) {
   std::uint8_t cmd = static_cast<std::uint8_t>((cs << 5) | kExpedited);
-  if (size != 0) cmd = static_cast<std::uint8_t>(cmd | ((kSdoMaxExpeditedSize - size) << 2) | kSizeIndicated);
+  if (size != 0)
+    cmd = static_cast<std::uint8_t>(cmd | ((kSdoMaxExpeditedSize - size) << 2) | kSizeIndicated);
   return cmd;
 }
 
@@ -69,7 +72,8 @@ constexpr bool fits(std::uint32_t value, std::uint8_t size) {
   return size == 0 || size >= 4 || (value >> (8u * size)) == 0;
 }
 
-constexpr can::Frame header(std::uint32_t id, std::uint8_t cmd, std::uint16_t index, std::uint8_t sub) {
+constexpr can::Frame header(std::uint32_t id, std::uint8_t cmd, std::uint16_t index,
+                            std::uint8_t sub) {
   can::Frame f{};
   f.id = id;
   f.dlc = kSdoDlc;
@@ -81,7 +85,9 @@ constexpr can::Frame header(std::uint32_t id, std::uint8_t cmd, std::uint16_t in
 
 // Expedited data size from a command byte with the e bit set: 4 - n when s is set, else 0.
 constexpr std::uint8_t expedited_size(std::uint8_t cmd) {
-  return (cmd & kSizeIndicated) ? static_cast<std::uint8_t>(kSdoMaxExpeditedSize - ((cmd >> 2) & 0x03u)) : 0;
+  return (cmd & kSizeIndicated)
+             ? static_cast<std::uint8_t>(kSdoMaxExpeditedSize - ((cmd >> 2) & 0x03u))
+             : 0;
 }
 }  // namespace sdo_detail
 
@@ -138,7 +144,9 @@ constexpr Status encode_sdo_response(const SdoResponse& r, can::Frame& frame) {
 constexpr Status decode_sdo_request(const can::Frame& frame, SdoRequest& r) {
   using namespace sdo_detail;
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kSdoRx, kSdoDlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kSdoRx, kSdoDlc, node);
+      s != Status::kOk)
+    return s;
   const std::uint8_t cmd = frame.data[0];
   SdoRequest out{};
   out.node = node;
@@ -170,7 +178,9 @@ constexpr Status decode_sdo_request(const can::Frame& frame, SdoRequest& r) {
 constexpr Status decode_sdo_response(const can::Frame& frame, SdoResponse& r) {
   using namespace sdo_detail;
   std::uint8_t node = 0;
-  if (const Status s = check_node_frame(frame, FunctionCode::kSdoTx, kSdoDlc, node); s != Status::kOk) return s;
+  if (const Status s = check_node_frame(frame, FunctionCode::kSdoTx, kSdoDlc, node);
+      s != Status::kOk)
+    return s;
   const std::uint8_t cmd = frame.data[0];
   SdoResponse out{};
   out.node = node;

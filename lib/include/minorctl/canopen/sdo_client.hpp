@@ -22,9 +22,9 @@ enum class SdoClientState : std::uint8_t {
   kIdle,
   kWaitingDownload,
   kWaitingUpload,
-  kDone,            // success; for an upload, value() and size() hold the data
-  kServerAborted,   // the server sent an abort: abort_code()
-  kClientAborted,   // timeout or bad response: this client sent abort_code()
+  kDone,           // success; for an upload, value() and size() hold the data
+  kServerAborted,  // the server sent an abort: abort_code()
+  kClientAborted,  // timeout or bad response: this client sent abort_code()
 };
 
 // What a step did: whether the frame belonged to this transfer, and whether tx holds a frame to send.
@@ -42,10 +42,12 @@ class SdoClient {
 
   // Starts a download of value (size 1..4 bytes) to node's object index:subindex; tx = the request.
   constexpr Status start_download(std::uint8_t node, std::uint16_t index, std::uint8_t subindex,
-                                  std::uint32_t value, std::uint8_t size, std::uint32_t now_us, can::Frame& tx) {
+                                  std::uint32_t value, std::uint8_t size, std::uint32_t now_us,
+                                  can::Frame& tx) {
     if (busy()) return Status::kBusy;
     if (size == 0) return Status::kOutOfRange;
-    SdoRequest req{node, SdoRequestType::kDownload, index, subindex, size, value, SdoAbortCode::kNone};
+    SdoRequest req{node,  SdoRequestType::kDownload, index, subindex, size,
+                   value, SdoAbortCode::kNone};
     if (const Status s = encode_sdo_request(req, tx); s != Status::kOk) return s;
     begin(SdoClientState::kWaitingDownload, node, index, subindex, size, now_us);
     return Status::kOk;
@@ -80,16 +82,21 @@ class SdoClient {
       state_ = SdoClientState::kServerAborted;
       return step;
     }
-    if (r.index != index_ || r.subindex != subindex_) return abort(SdoAbortCode::kParameterIncompatible, tx);
+    if (r.index != index_ || r.subindex != subindex_)
+      return abort(SdoAbortCode::kParameterIncompatible, tx);
     if (state_ == SdoClientState::kWaitingDownload) {
-      if (r.type != SdoResponseType::kDownloadAck) return abort(SdoAbortCode::kBadCommandSpecifier, tx);
+      if (r.type != SdoResponseType::kDownloadAck)
+        return abort(SdoAbortCode::kBadCommandSpecifier, tx);
       state_ = SdoClientState::kDone;
       return step;
     }
-    if (r.type != SdoResponseType::kUploadData) return abort(SdoAbortCode::kBadCommandSpecifier, tx);
-    if (size_ != 0 && r.size != 0 && r.size != size_) return abort(SdoAbortCode::kLengthMismatch, tx);
+    if (r.type != SdoResponseType::kUploadData)
+      return abort(SdoAbortCode::kBadCommandSpecifier, tx);
+    if (size_ != 0 && r.size != 0 && r.size != size_)
+      return abort(SdoAbortCode::kLengthMismatch, tx);
     value_ = r.value;
-    if (size_ != 0 && r.size == 0) value_ = size_ >= 4 ? r.value : (r.value & ((1u << (8u * size_)) - 1u));
+    if (size_ != 0 && r.size == 0)
+      value_ = size_ >= 4 ? r.value : (r.value & ((1u << (8u * size_)) - 1u));
     size_ = r.size != 0 ? r.size : size_;
     state_ = SdoClientState::kDone;
     return step;

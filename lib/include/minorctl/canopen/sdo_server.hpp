@@ -7,8 +7,8 @@
 //   indicated size against the object's size (0x06070010), then the dictionary's own write checks.
 #include <cstdint>
 
-#include "minorctl/can/frame.hpp"
 #include "minorctl/can/bytes.hpp"
+#include "minorctl/can/frame.hpp"
 #include "minorctl/canopen/cob_id.hpp"
 #include "minorctl/canopen/object_dictionary.hpp"
 #include "minorctl/canopen/sdo.hpp"
@@ -24,8 +24,8 @@ struct SdoServeResult {
 };
 
 namespace sdo_server_detail {
-constexpr SdoServeResult respond_abort(std::uint8_t node, std::uint16_t index, std::uint8_t sub, SdoAbortCode code,
-                                       Status status, can::Frame& tx) {
+constexpr SdoServeResult respond_abort(std::uint8_t node, std::uint16_t index, std::uint8_t sub,
+                                       SdoAbortCode code, Status status, can::Frame& tx) {
   SdoResponse r{node, SdoResponseType::kAbort, index, sub, 0, 0, code};
   (void)encode_sdo_response(r, tx);  // node validated by the caller
   return SdoServeResult{status, true, code};
@@ -35,19 +35,23 @@ constexpr SdoServeResult respond_abort(std::uint8_t node, std::uint16_t index, s
 // Handles one frame received by the SDO server of node. Frames that are not for this server, have
 // a wrong DLC, or are a client abort produce no answer (send == false).
 template <ObjectDictionary Od>
-constexpr SdoServeResult sdo_serve(std::uint8_t node, const can::Frame& rx, Od& od, can::Frame& tx) {
+constexpr SdoServeResult sdo_serve(std::uint8_t node, const can::Frame& rx, Od& od,
+                                   can::Frame& tx) {
   using sdo_server_detail::respond_abort;
-  if (!is_valid_node_id(node)) return SdoServeResult{Status::kInvalidNodeId, false, SdoAbortCode::kNone};
+  if (!is_valid_node_id(node))
+    return SdoServeResult{Status::kInvalidNodeId, false, SdoAbortCode::kNone};
   if (rx.id != static_cast<std::uint32_t>(FunctionCode::kSdoRx) + node) {
     return SdoServeResult{Status::kUnexpectedCobId, false, SdoAbortCode::kNone};
   }
   SdoRequest req{};
   const Status s = decode_sdo_request(rx, req);
   if (s == Status::kBadCommandSpecifier || s == Status::kUnsupportedTransfer) {
-    return respond_abort(node, can::le::get_u16(rx.data, 1), rx.data[3], SdoAbortCode::kBadCommandSpecifier, s, tx);
+    return respond_abort(node, can::le::get_u16(rx.data, 1), rx.data[3],
+                         SdoAbortCode::kBadCommandSpecifier, s, tx);
   }
   if (s != Status::kOk) return SdoServeResult{s, false, SdoAbortCode::kNone};
-  if (req.type == SdoRequestType::kAbort) return SdoServeResult{Status::kOk, false, SdoAbortCode::kNone};
+  if (req.type == SdoRequestType::kAbort)
+    return SdoServeResult{Status::kOk, false, SdoAbortCode::kNone};
 
   ObjectInfo info{};
   if (const SdoAbortCode c = od.find(req.index, req.subindex, info); c != SdoAbortCode::kNone) {
@@ -57,14 +61,16 @@ constexpr SdoServeResult sdo_serve(std::uint8_t node, const can::Frame& rx, Od& 
 
   if (req.type == SdoRequestType::kUpload) {
     if (info.access == ObjectAccess::kWriteOnly) {
-      return respond_abort(node, req.index, req.subindex, SdoAbortCode::kWriteOnly, Status::kOk, tx);
+      return respond_abort(node, req.index, req.subindex, SdoAbortCode::kWriteOnly, Status::kOk,
+                           tx);
     }
     std::uint32_t value = 0;
     if (const SdoAbortCode c = od.read(req.index, req.subindex, value); c != SdoAbortCode::kNone) {
       return respond_abort(node, req.index, req.subindex, c, Status::kOk, tx);
     }
     if (object_size < 4) value &= (1u << (8u * object_size)) - 1u;
-    SdoResponse r{node, SdoResponseType::kUploadData, req.index, req.subindex, object_size, value, SdoAbortCode::kNone};
+    SdoResponse r{node,  SdoResponseType::kUploadData, req.index, req.subindex, object_size,
+                  value, SdoAbortCode::kNone};
     (void)encode_sdo_response(r, tx);
     return SdoServeResult{Status::kOk, true, SdoAbortCode::kNone};
   }
@@ -74,14 +80,17 @@ constexpr SdoServeResult sdo_serve(std::uint8_t node, const can::Frame& rx, Od& 
     return respond_abort(node, req.index, req.subindex, SdoAbortCode::kReadOnly, Status::kOk, tx);
   }
   if (req.size != 0 && req.size != object_size) {
-    return respond_abort(node, req.index, req.subindex, SdoAbortCode::kLengthMismatch, Status::kOk, tx);
+    return respond_abort(node, req.index, req.subindex, SdoAbortCode::kLengthMismatch, Status::kOk,
+                         tx);
   }
   std::uint32_t value = req.value;
-  if (object_size < 4) value &= (1u << (8u * object_size)) - 1u;  // size not indicated: object's size
+  if (object_size < 4)
+    value &= (1u << (8u * object_size)) - 1u;  // size not indicated: object's size
   if (const SdoAbortCode c = od.write(req.index, req.subindex, value); c != SdoAbortCode::kNone) {
     return respond_abort(node, req.index, req.subindex, c, Status::kOk, tx);
   }
-  SdoResponse r{node, SdoResponseType::kDownloadAck, req.index, req.subindex, 0, 0, SdoAbortCode::kNone};
+  SdoResponse r{
+      node, SdoResponseType::kDownloadAck, req.index, req.subindex, 0, 0, SdoAbortCode::kNone};
   (void)encode_sdo_response(r, tx);
   return SdoServeResult{Status::kOk, true, SdoAbortCode::kNone};
 }

@@ -16,10 +16,10 @@ namespace minorctl::canopen {
 
 struct SimulatedDriveConfig {
   std::uint8_t node = 1;
-  std::uint32_t rated_torque_mNm = 200'000;  // 0x6076
+  std::uint32_t rated_torque_mNm = 200'000;                               // 0x6076
   std::uint32_t encoder_increments = canopen::kDefaultEncoderIncrements;  // 0x608F:01
   std::uint32_t motor_revolutions = canopen::kDefaultMotorRevolutions;    // 0x608F:02
-  std::uint16_t heartbeat_ms = 100;     // 0x1017 default; the controller may rewrite it
+  std::uint16_t heartbeat_ms = 100;        // 0x1017 default; the controller may rewrite it
   std::uint32_t rpdo_timeout_us = 20'000;  // no RPDO1 for this long in operation enabled: fault
 };
 
@@ -57,7 +57,8 @@ class SimulatedDrive {
     const std::uint32_t id = rx.id;
     if (id == static_cast<std::uint32_t>(FunctionCode::kNmt)) {
       canopen::NmtMessage m;
-      if (canopen::decode_nmt(rx, m) != canopen::Status::kOk) return count(bus::RxVerdict::kMalformed);
+      if (canopen::decode_nmt(rx, m) != canopen::Status::kOk)
+        return count(bus::RxVerdict::kMalformed);
       if (!canopen::nmt_addresses(m, cfg_.node)) return bus::RxVerdict::kNotForMe;
       on_nmt(m.command, now_us, out);
       return bus::RxVerdict::kUsed;
@@ -72,7 +73,8 @@ class SimulatedDrive {
     }
     if (id == static_cast<std::uint32_t>(FunctionCode::kRpdo1) + cfg_.node) {
       canopen::Rpdo1 p;
-      if (canopen::decode_rpdo1(rx, p) != canopen::Status::kOk) return count(bus::RxVerdict::kMalformed);
+      if (canopen::decode_rpdo1(rx, p) != canopen::Status::kOk)
+        return count(bus::RxVerdict::kMalformed);
       if (nmt_ != canopen::NmtState::kOperational) return count(bus::RxVerdict::kUnexpected);
       pending_ = p;
       pending_valid_ = true;
@@ -81,7 +83,8 @@ class SimulatedDrive {
     }
     if (id == static_cast<std::uint32_t>(FunctionCode::kSync)) {
       canopen::Sync s;
-      if (canopen::decode_sync(rx, s) != canopen::Status::kOk) return count(bus::RxVerdict::kMalformed);
+      if (canopen::decode_sync(rx, s) != canopen::Status::kOk)
+        return count(bus::RxVerdict::kMalformed);
       return bus::RxVerdict::kUsed;  // the plant acts on SYNC (latch, TPDO1): it calls those itself
     }
     return bus::RxVerdict::kNotForMe;
@@ -95,8 +98,10 @@ class SimulatedDrive {
     pending_valid_ = false;
     drive_.on_controlword(pending_.controlword);
     (void)od_.set(canopen::object::kControlword, 0, pending_.controlword);
-    last_sdo_controlword_ = pending_.controlword;  // else the next SDO of any object passes for a 0x6040 write
-    (void)od_.set(canopen::object::kTargetTorque, 0, static_cast<std::uint16_t>(pending_.target_torque_permille));
+    last_sdo_controlword_ =
+        pending_.controlword;  // else the next SDO of any object passes for a 0x6040 write
+    (void)od_.set(canopen::object::kTargetTorque, 0,
+                  static_cast<std::uint16_t>(pending_.target_torque_permille));
     applied_permille_ = pending_.target_torque_permille;
     status_changed(out);
   }
@@ -105,10 +110,12 @@ class SimulatedDrive {
   template <std::size_t N>
   void send_tpdo1(std::int32_t position_inc, std::int32_t velocity_inc_per_s, can::Outbox<N>& out) {
     (void)od_.set(canopen::object::kPositionActual, 0, static_cast<std::uint32_t>(position_inc));
-    (void)od_.set(canopen::object::kVelocityActual, 0, static_cast<std::uint32_t>(velocity_inc_per_s));
+    (void)od_.set(canopen::object::kVelocityActual, 0,
+                  static_cast<std::uint32_t>(velocity_inc_per_s));
     if (nmt_ != canopen::NmtState::kOperational) return;
     can::Frame f;
-    if (canopen::encode_tpdo1(canopen::Tpdo1{cfg_.node, position_inc, velocity_inc_per_s}, f) == canopen::Status::kOk) {
+    if (canopen::encode_tpdo1(canopen::Tpdo1{cfg_.node, position_inc, velocity_inc_per_s}, f) ==
+        canopen::Status::kOk) {
       out.push(f);
     }
   }
@@ -150,9 +157,12 @@ class SimulatedDrive {
   bool torque_enabled() const {
     std::uint32_t mode = 0;
     (void)od_.get(canopen::object::kModesOfOperationDisplay, 0, mode);
-    return drive_.torque_enabled() && static_cast<std::int8_t>(mode) == canopen::object::kModeCyclicSynchronousTorque;
+    return drive_.torque_enabled() &&
+           static_cast<std::int8_t>(mode) == canopen::object::kModeCyclicSynchronousTorque;
   }
-  std::int16_t applied_torque_permille() const { return torque_enabled() ? applied_permille_ : std::int16_t{0}; }
+  std::int16_t applied_torque_permille() const {
+    return torque_enabled() ? applied_permille_ : std::int16_t{0};
+  }
   // The brake holds the joint whenever the power stage is off.
   bool brake_engaged() const { return !drive_.torque_enabled(); }
 
@@ -215,7 +225,8 @@ class SimulatedDrive {
     sync_statusword();
     if (nmt_ != canopen::NmtState::kOperational) return;
     can::Frame f;
-    if (canopen::encode_tpdo2(canopen::Tpdo2{cfg_.node, drive_.statusword(), applied_torque_permille()}, f) ==
+    if (canopen::encode_tpdo2(
+            canopen::Tpdo2{cfg_.node, drive_.statusword(), applied_torque_permille()}, f) ==
         canopen::Status::kOk) {
       out.push(f);
       last_sent_statusword_ = drive_.statusword();
@@ -225,7 +236,8 @@ class SimulatedDrive {
 
   void sync_statusword() {
     (void)od_.set(canopen::object::kStatusword, 0, drive_.statusword());
-    (void)od_.set(canopen::object::kTorqueActual, 0, static_cast<std::uint16_t>(applied_torque_permille()));
+    (void)od_.set(canopen::object::kTorqueActual, 0,
+                  static_cast<std::uint16_t>(applied_torque_permille()));
   }
 
   void init_objects() {
@@ -233,28 +245,31 @@ class SimulatedDrive {
     using canopen::ObjectType;
     namespace obj = canopen::object;
     od_ = Od{};
-    auto add = [&](std::uint16_t index, std::uint8_t sub, ObjectType t, ObjectAccess a, std::uint32_t raw,
-                   std::int64_t min = INT64_MIN, std::int64_t max = INT64_MAX) {
+    auto add = [&](std::uint16_t index, std::uint8_t sub, ObjectType t, ObjectAccess a,
+                   std::uint32_t raw, std::int64_t min = INT64_MIN, std::int64_t max = INT64_MAX) {
       (void)od_.add(canopen::ObjectEntry{index, sub, {t, a}, raw, min, max});
     };
-    add(0x1000, 0, ObjectType::kU32, ObjectAccess::kReadOnly, 0x00020192u);  // device type: CiA 402 servo
+    add(0x1000, 0, ObjectType::kU32, ObjectAccess::kReadOnly,
+        0x00020192u);  // device type: CiA 402 servo
     add(obj::kErrorRegister, 0, ObjectType::kU8, ObjectAccess::kReadOnly, 0);
-    add(obj::kProducerHeartbeatTime, 0, ObjectType::kU16, ObjectAccess::kReadWrite, cfg_.heartbeat_ms);
+    add(obj::kProducerHeartbeatTime, 0, ObjectType::kU16, ObjectAccess::kReadWrite,
+        cfg_.heartbeat_ms);
     add(obj::kControlword, 0, ObjectType::kU16, ObjectAccess::kReadWrite, 0);
     add(obj::kStatusword, 0, ObjectType::kU16, ObjectAccess::kReadOnly, 0);
     // Only cyclic synchronous torque is supported: other modes are refused (value range abort).
-    add(obj::kModesOfOperation, 0, ObjectType::kI8, ObjectAccess::kReadWrite, 0, obj::kModeCyclicSynchronousTorque,
-        obj::kModeCyclicSynchronousTorque);
+    add(obj::kModesOfOperation, 0, ObjectType::kI8, ObjectAccess::kReadWrite, 0,
+        obj::kModeCyclicSynchronousTorque, obj::kModeCyclicSynchronousTorque);
     add(obj::kModesOfOperationDisplay, 0, ObjectType::kI8, ObjectAccess::kReadOnly, 0);
     add(obj::kPositionActual, 0, ObjectType::kI32, ObjectAccess::kReadOnly, 0);
     add(obj::kVelocityActual, 0, ObjectType::kI32, ObjectAccess::kReadOnly, 0);
     add(obj::kTargetTorque, 0, ObjectType::kI16, ObjectAccess::kReadWrite, 0);
-    add(obj::kMotorRatedTorque, 0, ObjectType::kU32, ObjectAccess::kReadOnly, cfg_.rated_torque_mNm);
+    add(obj::kMotorRatedTorque, 0, ObjectType::kU32, ObjectAccess::kReadOnly,
+        cfg_.rated_torque_mNm);
     add(obj::kTorqueActual, 0, ObjectType::kI16, ObjectAccess::kReadOnly, 0);
-    add(obj::kPositionEncoderResolution, obj::kEncoderIncrementsSub, ObjectType::kU32, ObjectAccess::kReadOnly,
-        cfg_.encoder_increments);
-    add(obj::kPositionEncoderResolution, obj::kMotorRevolutionsSub, ObjectType::kU32, ObjectAccess::kReadOnly,
-        cfg_.motor_revolutions);
+    add(obj::kPositionEncoderResolution, obj::kEncoderIncrementsSub, ObjectType::kU32,
+        ObjectAccess::kReadOnly, cfg_.encoder_increments);
+    add(obj::kPositionEncoderResolution, obj::kMotorRevolutionsSub, ObjectType::kU32,
+        ObjectAccess::kReadOnly, cfg_.motor_revolutions);
     last_sdo_controlword_ = 0;
     tpdo2_sent_ = false;
   }

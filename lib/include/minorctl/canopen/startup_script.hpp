@@ -36,8 +36,10 @@ inline constexpr std::array<StartupStep, 6> kStartupScript{{
      static_cast<std::uint8_t>(object::kModeCyclicSynchronousTorque)},
     {StartupAction::kRead, object::kModesOfOperationDisplay, 0, 1, StartupUse::kMustBeCst, 0},
     {StartupAction::kRead, object::kMotorRatedTorque, 0, 4, StartupUse::kRatedTorque, 0},
-    {StartupAction::kRead, object::kPositionEncoderResolution, object::kEncoderIncrementsSub, 4, StartupUse::kEncoderIncrements, 0},
-    {StartupAction::kRead, object::kPositionEncoderResolution, object::kMotorRevolutionsSub, 4, StartupUse::kMotorRevolutions, 0},
+    {StartupAction::kRead, object::kPositionEncoderResolution, object::kEncoderIncrementsSub, 4,
+     StartupUse::kEncoderIncrements, 0},
+    {StartupAction::kRead, object::kPositionEncoderResolution, object::kMotorRevolutionsSub, 4,
+     StartupUse::kMotorRevolutions, 0},
 }};
 
 }  // namespace minorctl::canopen

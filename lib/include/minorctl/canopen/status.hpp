@@ -17,12 +17,12 @@ enum class Status : std::uint8_t {
   kReservedNmtState,     // heartbeat state byte that is no NMT state (or has the toggle bit set)
   kBadCommandSpecifier,  // SDO command byte that is not valid in its direction
   kUnsupportedTransfer,  // segmented or block SDO: this codec does expedited transfers only
-  kOutOfRange,           // a field outside its legal range (SDO size, SYNC counter, statusword pattern)
-  kInvalidScaling,       // zero rated torque, zero increments or zero revolutions
-  kNotFinite,            // NaN given to a unit conversion
-  kCapacityExceeded,     // fixed-size container full
-  kDuplicate,            // node or object already present
-  kBusy,                 // SDO client: a transfer is already in progress
+  kOutOfRange,      // a field outside its legal range (SDO size, SYNC counter, statusword pattern)
+  kInvalidScaling,  // zero rated torque, zero increments or zero revolutions
+  kNotFinite,       // NaN given to a unit conversion
+  kCapacityExceeded,  // fixed-size container full
+  kDuplicate,         // node or object already present
+  kBusy,              // SDO client: a transfer is already in progress
 };
 
 constexpr const char* to_string(Status s) {

@@ -21,7 +21,8 @@
 
 namespace minorctl::canopen {
 
-inline constexpr std::uint32_t kDefaultEncoderIncrements = 1u << 20;  // per motor revolution, a common default
+inline constexpr std::uint32_t kDefaultEncoderIncrements =
+    1u << 20;  // per motor revolution, a common default
 inline constexpr std::uint32_t kDefaultMotorRevolutions = 1;
 
 // The scaling of one drive, read by SDO at start-up (0x6076, 0x608F:01, 0x608F:02). Never defaulted
@@ -35,7 +36,8 @@ struct DriveScaling {
 };
 
 constexpr Status validate(const DriveScaling& s) {
-  if (s.rated_torque_mNm == 0 || s.encoder_increments == 0 || s.motor_revolutions == 0) return Status::kInvalidScaling;
+  if (s.rated_torque_mNm == 0 || s.encoder_increments == 0 || s.motor_revolutions == 0)
+    return Status::kInvalidScaling;
   return Status::kOk;
 }
 
@@ -57,20 +59,23 @@ constexpr bool is_nan(T x) {
 template <std::signed_integral I, std::floating_point T>
 constexpr Saturating<I> round_saturate(T x) {
   static_assert(sizeof(I) <= 4, "round_saturate computes through int64");
-  constexpr T lo = static_cast<T>(std::numeric_limits<I>::min());  // -2^(b-1): exact in float and double
-  constexpr T hi = -lo;                                             // 2^(b-1), one above the maximum
+  constexpr T lo =
+      static_cast<T>(std::numeric_limits<I>::min());  // -2^(b-1): exact in float and double
+  constexpr T hi = -lo;                               // 2^(b-1), one above the maximum
   if (x >= hi) return Saturating<I>{std::numeric_limits<I>::max(), true};
   if (x < lo) {
     // Values in (lo - 0.5, lo) round to lo; in float no such value exists for 32-bit I.
     if (x > lo - static_cast<T>(0.5)) return Saturating<I>{std::numeric_limits<I>::min(), false};
     return Saturating<I>{std::numeric_limits<I>::min(), true};
   }
-  std::int64_t t = static_cast<I>(x);  // truncation toward zero: fits I since lo <= x < hi
-  const T frac = x - static_cast<T>(t);           // exact: the fractional part of x
+  std::int64_t t = static_cast<I>(x);    // truncation toward zero: fits I since lo <= x < hi
+  const T frac = x - static_cast<T>(t);  // exact: the fractional part of x
   if (frac >= static_cast<T>(0.5)) ++t;
   if (frac <= static_cast<T>(-0.5)) --t;
-  if (t > static_cast<std::int64_t>(std::numeric_limits<I>::max())) return Saturating<I>{std::numeric_limits<I>::max(), true};
-  if (t < static_cast<std::int64_t>(std::numeric_limits<I>::min())) return Saturating<I>{std::numeric_limits<I>::min(), true};
+  if (t > static_cast<std::int64_t>(std::numeric_limits<I>::max()))
+    return Saturating<I>{std::numeric_limits<I>::max(), true};
+  if (t < static_cast<std::int64_t>(std::numeric_limits<I>::min()))
+    return Saturating<I>{std::numeric_limits<I>::min(), true};
   return Saturating<I>{static_cast<I>(t), false};
 }
 
@@ -89,10 +94,12 @@ constexpr T rad_per_increment(const DriveScaling& s) {
 
 // Torque command: N m -> per-mille of the rated torque (0x6071).
 template <std::floating_point T>
-constexpr Status torque_Nm_to_permille(T torque_Nm, const DriveScaling& s, Saturating<std::int16_t>& out) {
+constexpr Status torque_Nm_to_permille(T torque_Nm, const DriveScaling& s,
+                                       Saturating<std::int16_t>& out) {
   if (s.rated_torque_mNm == 0) return Status::kInvalidScaling;
   if (is_nan(torque_Nm)) return Status::kNotFinite;
-  out = round_saturate<std::int16_t>(torque_Nm * static_cast<T>(1'000'000) / static_cast<T>(s.rated_torque_mNm));
+  out = round_saturate<std::int16_t>(torque_Nm * static_cast<T>(1'000'000) /
+                                     static_cast<T>(s.rated_torque_mNm));
   return Status::kOk;
 }
 
@@ -100,12 +107,14 @@ constexpr Status torque_Nm_to_permille(T torque_Nm, const DriveScaling& s, Satur
 template <std::floating_point T>
 constexpr Status permille_to_torque_Nm(std::int16_t permille, const DriveScaling& s, T& torque_Nm) {
   if (s.rated_torque_mNm == 0) return Status::kInvalidScaling;
-  torque_Nm = static_cast<T>(permille) * static_cast<T>(s.rated_torque_mNm) / static_cast<T>(1'000'000);
+  torque_Nm =
+      static_cast<T>(permille) * static_cast<T>(s.rated_torque_mNm) / static_cast<T>(1'000'000);
   return Status::kOk;
 }
 
 template <std::floating_point T>
-constexpr Status rad_to_increments(T angle_rad, const DriveScaling& s, Saturating<std::int32_t>& out) {
+constexpr Status rad_to_increments(T angle_rad, const DriveScaling& s,
+                                   Saturating<std::int32_t>& out) {
   if (s.encoder_increments == 0 || s.motor_revolutions == 0) return Status::kInvalidScaling;
   if (is_nan(angle_rad)) return Status::kNotFinite;
   out = round_saturate<std::int32_t>(angle_rad * units_detail::increments_per_rad<T>(s));
@@ -126,7 +135,8 @@ constexpr Status rad_per_s_to_increments_per_s(T velocity_rad_per_s, const Drive
 }
 
 template <std::floating_point T>
-constexpr Status increments_per_s_to_rad_per_s(std::int32_t inc_per_s, const DriveScaling& s, T& velocity_rad_per_s) {
+constexpr Status increments_per_s_to_rad_per_s(std::int32_t inc_per_s, const DriveScaling& s,
+                                               T& velocity_rad_per_s) {
   return increments_to_rad(inc_per_s, s, velocity_rad_per_s);
 }
 

@@ -53,7 +53,8 @@ template <typename Scalar, int M>
 [[gnu::noinline]] DetAdj<Scalar, M> full_pivot_det_adj(const Mat<Scalar, M, M>& A) {
   using std::abs;
   Mat<Scalar, M, M> lu = A;
-  std::array<int, M> row{}, col{};  // P A Q = LU: row i of LU is row row[i] of A, column j is col[j]
+  std::array<int, M> row{},
+      col{};  // P A Q = LU: row i of LU is row row[i] of A, column j is col[j]
   for (int i = 0; i < M; ++i) row[i] = col[i] = i;
   bool odd = false;
   int rank = M;
@@ -183,7 +184,7 @@ template <typename Scalar, int M>
     const auto [pr, best] = partial_pivot<Scalar, M>(lu, k);
     if (!(best > Scalar(0))) {
       if (k + 1 < M) return false;  // zero (or NaN) pivot before the last
-      break;                                                   // d_M = 0: rank M - 1, no division needed
+      break;                        // d_M = 0: rank M - 1, no division needed
     }
     if (pr != k) {
       lu.row(k).swap(lu.row(pr));

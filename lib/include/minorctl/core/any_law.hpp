@@ -49,7 +49,8 @@ class AnyLaw {
   using Config = LawConfig<Scalar, N>;
 
   // Keeps a reference to the model, which must outlive the law, and one copy of the configuration.
-  AnyLaw(Method method, const Arm& model, const Config& cfg) : method_(method), model_(&model), cfg_(cfg) {}
+  AnyLaw(Method method, const Arm& model, const Config& cfg)
+      : method_(method), model_(&model), cfg_(cfg) {}
   AnyLaw(Method method, const Arm&& model, const Config& cfg) = delete;
 
   Method method() const { return method_; }

@@ -19,23 +19,27 @@ namespace minorctl {
 // What every law reads from the workspace. Each model's Data derives from it and adds its frames.
 template <typename Scalar, int N, int M>
 struct ArmData {
-  Vec<Scalar, M> x = Vec<Scalar, M>::Zero();                // task coordinates (compute_frames)
-  Mat<Scalar, M, N> J = Mat<Scalar, M, N>::Zero();          // dx/dtheta (compute_kinematics)
-  Vec<Scalar, M> jdot_qdot = Vec<Scalar, M>::Zero();        // Jdot dtheta (compute_kinematics)
-  std::array<Mat<Scalar, M, N>, N> dJ{};                    // dJ/dtheta_k (compute_jacobian_partials)
-  Mat<Scalar, N, N> mass = Mat<Scalar, N, N>::Zero();       // M(theta) of Eq. (1) (compute_dynamics)
-  Vec<Scalar, N> bias_Nm = Vec<Scalar, N>::Zero();          // N(theta, dtheta) of Eq. (1) (compute_dynamics)
+  Vec<Scalar, M> x = Vec<Scalar, M>::Zero();           // task coordinates (compute_frames)
+  Mat<Scalar, M, N> J = Mat<Scalar, M, N>::Zero();     // dx/dtheta (compute_kinematics)
+  Vec<Scalar, M> jdot_qdot = Vec<Scalar, M>::Zero();   // Jdot dtheta (compute_kinematics)
+  std::array<Mat<Scalar, M, N>, N> dJ{};               // dJ/dtheta_k (compute_jacobian_partials)
+  Mat<Scalar, N, N> mass = Mat<Scalar, N, N>::Zero();  // M(theta) of Eq. (1) (compute_dynamics)
+  Vec<Scalar, N> bias_Nm =
+      Vec<Scalar, N>::Zero();  // N(theta, dtheta) of Eq. (1) (compute_dynamics)
 };
 
 template <typename A>
-concept ArmModel = requires(const A& model, typename A::Data& data, const typename A::JointVector& q,
-                            const typename A::JointVector& dq, const typename A::JointVector& ddq,
-                            const typename A::TaskVector& x_d) {
+concept ArmModel = requires(const A& model, typename A::Data& data,
+                            const typename A::JointVector& q, const typename A::JointVector& dq,
+                            const typename A::JointVector& ddq, const typename A::TaskVector& x_d) {
   typename A::Scalar;
-  requires std::same_as<std::remove_cvref_t<decltype(A::kJoints)>, int>;
-  requires std::same_as<std::remove_cvref_t<decltype(A::kTaskDim)>, int>;
+  requires std::same_as < std::remove_cvref_t<decltype(A::kJoints)>,
+  int > ;
+  requires std::same_as < std::remove_cvref_t<decltype(A::kTaskDim)>,
+  int > ;
   requires A::kJoints > A::kTaskDim;
-  requires std::derived_from<typename A::Data, ArmData<typename A::Scalar, A::kJoints, A::kTaskDim>>;
+  requires std::derived_from<typename A::Data,
+                             ArmData<typename A::Scalar, A::kJoints, A::kTaskDim>>;
   // Joint frames at theta and the task coordinates x(theta).
   { model.compute_frames(data, q) } -> std::same_as<void>;
   // J and Jdot dtheta, from the frames.

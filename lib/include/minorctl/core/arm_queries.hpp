@@ -25,13 +25,15 @@ class ArmQueries {
     return kinematics(q, M::JointVector::Zero()).J;
   }
   template <typename M = Model>
-  std::array<typename M::Jacobian, M::kJoints> jacobian_partials(const typename M::JointVector& q) const {
+  std::array<typename M::Jacobian, M::kJoints> jacobian_partials(
+      const typename M::JointVector& q) const {
     typename M::Data d = kinematics(q, M::JointVector::Zero());
     self().compute_jacobian_partials(d);
     return d.dJ;
   }
   template <typename M = Model>
-  typename M::TaskVector jacobian_dot_qdot(const typename M::JointVector& q, const typename M::JointVector& dq) const {
+  typename M::TaskVector jacobian_dot_qdot(const typename M::JointVector& q,
+                                           const typename M::JointVector& dq) const {
     return kinematics(q, dq).jdot_qdot;
   }
   template <typename M = Model>
@@ -41,7 +43,8 @@ class ArmQueries {
     return d.mass;
   }
   template <typename M = Model>
-  typename M::JointVector bias_torque(const typename M::JointVector& q, const typename M::JointVector& dq) const {
+  typename M::JointVector bias_torque(const typename M::JointVector& q,
+                                      const typename M::JointVector& dq) const {
     typename M::Data d = frames(q);
     self().compute_dynamics(d, dq);
     return d.bias_Nm;
@@ -51,13 +54,15 @@ class ArmQueries {
     return self().gravity_torque(frames(q));
   }
   template <typename M = Model>
-  typename M::JointVector inverse_dynamics(const typename M::JointVector& q, const typename M::JointVector& dq,
+  typename M::JointVector inverse_dynamics(const typename M::JointVector& q,
+                                           const typename M::JointVector& dq,
                                            const typename M::JointVector& ddq) const {
     return self().inverse_dynamics(frames(q), dq, ddq);
   }
   // The task error x_d - x(theta) in the task's own sense.
   template <typename M = Model>
-  typename M::TaskVector task_error(const typename M::JointVector& q, const typename M::TaskVector& x_d) const {
+  typename M::TaskVector task_error(const typename M::JointVector& q,
+                                    const typename M::TaskVector& x_d) const {
     return self().task_error(frames(q), x_d);
   }
 
@@ -70,7 +75,8 @@ class ArmQueries {
     return d;
   }
   template <typename M = Model>
-  typename M::Data kinematics(const typename M::JointVector& q, const typename M::JointVector& dq) const {
+  typename M::Data kinematics(const typename M::JointVector& q,
+                              const typename M::JointVector& dq) const {
     typename M::Data d = frames(q);
     self().compute_kinematics(d, dq);
     return d;

@@ -27,7 +27,8 @@ struct Scenario {
   int sample_count() const { return static_cast<int>(duration_s / law.period_s + Scalar(0.5)) + 1; }
   // The task: the line from the start pose, x(theta^0).
   StraightLineTrajectory<Scalar, M> path() const {
-    return StraightLineTrajectory<Scalar, M>(arm.forward_kinematics(q0_rad), accel_mps2, duration_s);
+    return StraightLineTrajectory<Scalar, M>(arm.forward_kinematics(q0_rad), accel_mps2,
+                                             duration_s);
   }
 };
 

@@ -9,10 +9,12 @@ namespace minorctl {
 
 template <typename Arm>
 typename Arm::JointVector hold_torque(const Arm& arm, const typename Arm::JointVector& q_rad,
-                                      const typename Arm::JointVector& dq_radps, const typename Arm::JointVector& q_hold_rad,
+                                      const typename Arm::JointVector& dq_radps,
+                                      const typename Arm::JointVector& q_hold_rad,
                                       const Gains<typename Arm::Scalar>& joint) {
   using V = typename Arm::JointVector;
-  return arm.mass_matrix(q_rad) * V(joint.kp_per_s2 * (q_hold_rad - q_rad) - joint.kv_per_s * dq_radps) +
+  return arm.mass_matrix(q_rad) *
+             V(joint.kp_per_s2 * (q_hold_rad - q_rad) - joint.kv_per_s * dq_radps) +
          arm.gravity_torque(q_rad);
 }
 

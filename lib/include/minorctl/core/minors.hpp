@@ -41,7 +41,8 @@ Scalar minor_determinant(const Mat<Scalar, M, M>& A) {
 
 // All C(N, M) minors of J, lexicographic; the masked ones are 0.
 template <typename Scalar, int M, int N>
-Vec<Scalar, binomial(N, M)> minors(const Mat<Scalar, M, N>& J, const MinorMask<N, M>& mask = MinorMask<N, M>::all()) {
+Vec<Scalar, binomial(N, M)> minors(const Mat<Scalar, M, N>& J,
+                                   const MinorMask<N, M>& mask = MinorMask<N, M>::all()) {
   using S = Subsets<N, M>;
   Vec<Scalar, S::kCount> d;
   for (int c = 0; c < S::kCount; ++c) {
@@ -118,9 +119,9 @@ Scalar minor_measure(const Vec<Scalar, P>& d) {
 
 template <typename Scalar, int N, int P>
 struct MinorMeasure {
-  Vec<Scalar, P> minors;        // Delta_c, lexicographic subsets; masked ones 0
-  Scalar measure = 0;           // H of Eq. (7) over the kept minors
-  Vec<Scalar, N> gradient;      // dH/dtheta (guarded, see minor_measure_with_gradient)
+  Vec<Scalar, P> minors;    // Delta_c, lexicographic subsets; masked ones 0
+  Scalar measure = 0;       // H of Eq. (7) over the kept minors
+  Vec<Scalar, N> gradient;  // dH/dtheta (guarded, see minor_measure_with_gradient)
   // d log H / d theta (guarded the same way): (1/p) sum_c Delta_c grad Delta_c / (Delta_c^2 + eps^2).
   // Unlike dH/dtheta it does not change when a task row of J is rescaled (a unit, the arm's size):
   // that multiplies every minor by the same factor, which log H turns into a constant.
@@ -141,7 +142,8 @@ struct KnownRightInverse {
 // false if J J^T is not positive definite. Its own call, so that its temporaries are not on the
 // stack when the caller already has a right inverse.
 template <typename Scalar, int M, int N>
-[[gnu::noinline]] bool cholesky_right_inverse(const Mat<Scalar, M, N>& J, Mat<Scalar, N, M>& R, Scalar& kappa2) {
+[[gnu::noinline]] bool cholesky_right_inverse(const Mat<Scalar, M, N>& J, Mat<Scalar, N, M>& R,
+                                              Scalar& kappa2) {
   Mat<Scalar, M, M> L;
   if (!cholesky<Scalar, M>(Mat<Scalar, M, M>(J * J.transpose()), L)) return false;
   const Mat<Scalar, M, M> L_inv = lower_triangular_inverse<Scalar, M>(L);
@@ -197,8 +199,10 @@ bool one_redundancy_weights(const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& om
 // The per-minor route to W: each kept minor's determinant (into minors) and adjugate, weighted.
 // Its own call, so that its adjugate temporaries are not on the stack of the one-redundancy route.
 template <typename Scalar, int M, int N>
-[[gnu::noinline]] void per_minor_weights(const Mat<Scalar, M, N>& J, Scalar eps2, const MinorMask<N, M>& mask,
-                                         Vec<Scalar, binomial(N, M)>& minors, Mat<Scalar, M, N>& W) {
+[[gnu::noinline]] void per_minor_weights(const Mat<Scalar, M, N>& J, Scalar eps2,
+                                         const MinorMask<N, M>& mask,
+                                         Vec<Scalar, binomial(N, M)>& minors,
+                                         Mat<Scalar, M, N>& W) {
   using S = Subsets<N, M>;
   W.setZero();
   for (int c = 0; c < S::kCount; ++c) {
@@ -218,15 +222,17 @@ template <typename Scalar, int M, int N>
 // eps, the usual case), (1 + u)^a with a = 1/(2p) is taken to second order, whose error
 // a(1-a)(2-a)/6 u^3 <= u^3/16 is below the rounding unit; this spares a log and an exp per step.
 template <typename Scalar>
-Scalar guarded_gradient_scale(const ScaledProduct<Scalar>& product, const ScaledProduct<Scalar>& product_reg,
-                              Scalar measure, int p) {
+Scalar guarded_gradient_scale(const ScaledProduct<Scalar>& product,
+                              const ScaledProduct<Scalar>& product_reg, Scalar measure, int p) {
   using std::exp;
-  constexpr Scalar kSeriesLimit = Scalar(1) / Scalar(1ull << (std::numeric_limits<Scalar>::digits / 3));
+  constexpr Scalar kSeriesLimit =
+      Scalar(1) / Scalar(1ull << (std::numeric_limits<Scalar>::digits / 3));
   if (!product.is_zero()) {
     const Scalar u = product_reg.ratio_to_square_of(product) - Scalar(1);
     if (u <= kSeriesLimit) {  // false for NaN
       const Scalar a = Scalar(1) / Scalar(2 * p);
-      return measure * (Scalar(1) + a * u * (Scalar(1) + Scalar(0.5) * (a - Scalar(1)) * u)) / Scalar(p);
+      return measure * (Scalar(1) + a * u * (Scalar(1) + Scalar(0.5) * (a - Scalar(1)) * u)) /
+             Scalar(p);
     }
   }
   return exp(product_reg.log_abs() / Scalar(2 * p)) / Scalar(p);
@@ -244,8 +250,9 @@ Scalar guarded_gradient_scale(const ScaledProduct<Scalar>& product, const Scaled
 // product <W, dJ/dtheta_k> (N M^2 operations in all instead of N p M^2).
 template <typename Scalar, int M, int N>
 MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
-    const Mat<Scalar, M, N>& J, const std::array<Mat<Scalar, M, N>, static_cast<std::size_t>(N)>& dJ,
-    Scalar eps, const MinorMask<N, M>& mask = MinorMask<N, M>::all(),
+    const Mat<Scalar, M, N>& J,
+    const std::array<Mat<Scalar, M, N>, static_cast<std::size_t>(N)>& dJ, Scalar eps,
+    const MinorMask<N, M>& mask = MinorMask<N, M>::all(),
     const KnownRightInverse<Scalar, M, N>& known = {}) {
   using std::abs;
   using S = Subsets<N, M>;
@@ -276,7 +283,8 @@ MinorMeasure<Scalar, N, binomial(N, M)> minor_measure_with_gradient(
     const Scalar det = out.minors[c];
     product.multiply(det);
     product_reg.multiply(det * det + eps2);
-    out.smallest_abs_minor = (p == 0 || abs(det) < out.smallest_abs_minor) ? abs(det) : out.smallest_abs_minor;
+    out.smallest_abs_minor =
+        (p == 0 || abs(det) < out.smallest_abs_minor) ? abs(det) : out.smallest_abs_minor;
     ++p;
   }
   if (p == 0) {

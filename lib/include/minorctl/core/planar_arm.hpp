@@ -30,8 +30,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
  public:
   static_assert(N >= 3, "a planar positioning arm is redundant from N = 3 joints on");
   using Types = ArmTypes<ScalarT, N, 2>;
-  using typename Types::Scalar;
   using typename Types::JointVector;
+  using typename Types::Scalar;
   using typename Types::TaskVector;
   using Link = PlanarLink<Scalar>;
   using V2 = Vec<Scalar, 2>;
@@ -51,7 +51,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
   std::array<Scalar, 2> gravity_mps2{Scalar(0), Scalar(-9.81)};
 
   // Identical uniform thin rods (inertia m l^2 / 12 about the centre), the paper's model.
-  static constexpr PlanarArm uniform_rods(Scalar length_m, Scalar mass_kg, Scalar gravity_mps2_down) {
+  static constexpr PlanarArm uniform_rods(Scalar length_m, Scalar mass_kg,
+                                          Scalar gravity_mps2_down) {
     PlanarArm arm;
     for (auto& link : arm.links) {
       link.length_m = length_m;
@@ -129,7 +130,7 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
       const Scalar m = links[i].mass_kg;
       Mat<Scalar, 3, 3> I;
       I << links[i].inertia_kgm2 + m * c.squaredNorm(), -m * c.y(), m * c.x(),  //
-          -m * c.y(), m, Scalar(0),                                            //
+          -m * c.y(), m, Scalar(0),                                             //
           m * c.x(), Scalar(0), m;
       Ic[i] = I;
     }
@@ -147,8 +148,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
   // tau = M(theta) ddtheta + N(theta, dtheta) by the recursive Newton-Euler algorithm in the base
   // frame. Gravity enters as an upward acceleration -g of the base.
   JointVector inverse_dynamics(const Data& d, const JointVector& dq, const JointVector& ddq) const {
-    std::array<V2, N> ac;             // acceleration of centre of mass i
-    std::array<Scalar, N> alpha;      // angular acceleration of link i
+    std::array<V2, N> ac;                      // acceleration of centre of mass i
+    std::array<Scalar, N> alpha;               // angular acceleration of link i
     V2 a(-gravity_mps2[0], -gravity_mps2[1]);  // acceleration of joint i
     Scalar omega = 0;
     Scalar dot_omega = 0;
@@ -164,7 +165,8 @@ class PlanarArm : public ArmTypes<ScalarT, N, 2>, public ArmQueries<PlanarArm<N,
     Scalar n_next = 0;
     for (int i = N - 1; i >= 0; --i) {
       const V2 ma = links[i].mass_kg * ac[i];
-      const Scalar n = links[i].inertia_kgm2 * alpha[i] + cross(d.r[i], ma) + cross(d.L[i], f_next) + n_next;
+      const Scalar n =
+          links[i].inertia_kgm2 * alpha[i] + cross(d.r[i], ma) + cross(d.L[i], f_next) + n_next;
       f_next = ma + f_next;
       n_next = n;
       tau[i] = n;

@@ -95,7 +95,7 @@ PseudoInverse<Scalar, M, N> pseudo_inverse(const Mat<Scalar, M, N>& J,
       out.sigma_min = b.bound;
       // Dense fixed-size products: Eigen's triangular kernels are slower at this size.
       const Mat<Scalar, M, N> Y = b.L_inv * J;  // L^-1 J
-      out.matrix = Y.transpose() * b.L_inv;    // J^T L^-T L^-1 = J^T G^-1
+      out.matrix = Y.transpose() * b.L_inv;     // J^T L^-T L^-1 = J^T G^-1
       return out;
     }
   }

@@ -22,8 +22,10 @@ struct JointState {
 // ddtheta at (theta, dtheta) under tau, with the braked joints held. data is the workspace.
 template <ArmModel Arm>
 typename Arm::JointVector forward_dynamics(const Arm& model, typename Arm::Data& data,
-                                           const typename Arm::JointVector& q, const typename Arm::JointVector& dq,
-                                           const typename Arm::JointVector& tau_Nm, unsigned braked_mask = 0) {
+                                           const typename Arm::JointVector& q,
+                                           const typename Arm::JointVector& dq,
+                                           const typename Arm::JointVector& tau_Nm,
+                                           unsigned braked_mask = 0) {
   model.compute_frames(data, q);
   model.compute_dynamics(data, dq);
   typename Arm::JointVector rhs = tau_Nm - data.bias_Nm;
@@ -44,7 +46,8 @@ typename Arm::JointVector forward_dynamics(const Arm& model, typename Arm::Data&
 template <ArmModel Arm>
 typename Arm::JointVector forward_dynamics(const Arm& model, const typename Arm::JointVector& q,
                                            const typename Arm::JointVector& dq,
-                                           const typename Arm::JointVector& tau_Nm, unsigned braked_mask = 0) {
+                                           const typename Arm::JointVector& tau_Nm,
+                                           unsigned braked_mask = 0) {
   typename Arm::Data data;
   return forward_dynamics(model, data, q, dq, tau_Nm, braked_mask);
 }
@@ -52,13 +55,16 @@ typename Arm::JointVector forward_dynamics(const Arm& model, const typename Arm:
 // One RK4 step of dt_s; the braked joints start (and stay) at zero velocity.
 template <ArmModel Arm>
 JointState<Arm> rk4_step(const Arm& model, typename Arm::Data& data, JointState<Arm> s,
-                         const typename Arm::JointVector& tau_Nm, typename Arm::Scalar dt_s, unsigned braked_mask = 0) {
+                         const typename Arm::JointVector& tau_Nm, typename Arm::Scalar dt_s,
+                         unsigned braked_mask = 0) {
   using V = typename Arm::JointVector;
   using S = typename Arm::Scalar;
   for (int j = 0; j < Arm::kJoints; ++j) {
     if ((braked_mask >> j) & 1u) s.dq_radps[j] = 0;
   }
-  auto f = [&](const V& q, const V& dq) { return forward_dynamics(model, data, q, dq, tau_Nm, braked_mask); };
+  auto f = [&](const V& q, const V& dq) {
+    return forward_dynamics(model, data, q, dq, tau_Nm, braked_mask);
+  };
   const V k1q = s.dq_radps;
   const V k1v = f(s.q_rad, s.dq_radps);
   const V k2q = s.dq_radps + S(0.5) * dt_s * k1v;
@@ -75,8 +81,9 @@ JointState<Arm> rk4_step(const Arm& model, typename Arm::Data& data, JointState<
 
 // The same with a workspace of its own, for one-off calls.
 template <ArmModel Arm>
-JointState<Arm> rk4_step(const Arm& model, const JointState<Arm>& s, const typename Arm::JointVector& tau_Nm,
-                         typename Arm::Scalar dt_s, unsigned braked_mask = 0) {
+JointState<Arm> rk4_step(const Arm& model, const JointState<Arm>& s,
+                         const typename Arm::JointVector& tau_Nm, typename Arm::Scalar dt_s,
+                         unsigned braked_mask = 0) {
   typename Arm::Data data;
   return rk4_step(model, data, s, tau_Nm, dt_s, braked_mask);
 }

@@ -26,9 +26,9 @@ struct RunRow {
   Vec<double, N> dq_radps = Vec<double, N>::Zero();
   Vec<double, N> tau_Nm = Vec<double, N>::Zero();
   Vec<double, kMinors> minors = Vec<double, kMinors>::Zero();  // masked ones 0
-  double measure = 0;        // H of Eq. (7) over the kept minors
-  double task_err_m = 0;     // |p_d - p|
-  double orient_err_rad = 0; // |log(R_d R^T)| (pose task only)
+  double measure = 0;                                          // H of Eq. (7) over the kept minors
+  double task_err_m = 0;                                       // |p_d - p|
+  double orient_err_rad = 0;                                   // |log(R_d R^T)| (pose task only)
   // Spatial arms: the joint origins and the tool point, base frame (for the plots).
   std::array<Vec<double, 3>, N> joint_m{};
   Vec<double, 3> tool_m = Vec<double, 3>::Zero();
@@ -42,7 +42,8 @@ RunRow<Arm::kJoints, Arm::kTaskDim> make_row(const Arm& arm, typename Arm::Data&
                                              const typename Arm::JointVector& q_rad,
                                              const typename Arm::JointVector& dq_radps,
                                              const typename Arm::JointVector& tau_Nm,
-                                             const typename Arm::TaskVector& x_d, StepStatus status) {
+                                             const typename Arm::TaskVector& x_d,
+                                             StepStatus status) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   RunRow<N, M> row;
@@ -68,7 +69,8 @@ RunRow<Arm::kJoints, Arm::kTaskDim> make_row(const Arm& arm, typename Arm::Data&
 template <int N, int M = 2>
 struct RunSummary {
   static constexpr int kMinors = binomial(N, M);
-  MinorMask<N, M> mask = MinorMask<N, M>::all();  // the minors watched (a masked one is 0 throughout)
+  MinorMask<N, M> mask =
+      MinorMask<N, M>::all();  // the minors watched (a masked one is 0 throughout)
   int samples = 0;
   double peak_tau_norm_Nm = 0;
   double sum_tau_norm2 = 0;

@@ -12,10 +12,10 @@ namespace minorctl {
 // Ordered by severity: a step reports the most severe condition it met.
 enum class StepStatus : std::uint8_t {
   kOk = 0,
-  kNearSingular = 1,     // sigma_min(J) below the threshold: damped pseudoinverse used
-  kTorqueSaturated = 2,  // at least one joint clamped to its torque limit (see saturated_mask)
-  kNumericalFailure = 3, // the law produced a non-finite value: torque is zero
-  kInvalidInput = 4,     // NaN/Inf in the measured or desired state: torque is zero
+  kNearSingular = 1,      // sigma_min(J) below the threshold: damped pseudoinverse used
+  kTorqueSaturated = 2,   // at least one joint clamped to its torque limit (see saturated_mask)
+  kNumericalFailure = 3,  // the law produced a non-finite value: torque is zero
+  kInvalidInput = 4,      // NaN/Inf in the measured or desired state: torque is zero
 };
 
 // A fault means the torque is a safe default (zero), not the law's: the caller must stop.
@@ -43,9 +43,9 @@ struct TaskTarget {
 
 template <typename Scalar, int N, int M>
 struct StepInput {
-  Vec<Scalar, N> q_rad = Vec<Scalar, N>::Zero();       // measured theta^i
-  Vec<Scalar, N> dq_radps = Vec<Scalar, N>::Zero();    // measured dtheta^i
-  TaskTarget<Scalar, M> target{};                      // x_d, dx_d, ddx_d at t_i
+  Vec<Scalar, N> q_rad = Vec<Scalar, N>::Zero();     // measured theta^i
+  Vec<Scalar, N> dq_radps = Vec<Scalar, N>::Zero();  // measured dtheta^i
+  TaskTarget<Scalar, M> target{};                    // x_d, dx_d, ddx_d at t_i
 };
 
 template <typename Scalar, int N>
@@ -54,10 +54,10 @@ struct StepOutput {
   StepStatus status = StepStatus::kOk;
   // Diagnostics.
   Vec<Scalar, N> ddq_command_radps2 = Vec<Scalar, N>::Zero();  // the commanded joint acceleration
-  Scalar sigma_min = 0;           // smallest singular value of J at the measured state (for M >= 4 above
-                                  // the threshold possibly a lower bound, pseudoinverse.hpp)
+  Scalar sigma_min = 0;  // smallest singular value of J at the measured state (for M >= 4 above
+                         // the threshold possibly a lower bound, pseudoinverse.hpp)
   std::uint32_t saturated_mask = 0;  // bit j set: joint j was clamped
-  int rdc_subset = -1;            // RDC only: index of the winning joint subset
+  int rdc_subset = -1;               // RDC only: index of the winning joint subset
 };
 
 // Diagonal PD gains, the same for every coordinate.
@@ -72,19 +72,21 @@ struct Gains {
 // the task's units (a pose task mixes m and rad). The other two forms do not change when a task
 // row is rescaled (docs/results.md, "Beyond the paper's line").
 enum class NullSpaceForm : std::uint8_t {
-  kMeasure = 0,      // kappa P grad H, Eq. (6) as the paper writes it (the default)
-  kLogMeasure = 1,   // kappa P grad log H, kappa in 1/s; grows as a minor nears zero (up to the guard)
-  kSpeedScaled = 2,  // kappa |J^+ dx_d| P grad H / |P grad H|: a null-space speed of kappa times the
-                     // minimum-norm joint speed along the ascent of H; kappa without unit
+  kMeasure = 0,  // kappa P grad H, Eq. (6) as the paper writes it (the default)
+  kLogMeasure =
+      1,  // kappa P grad log H, kappa in 1/s; grows as a minor nears zero (up to the guard)
+  kSpeedScaled =
+      2,  // kappa |J^+ dx_d| P grad H / |P grad H|: a null-space speed of kappa times the
+          // minimum-norm joint speed along the ascent of H; kappa without unit
 };
 
 template <typename Scalar, int N>
 struct LawConfig {
-  Scalar period_s = Scalar(0.002);     // Delta t of Eqs. (8) and (9)
-  Scalar kappa = Scalar(0.001);        // null-space gain of Eq. (6)
+  Scalar period_s = Scalar(0.002);  // Delta t of Eqs. (8) and (9)
+  Scalar kappa = Scalar(0.001);     // null-space gain of Eq. (6)
   NullSpaceForm null_space = NullSpaceForm::kMeasure;
-  Gains<Scalar> task{};                // K_p, K_v of Eqs. (3) and (5)
-  Gains<Scalar> joint{};               // K'_p, K'_v of Eq. (10)
+  Gains<Scalar> task{};   // K_p, K_v of Eqs. (3) and (5)
+  Gains<Scalar> joint{};  // K'_p, K'_v of Eq. (10)
   // Closed-loop (CLIK) task correction added to dx_d in Eq. (6): dx_d + clik_gain (x_d - x).
   // Off (0) by default: the paper's Eq. (6) is open loop.
   Scalar clik_gain_per_s = Scalar(0);
@@ -93,7 +95,8 @@ struct LawConfig {
   DampingConfig<Scalar> damping{};
   // Per-joint torque limits; off by default so the paper's experiment is unchanged.
   bool limit_torque = false;
-  Vec<Scalar, N> torque_limit_Nm = Vec<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
+  Vec<Scalar, N> torque_limit_Nm =
+      Vec<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
 };
 
 }  // namespace minorctl

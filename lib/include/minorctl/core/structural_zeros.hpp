@@ -40,12 +40,14 @@ Vec<double, MinorMask<Arm::kJoints, Arm::kTaskDim>::kCount> largest_minor_ratios
   for (int pose = 0; pose < opt.poses; ++pose) {
     typename Arm::JointVector q;
     for (int j = 0; j < N; ++j) {
-      q[j] = static_cast<typename Arm::Scalar>(opt.q_lo_rad + (opt.q_hi_rad - opt.q_lo_rad) * uniform());
+      q[j] = static_cast<typename Arm::Scalar>(opt.q_lo_rad +
+                                               (opt.q_hi_rad - opt.q_lo_rad) * uniform());
     }
     model.compute_frames(data, q);
     model.compute_kinematics(data, Arm::JointVector::Zero());
     double largest_column = 0.0;
-    for (int j = 0; j < N; ++j) largest_column = std::max(largest_column, static_cast<double>(data.J.col(j).norm()));
+    for (int j = 0; j < N; ++j)
+      largest_column = std::max(largest_column, static_cast<double>(data.J.col(j).norm()));
     const double bound = std::pow(largest_column, M);
     for (int c = 0; c < S::kCount; ++c) {
       const auto A = sub_jacobian(data.J, S::kAll[c]);
@@ -59,7 +61,8 @@ Vec<double, MinorMask<Arm::kJoints, Arm::kTaskDim>::kCount> largest_minor_ratios
 
 // The mask that keeps every minor except the structurally zero ones.
 template <ArmModel Arm>
-MinorMask<Arm::kJoints, Arm::kTaskDim> find_structural_zeros(const Arm& model, const StructuralZeroOptions& opt = {}) {
+MinorMask<Arm::kJoints, Arm::kTaskDim> find_structural_zeros(
+    const Arm& model, const StructuralZeroOptions& opt = {}) {
   const auto largest = largest_minor_ratios(model, opt);
   MinorMask<Arm::kJoints, Arm::kTaskDim> mask = MinorMask<Arm::kJoints, Arm::kTaskDim>::all();
   for (int c = 0; c < mask.kCount; ++c) mask.kept[c] = largest[c] > opt.ratio_threshold;

@@ -21,7 +21,8 @@
 #include <Eigen/Eigenvalues>
 
 #if !EIGEN_VERSION_AT_LEAST(3, 4, 0) || EIGEN_VERSION_AT_LEAST(3, 4, 90)
-#error "symmetric_eigen.hpp mirrors Eigen 3.4's SelfAdjointEigenSolver::compute(): check it against this Eigen"
+#error \
+    "symmetric_eigen.hpp mirrors Eigen 3.4's SelfAdjointEigenSolver::compute(): check it against this Eigen"
 #endif
 
 namespace minorctl {
@@ -35,7 +36,8 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
   static_assert(kSize != Eigen::Dynamic && kSize == MatrixType::ColsAtCompileTime,
                 "fixed-size square matrices only: a dynamic size allocates anyway");
   static_assert(!Eigen::NumTraits<Scalar>::IsComplex, "real matrices only");
-  static_assert(!(MatrixType::Flags & Eigen::RowMajorBit), "column-major storage (the kernel call below)");
+  static_assert(!(MatrixType::Flags & Eigen::RowMajorBit),
+                "column-major storage (the kernel call below)");
 
  public:
   FixedSelfAdjointEigenSolver() = default;
@@ -55,7 +57,8 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
     eigen_assert(matrix.cols() == matrix.rows());
     eigen_assert((options & ~(Eigen::EigVecMask | Eigen::GenEigMask)) == 0 &&
                  (options & Eigen::EigVecMask) != Eigen::EigVecMask && "invalid option parameter");
-    const bool computeEigenvectors = (options & Eigen::ComputeEigenvectors) == Eigen::ComputeEigenvectors;
+    const bool computeEigenvectors =
+        (options & Eigen::ComputeEigenvectors) == Eigen::ComputeEigenvectors;
     const Eigen::Index n = matrix.cols();
     this->m_eivalues.resize(n, 1);
 
@@ -81,8 +84,8 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
     this->m_hcoeffs.resize(n - 1);
     tridiagonalize(mat, diag, this->m_subdiag, this->m_hcoeffs, computeEigenvectors);
 
-    this->m_info = Eigen::internal::computeFromTridiagonal_impl(diag, this->m_subdiag, Base::m_maxIterations,
-                                                                computeEigenvectors, this->m_eivec);
+    this->m_info = Eigen::internal::computeFromTridiagonal_impl(
+        diag, this->m_subdiag, Base::m_maxIterations, computeEigenvectors, this->m_eivec);
 
     // scale back the eigen values
     this->m_eivalues *= scale;
@@ -136,14 +139,15 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
       dest.setZero();
       auto corner = matA.bottomRightCorner(remainingSize, remainingSize);
       const auto v = matA.col(i).tail(remainingSize);
-      Eigen::internal::selfadjoint_matrix_vector_product<Scalar, Index, Eigen::ColMajor, Eigen::Lower, false,
-                                                         false>::run(remainingSize, &corner.coeffRef(0, 0),
-                                                                     corner.outerStride(), v.data(), dest.data(),
-                                                                     Scalar(1) * Scalar(1) * (conj(h) * Scalar(1)));
+      Eigen::internal::selfadjoint_matrix_vector_product<
+          Scalar, Index, Eigen::ColMajor, Eigen::Lower, false,
+          false>::run(remainingSize, &corner.coeffRef(0, 0), corner.outerStride(), v.data(),
+                      dest.data(), Scalar(1) * Scalar(1) * (conj(h) * Scalar(1)));
 
-      hCoeffs.tail(n - i - 1) += (conj(h) * RealScalar(-0.5) *
-                                  (hCoeffs.tail(remainingSize).dot(matA.col(i).tail(remainingSize)))) *
-                                 matA.col(i).tail(n - i - 1);
+      hCoeffs.tail(n - i - 1) +=
+          (conj(h) * RealScalar(-0.5) *
+           (hCoeffs.tail(remainingSize).dot(matA.col(i).tail(remainingSize)))) *
+          matA.col(i).tail(n - i - 1);
 
       matA.bottomRightCorner(remainingSize, remainingSize)
           .template selfadjointView<Eigen::Lower>()
@@ -172,7 +176,8 @@ class FixedSelfAdjointEigenSolver : public Eigen::SelfAdjointEigenSolver<MatrixT
       const Index cornerSize = rows - k - kShift;
       // essentialVector(k): hseq_side_dependent_impl<..., OnTheLeft>, the same Block type
       const Index start = k + 1 + kShift;
-      const Eigen::Block<const MatrixType, Eigen::Dynamic, 1> essential(dst, start, k, rows - start, 1);
+      const Eigen::Block<const MatrixType, Eigen::Dynamic, 1> essential(dst, start, k, rows - start,
+                                                                        1);
       dst.bottomRightCorner(cornerSize, cornerSize)
           .applyHouseholderOnTheLeft(essential, coeffs.coeff(k), workspace.data());
       // clear the off diagonal vector

@@ -7,9 +7,10 @@
 namespace minorctl {
 
 template <typename Scalar, int N, int M>
-Vec<Scalar, M> task_acceleration_command(const TaskTarget<Scalar, M>& target, const Vec<Scalar, M>& error,
-                                         const Mat<Scalar, M, N>& J, const Vec<Scalar, N>& dq,
-                                         const Vec<Scalar, M>& jdot_qdot, const Gains<Scalar>& gains) {
+Vec<Scalar, M> task_acceleration_command(const TaskTarget<Scalar, M>& target,
+                                         const Vec<Scalar, M>& error, const Mat<Scalar, M, N>& J,
+                                         const Vec<Scalar, N>& dq, const Vec<Scalar, M>& jdot_qdot,
+                                         const Gains<Scalar>& gains) {
   const Vec<Scalar, M> de = target.velocity_mps - J * dq;
   return target.acceleration_mps2 + gains.kv_per_s * de + gains.kp_per_s2 * error - jdot_qdot;
 }
@@ -19,12 +20,14 @@ Vec<Scalar, M> task_acceleration_command(const TaskTarget<Scalar, M>& target, co
 template <ArmModel Arm>
 Vec<typename Arm::Scalar, Arm::kTaskDim> baseline_terms(
     const Arm& model, typename Arm::Data& data,
-    const StepInput<typename Arm::Scalar, Arm::kJoints, Arm::kTaskDim>& in, const Gains<typename Arm::Scalar>& task_gains) {
+    const StepInput<typename Arm::Scalar, Arm::kJoints, Arm::kTaskDim>& in,
+    const Gains<typename Arm::Scalar>& task_gains) {
   model.compute_frames(data, in.q_rad);
   model.compute_kinematics(data, in.dq_radps);
   model.compute_dynamics(data, in.dq_radps);
   return task_acceleration_command<typename Arm::Scalar, Arm::kJoints, Arm::kTaskDim>(
-      in.target, model.task_error(data, in.target.position_m), data.J, in.dq_radps, data.jdot_qdot, task_gains);
+      in.target, model.task_error(data, in.target.position_m), data.J, in.dq_radps, data.jdot_qdot,
+      task_gains);
 }
 
 }  // namespace minorctl

@@ -9,7 +9,8 @@ namespace minorctl {
 template <typename Scalar, int M>
 class StraightLineTrajectory {
  public:
-  StraightLineTrajectory(const Vec<Scalar, M>& start_m, const Vec<Scalar, M>& acceleration_mps2, Scalar duration_s)
+  StraightLineTrajectory(const Vec<Scalar, M>& start_m, const Vec<Scalar, M>& acceleration_mps2,
+                         Scalar duration_s)
       : start_m_(start_m), accel_mps2_(acceleration_mps2), duration_s_(duration_s) {}
 
   TaskTarget<Scalar, M> at(Scalar t_s) const {
@@ -23,7 +24,8 @@ class StraightLineTrajectory {
       x.acceleration_mps2 = accel_mps2_;
     } else if (t_s < duration_s_) {
       const Scalar u = t_s - half;
-      x.position_m = start_m_ + (Scalar(0.5) * half * half + half * u - Scalar(0.5) * u * u) * accel_mps2_;
+      x.position_m =
+          start_m_ + (Scalar(0.5) * half * half + half * u - Scalar(0.5) * u * u) * accel_mps2_;
       x.velocity_mps = (half - u) * accel_mps2_;
       x.acceleration_mps2 = -accel_mps2_;
     } else {
@@ -32,7 +34,9 @@ class StraightLineTrajectory {
     return x;
   }
 
-  Vec<Scalar, M> end_m() const { return start_m_ + (duration_s_ * duration_s_ / Scalar(4)) * accel_mps2_; }
+  Vec<Scalar, M> end_m() const {
+    return start_m_ + (duration_s_ * duration_s_ / Scalar(4)) * accel_mps2_;
+  }
   Scalar duration_s() const { return duration_s_; }
   const Vec<Scalar, M>& start_m() const { return start_m_; }
   const Vec<Scalar, M>& acceleration_mps2() const { return accel_mps2_; }
@@ -50,7 +54,9 @@ template <typename Scalar, int M>
 class BackAndForthTrajectory {
  public:
   BackAndForthTrajectory(const StraightLineTrajectory<Scalar, M>& forth, int passes)
-      : forth_(forth), back_(forth.end_m(), -forth.acceleration_mps2(), forth.duration_s()), passes_(passes < 1 ? 1 : passes) {}
+      : forth_(forth),
+        back_(forth.end_m(), -forth.acceleration_mps2(), forth.duration_s()),
+        passes_(passes < 1 ? 1 : passes) {}
 
   TaskTarget<Scalar, M> at(Scalar t_s) const {
     const Scalar T = forth_.duration_s();

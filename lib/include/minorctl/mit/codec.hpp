@@ -78,7 +78,8 @@ struct RawCommand {
 
 // Which fields clamp_command() changed, a bit each.
 namespace clamp_bit {
-inline constexpr std::uint8_t kP = 1u << 0, kV = 1u << 1, kKp = 1u << 2, kKd = 1u << 3, kT = 1u << 4;
+inline constexpr std::uint8_t kP = 1u << 0, kV = 1u << 1, kKp = 1u << 2, kKd = 1u << 3,
+                              kT = 1u << 4;
 }
 
 // The payload of a raw command (fields above their width are wrapped, as the firmware's packer).
@@ -92,18 +93,23 @@ constexpr can::Payload pack_command(const RawCommand& c) {
   return d;
 }
 constexpr RawCommand unpack_command(const can::Payload& d) {
-  return RawCommand{static_cast<std::uint16_t>(can::get_be<0, 16>(d)), static_cast<std::uint16_t>(can::get_be<16, 12>(d)),
-                    static_cast<std::uint16_t>(can::get_be<28, 12>(d)), static_cast<std::uint16_t>(can::get_be<40, 12>(d)),
+  return RawCommand{static_cast<std::uint16_t>(can::get_be<0, 16>(d)),
+                    static_cast<std::uint16_t>(can::get_be<16, 12>(d)),
+                    static_cast<std::uint16_t>(can::get_be<28, 12>(d)),
+                    static_cast<std::uint16_t>(can::get_be<40, 12>(d)),
                     static_cast<std::uint16_t>(can::get_be<52, 12>(d))};
 }
 
 // The host's clamp before encoding (the firmware does not clamp). NaN or infinity is refused
 // (kNotFinite): a clamp cannot say what was meant. clamped: clamp_bit of each field changed.
-constexpr Status clamp_command(const Command& in, const Ranges& r, Command& out, std::uint8_t& clamped) {
+constexpr Status clamp_command(const Command& in, const Ranges& r, Command& out,
+                               std::uint8_t& clamped) {
   if (validate(r) != Status::kOk) return Status::kBadRanges;
-  const float v[5] = {in.p_des_rad, in.v_des_radps, in.kp_Nm_per_rad, in.kd_Nm_s_per_rad, in.t_ff_Nm};
+  const float v[5] = {in.p_des_rad, in.v_des_radps, in.kp_Nm_per_rad, in.kd_Nm_s_per_rad,
+                      in.t_ff_Nm};
   const float lo[5] = {-r.p_max_rad, -r.v_max_radps, kKpMin, kKdMin, -r.t_max_Nm};
-  const float hi[5] = {r.p_max_rad, r.v_max_radps, r.kp_max_Nm_per_rad, r.kd_max_Nm_s_per_rad, r.t_max_Nm};
+  const float hi[5] = {r.p_max_rad, r.v_max_radps, r.kp_max_Nm_per_rad, r.kd_max_Nm_s_per_rad,
+                       r.t_max_Nm};
   float c[5] = {};
   std::uint8_t mask = 0;
   for (int i = 0; i < 5; ++i) {
@@ -134,7 +140,8 @@ constexpr Status encode_command_raw(std::uint8_t motor_id, const RawCommand& c, 
 }
 
 // A command within the ranges (clamp first); quantised by float_to_uint (truncation).
-constexpr Status encode_command(std::uint8_t motor_id, const Command& c, const Ranges& r, can::Frame& out) {
+constexpr Status encode_command(std::uint8_t motor_id, const Command& c, const Ranges& r,
+                                can::Frame& out) {
   if (validate(r) != Status::kOk) return Status::kBadRanges;
   if (!valid_motor_id(motor_id)) return Status::kWrongId;
   Command clamped{};
@@ -143,10 +150,13 @@ constexpr Status encode_command(std::uint8_t motor_id, const Command& c, const R
   if (s != Status::kOk) return s;
   if (mask != 0) return Status::kOutOfRange;
   const RawCommand raw{
-      wire_bits(float_to_uint(c.p_des_rad, -r.p_max_rad, r.p_max_rad, kPositionBits), kPositionBits),
-      wire_bits(float_to_uint(c.v_des_radps, -r.v_max_radps, r.v_max_radps, kVelocityBits), kVelocityBits),
+      wire_bits(float_to_uint(c.p_des_rad, -r.p_max_rad, r.p_max_rad, kPositionBits),
+                kPositionBits),
+      wire_bits(float_to_uint(c.v_des_radps, -r.v_max_radps, r.v_max_radps, kVelocityBits),
+                kVelocityBits),
       wire_bits(float_to_uint(c.kp_Nm_per_rad, kKpMin, r.kp_max_Nm_per_rad, kGainBits), kGainBits),
-      wire_bits(float_to_uint(c.kd_Nm_s_per_rad, kKdMin, r.kd_max_Nm_s_per_rad, kGainBits), kGainBits),
+      wire_bits(float_to_uint(c.kd_Nm_s_per_rad, kKdMin, r.kd_max_Nm_s_per_rad, kGainBits),
+                kGainBits),
       wire_bits(float_to_uint(c.t_ff_Nm, -r.t_max_Nm, r.t_max_Nm, kTorqueBits), kTorqueBits)};
   return encode_command_raw(motor_id, raw, out);
 }
@@ -168,7 +178,8 @@ constexpr Command to_command(const RawCommand& c, const Ranges& r) {
                  uint_to_float(c.t, -r.t_max_Nm, r.t_max_Nm, kTorqueBits)};
 }
 
-constexpr Status decode_command(const can::Frame& f, std::uint8_t motor_id, const Ranges& r, Command& out) {
+constexpr Status decode_command(const can::Frame& f, std::uint8_t motor_id, const Ranges& r,
+                                Command& out) {
   if (validate(r) != Status::kOk) return Status::kBadRanges;
   RawCommand raw{};
   const Status s = decode_command_raw(f, motor_id, raw);
@@ -179,7 +190,11 @@ constexpr Status decode_command(const can::Frame& f, std::uint8_t motor_id, cons
 
 // --- special frames -----------------------------------------------------------------------------
 
-enum class Special : std::uint8_t { kEnterMotorMode = 0xFC, kExitMotorMode = 0xFD, kSetZero = 0xFE };
+enum class Special : std::uint8_t {
+  kEnterMotorMode = 0xFC,
+  kExitMotorMode = 0xFD,
+  kSetZero = 0xFE
+};
 
 constexpr Status encode_special(std::uint8_t motor_id, Special s, can::Frame& out) {
   if (!valid_motor_id(motor_id)) return Status::kWrongId;
@@ -202,7 +217,8 @@ constexpr Status decode_special(const can::Frame& f, std::uint8_t motor_id, Spec
 enum class ReplyFormat : std::uint8_t { kKatz = 6, kKatzBusVoltage = 7, kCubeMars = 8 };  // = dlc
 
 constexpr bool valid_format(ReplyFormat f) {
-  return f == ReplyFormat::kKatz || f == ReplyFormat::kKatzBusVoltage || f == ReplyFormat::kCubeMars;
+  return f == ReplyFormat::kKatz || f == ReplyFormat::kKatzBusVoltage ||
+         f == ReplyFormat::kCubeMars;
 }
 
 struct RawReply {
@@ -265,7 +281,8 @@ constexpr Reply to_reply(const RawReply& r, const Ranges& g) {
   y.v_radps = uint_to_float(r.v, -g.v_max_radps, g.v_max_radps, kVelocityBits);
   y.t_Nm = uint_to_float(r.t, -g.t_max_Nm, g.t_max_Nm, kTorqueBits);
   y.format = r.format;
-  if (r.format == ReplyFormat::kKatzBusVoltage) y.bus_voltage_V = uint_to_float(r.byte6, 0.0f, kBusVoltageMax_V, kBusVoltageBits);
+  if (r.format == ReplyFormat::kKatzBusVoltage)
+    y.bus_voltage_V = uint_to_float(r.byte6, 0.0f, kBusVoltageMax_V, kBusVoltageBits);
   if (r.format == ReplyFormat::kCubeMars) {
     y.temperature_C = r.byte6;
     y.error_code = r.byte7;
@@ -273,7 +290,8 @@ constexpr Reply to_reply(const RawReply& r, const Ranges& g) {
   return y;
 }
 
-constexpr Status decode_reply(const can::Frame& f, std::uint32_t master_id, const Ranges& g, Reply& out) {
+constexpr Status decode_reply(const can::Frame& f, std::uint32_t master_id, const Ranges& g,
+                              Reply& out) {
   if (validate(g) != Status::kOk) return Status::kBadRanges;
   RawReply raw{};
   const Status s = decode_reply_raw(f, master_id, raw);
@@ -284,23 +302,28 @@ constexpr Status decode_reply(const can::Frame& f, std::uint32_t master_id, cons
 
 // A reply with its values within the ranges (a motor reporting beyond them wraps: see
 // SimulatedMotor; this host-side encoder refuses instead).
-constexpr Status encode_reply(const Reply& y, const Ranges& g, std::uint32_t master_id, can::Frame& out) {
+constexpr Status encode_reply(const Reply& y, const Ranges& g, std::uint32_t master_id,
+                              can::Frame& out) {
   if (validate(g) != Status::kOk) return Status::kBadRanges;
   for (const float x : {y.p_rad, y.v_radps, y.t_Nm, y.bus_voltage_V}) {
     if (!(x - x == 0.0f)) return Status::kNotFinite;
   }
-  if (!(y.p_rad >= -g.p_max_rad && y.p_rad <= g.p_max_rad) || !(y.v_radps >= -g.v_max_radps && y.v_radps <= g.v_max_radps) ||
-      !(y.t_Nm >= -g.t_max_Nm && y.t_Nm <= g.t_max_Nm) || !(y.bus_voltage_V >= 0.0f && y.bus_voltage_V <= kBusVoltageMax_V)) {
+  if (!(y.p_rad >= -g.p_max_rad && y.p_rad <= g.p_max_rad) ||
+      !(y.v_radps >= -g.v_max_radps && y.v_radps <= g.v_max_radps) ||
+      !(y.t_Nm >= -g.t_max_Nm && y.t_Nm <= g.t_max_Nm) ||
+      !(y.bus_voltage_V >= 0.0f && y.bus_voltage_V <= kBusVoltageMax_V)) {
     return Status::kOutOfRange;
   }
   RawReply r{};
   r.motor_id = y.motor_id;
   r.p = wire_bits(float_to_uint(y.p_rad, -g.p_max_rad, g.p_max_rad, kPositionBits), kPositionBits);
-  r.v = wire_bits(float_to_uint(y.v_radps, -g.v_max_radps, g.v_max_radps, kVelocityBits), kVelocityBits);
+  r.v = wire_bits(float_to_uint(y.v_radps, -g.v_max_radps, g.v_max_radps, kVelocityBits),
+                  kVelocityBits);
   r.t = wire_bits(float_to_uint(y.t_Nm, -g.t_max_Nm, g.t_max_Nm, kTorqueBits), kTorqueBits);
   r.format = y.format;
   if (y.format == ReplyFormat::kKatzBusVoltage) {
-    r.byte6 = static_cast<std::uint8_t>(wire_bits(float_to_uint(y.bus_voltage_V, 0.0f, kBusVoltageMax_V, kBusVoltageBits), kBusVoltageBits));
+    r.byte6 = static_cast<std::uint8_t>(wire_bits(
+        float_to_uint(y.bus_voltage_V, 0.0f, kBusVoltageMax_V, kBusVoltageBits), kBusVoltageBits));
   }
   if (y.format == ReplyFormat::kCubeMars) {
     r.byte6 = y.temperature_C;

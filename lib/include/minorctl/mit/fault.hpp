@@ -8,14 +8,14 @@ namespace minorctl::mit {
 
 enum class MitFault : std::uint8_t {
   kNone = 0,
-  kBadConfig,          // a joint's ranges, id (1..0x7F, distinct), ratio or sign is not usable (detail: joint)
+  kBadConfig,  // a joint's ranges, id (1..0x7F, distinct), ratio or sign is not usable (detail: joint)
   kNoAnswer,           // a motor never answered in bring-up or enabling
   kFeedbackLost,       // replies missing beyond the tolerance (detail: cycles missed)
   kDuplicateFeedback,  // more replies than frames sent (detail: the surplus)
   kMotorError,         // an 8-byte reply with a non-zero error code (detail: the code)
   kBusOff,
   kErrorPassive,
-  kController,         // the CAN controller reported a problem (overflow, ...)
+  kController,  // the CAN controller reported a problem (overflow, ...)
 };
 
 constexpr const char* to_string(MitFault f) {

@@ -36,17 +36,18 @@ namespace minorctl::mit {
 struct JointConfig {
   std::uint8_t motor_id = 1;
   Ranges ranges = kAk80_9;
-  float gear_ratio = 1.0f;   // an extra reduction after the motor's output; > 0
-  std::int8_t sign = 1;      // +1 or -1
-  float kp_Nm_per_rad = 0.0f;   // sent with p_des = 0: leave 0 unless a spring to zero is wanted
-  float kd_Nm_s_per_rad = 0.0f; // damping to v_des = 0
+  float gear_ratio = 1.0f;       // an extra reduction after the motor's output; > 0
+  std::int8_t sign = 1;          // +1 or -1
+  float kp_Nm_per_rad = 0.0f;    // sent with p_des = 0: leave 0 unless a spring to zero is wanted
+  float kd_Nm_s_per_rad = 0.0f;  // damping to v_des = 0
 };
 
 struct MitBusConfig {
   std::uint32_t master_id = kDefaultMasterId;  // where the motors reply (their CAN_MASTER)
   std::uint32_t answer_timeout_us = 200'000;   // bring-up and enabling
   std::uint32_t retry_period_us = 20'000;      // the zero command again while a motor is silent
-  bool motors_answer_in_rest_mode = true;      // Katz firmware: yes; a CubeMars silent until MIT mode: no
+  bool motors_answer_in_rest_mode =
+      true;  // Katz firmware: yes; a CubeMars silent until MIT mode: no
   // A joint whose reply is missing from more than this many consecutive cycles is lost
   // (kFeedbackLost, detail: the cycles missed); until then its last values stand.
   std::uint32_t feedback_tolerance_cycles = 2;
@@ -54,7 +55,6 @@ struct MitBusConfig {
   // duplicate (two motors on one id). A late reply only moves from one cycle to the next.
   std::uint8_t duplicate_feedback_frames = 3;
 };
-
 
 template <typename Scalar, std::size_t MaxJoints = bus::kMaxJointsPerBus>
 class MitBus {
@@ -68,17 +68,17 @@ class MitBus {
 
   struct Joint {
     JointConfig cfg{};
-    bool answered = false;       // a reply in bring-up (or any time)
+    bool answered = false;  // a reply in bring-up (or any time)
     bool enable_sent = false;
-    bool enabled = false;        // a reply after enter motor mode
-    bool fresh = false;          // a reply since begin_cycle()
-    bool seen = false;           // a state to report
+    bool enabled = false;  // a reply after enter motor mode
+    bool fresh = false;    // a reply since begin_cycle()
+    bool seen = false;     // a state to report
     Reply reply{};
-    std::uint8_t credit = 0;     // frames sent and not yet answered, capped
-    std::uint8_t surplus = 0;    // replies without credit this cycle
+    std::uint8_t credit = 0;   // frames sent and not yet answered, capped
+    std::uint8_t surplus = 0;  // replies without credit this cycle
     std::array<std::uint8_t, kFeedbackWindow - 1> surplus_ring{};
     std::uint8_t ring_next = 0;
-    int surplus_sum = 0;         // over the ring
+    int surplus_sum = 0;  // over the ring
     std::uint32_t missed_in_row = 0, missed_cycles = 0;
     std::uint32_t torque_clamps = 0;
     std::uint32_t replies = 0;
@@ -93,16 +93,17 @@ class MitBus {
     for (std::size_t i = 0; i < count_; ++i) {
       const JointConfig& j = joints[i];
       joint_[i].cfg = j;
-      bool ok = validate(j.ranges) == Status::kOk && valid_motor_id(j.motor_id) && j.gear_ratio > 0.0f &&
-                j.gear_ratio <= 1e6f && (j.sign == 1 || j.sign == -1) && j.kp_Nm_per_rad >= kKpMin &&
-                j.kp_Nm_per_rad <= j.ranges.kp_max_Nm_per_rad && j.kd_Nm_s_per_rad >= kKdMin &&
-                j.kd_Nm_s_per_rad <= j.ranges.kd_max_Nm_s_per_rad;
+      bool ok = validate(j.ranges) == Status::kOk && valid_motor_id(j.motor_id) &&
+                j.gear_ratio > 0.0f && j.gear_ratio <= 1e6f && (j.sign == 1 || j.sign == -1) &&
+                j.kp_Nm_per_rad >= kKpMin && j.kp_Nm_per_rad <= j.ranges.kp_max_Nm_per_rad &&
+                j.kd_Nm_s_per_rad >= kKdMin && j.kd_Nm_s_per_rad <= j.ranges.kd_max_Nm_s_per_rad;
       for (std::size_t k = 0; k < i; ++k) ok = ok && joints[k].motor_id != j.motor_id;
       if (!ok) set_fault(MitFault::kBadConfig, j.motor_id, static_cast<std::uint32_t>(i));
     }
     // Replies on a motor's command id would be taken for commands by that motor.
     bool master_ok = cfg_.master_id <= can::kMaxStandardId;
-    for (std::size_t i = 0; i < count_; ++i) master_ok = master_ok && joint_[i].cfg.motor_id != cfg_.master_id;
+    for (std::size_t i = 0; i < count_; ++i)
+      master_ok = master_ok && joint_[i].cfg.motor_id != cfg_.master_id;
     if (!master_ok) set_fault(MitFault::kBadConfig, 0, cfg_.master_id);
   }
 
@@ -128,7 +129,8 @@ class MitBus {
   std::uint8_t first_silent_node() const {
     for (std::size_t i = 0; i < count_; ++i) {
       const Joint& j = joint_[i];
-      if (enabling_ ? !j.enabled : (cfg_.motors_answer_in_rest_mode && !j.answered)) return j.cfg.motor_id;
+      if (enabling_ ? !j.enabled : (cfg_.motors_answer_in_rest_mode && !j.answered))
+        return j.cfg.motor_id;
     }
     return 0;
   }
@@ -163,9 +165,11 @@ class MitBus {
     } else if (cycle_open_) {
       if (j.surplus < 0xFF) ++j.surplus;
       const int total = j.surplus_sum + j.surplus;
-      if (total >= cfg_.duplicate_feedback_frames) set_fault(MitFault::kDuplicateFeedback, j.cfg.motor_id, static_cast<std::uint32_t>(total));
+      if (total >= cfg_.duplicate_feedback_frames)
+        set_fault(MitFault::kDuplicateFeedback, j.cfg.motor_id, static_cast<std::uint32_t>(total));
     }
-    if (raw.format == ReplyFormat::kCubeMars && raw.byte7 != 0) set_fault(MitFault::kMotorError, j.cfg.motor_id, raw.byte7);
+    if (raw.format == ReplyFormat::kCubeMars && raw.byte7 != 0)
+      set_fault(MitFault::kMotorError, j.cfg.motor_id, raw.byte7);
   }
 
   void on_bus_event(can::BusEvent e) {
@@ -182,14 +186,17 @@ class MitBus {
   void poll(std::uint32_t now_us, bus::BusOutbox& out) {
     if (!started_ || faulted()) return;
     if (enabling_) {
-      if (!all_enabled() && static_cast<std::uint32_t>(now_us - enable_us_) > cfg_.answer_timeout_us) {
-        set_fault(MitFault::kNoAnswer, first_silent_node(), static_cast<std::uint32_t>(now_us - enable_us_));
+      if (!all_enabled() &&
+          static_cast<std::uint32_t>(now_us - enable_us_) > cfg_.answer_timeout_us) {
+        set_fault(MitFault::kNoAnswer, first_silent_node(),
+                  static_cast<std::uint32_t>(now_us - enable_us_));
       }
       return;
     }
     if (bring_up() != bus::BringUp::kWaiting) return;
     if (static_cast<std::uint32_t>(now_us - start_us_) > cfg_.answer_timeout_us) {
-      set_fault(MitFault::kNoAnswer, first_silent_node(), static_cast<std::uint32_t>(now_us - start_us_));
+      set_fault(MitFault::kNoAnswer, first_silent_node(),
+                static_cast<std::uint32_t>(now_us - start_us_));
       return;
     }
     if (static_cast<std::uint32_t>(now_us - last_retry_us_) >= cfg_.retry_period_us) {
@@ -251,8 +258,10 @@ class MitBus {
     }
     for (std::size_t i = 0; i < count_; ++i) {
       const Joint& j = joint_[i];
-      q_rad[static_cast<int>(i)] = motor_to_joint(static_cast<Scalar>(j.reply.p_rad), j.cfg.gear_ratio, j.cfg.sign);
-      dq_radps[static_cast<int>(i)] = motor_to_joint(static_cast<Scalar>(j.reply.v_radps), j.cfg.gear_ratio, j.cfg.sign);
+      q_rad[static_cast<int>(i)] =
+          motor_to_joint(static_cast<Scalar>(j.reply.p_rad), j.cfg.gear_ratio, j.cfg.sign);
+      dq_radps[static_cast<int>(i)] =
+          motor_to_joint(static_cast<Scalar>(j.reply.v_radps), j.cfg.gear_ratio, j.cfg.sign);
     }
     return true;
   }
@@ -280,7 +289,8 @@ class MitBus {
   // One command per joint; a torque beyond +-t_max (motor side) is clamped and counted, its bit
   // set in the result; NaN or infinity is sent as zero torque.
   template <typename Vector>
-  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t /*now_us*/, bus::BusOutbox& out) {
+  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t /*now_us*/,
+                             bus::BusOutbox& out) {
     std::uint32_t clamped = 0;
     for (std::size_t i = 0; i < count_; ++i) {
       Joint& j = joint_[i];
@@ -293,7 +303,10 @@ class MitBus {
         clamped |= 1u << i;
         ++j.torque_clamps;
       }
-      push_command(j, Command{0.0f, 0.0f, j.cfg.kp_Nm_per_rad, j.cfg.kd_Nm_s_per_rad, static_cast<float>(t_motor)}, out);
+      push_command(j,
+                   Command{0.0f, 0.0f, j.cfg.kp_Nm_per_rad, j.cfg.kd_Nm_s_per_rad,
+                           static_cast<float>(t_motor)},
+                   out);
     }
     return clamped;
   }
@@ -304,7 +317,8 @@ class MitBus {
     if (safe_stop_step_ < 2) {
       send_zero(now_us, out, false);
     } else if (safe_stop_step_ < 4) {
-      for (std::size_t i = 0; i < count_; ++i) push_special(joint_[i], Special::kExitMotorMode, out);
+      for (std::size_t i = 0; i < count_; ++i)
+        push_special(joint_[i], Special::kExitMotorMode, out);
     }
     if (safe_stop_step_ < 4) ++safe_stop_step_;
     return safe_stop_step_ >= 4;
@@ -315,11 +329,14 @@ class MitBus {
 
   // --- faults and counters --------------------------------------------------------------------
   MitFault fault() const { return fault_; }
-  bool faulted() const { return fault_ != MitFault::kNone || controller_fault_.kind != bus::FaultKind::kNone; }
+  bool faulted() const {
+    return fault_ != MitFault::kNone || controller_fault_.kind != bus::FaultKind::kNone;
+  }
   bus::DriveFault drive_fault() const {
     if (controller_fault_.kind != bus::FaultKind::kNone) return controller_fault_;
-    return bus::DriveFault{kind_of(fault_), bus::Protocol::kMit, fault_node_, 0, static_cast<std::uint32_t>(fault_), fault_detail_,
-                           to_string(fault_)};
+    return bus::DriveFault{
+        kind_of(fault_), bus::Protocol::kMit, fault_node_, 0, static_cast<std::uint32_t>(fault_),
+        fault_detail_,   to_string(fault_)};
   }
   void raise(const bus::DriveFault& f) {
     if (faulted()) return;
@@ -341,7 +358,8 @@ class MitBus {
   void push_command(Joint& j, const Command& c, bus::BusOutbox& out) {
     can::Frame f;
     if (encode_command(j.cfg.motor_id, c, j.cfg.ranges, f) != Status::kOk) {
-      (void)encode_command(j.cfg.motor_id, Command{}, j.cfg.ranges, f);  // not reachable with a valid config
+      (void)encode_command(j.cfg.motor_id, Command{}, j.cfg.ranges,
+                           f);  // not reachable with a valid config
     }
     if (out.push(f)) add_credit(j);
   }

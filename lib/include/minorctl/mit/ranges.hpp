@@ -24,8 +24,10 @@ inline constexpr Ranges kAk70_10{12.5f, 50.0f, 25.0f, 500.0f, 5.0f};
 
 // Every bound finite and positive (a zero span would divide by zero in the scaling).
 constexpr Status validate(const Ranges& r) {
-  for (const float m : {r.p_max_rad, r.v_max_radps, r.t_max_Nm, r.kp_max_Nm_per_rad, r.kd_max_Nm_s_per_rad}) {
-    if (!(m > 0.0f) || !(m <= 3.4e38f)) return Status::kBadRanges;  // NaN fails both, infinity the second
+  for (const float m :
+       {r.p_max_rad, r.v_max_radps, r.t_max_Nm, r.kp_max_Nm_per_rad, r.kd_max_Nm_s_per_rad}) {
+    if (!(m > 0.0f) || !(m <= 3.4e38f))
+      return Status::kBadRanges;  // NaN fails both, infinity the second
   }
   return Status::kOk;
 }

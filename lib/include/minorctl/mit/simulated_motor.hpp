@@ -36,11 +36,12 @@ struct SimulatedMotorConfig {
   std::uint32_t master_id = kDefaultMasterId;
   Ranges ranges = kAk80_9;
   ReplyFormat reply_format = ReplyFormat::kKatz;
-  bool reply_in_rest_mode = true;          // the Katz firmware answers in any mode
+  bool reply_in_rest_mode = true;  // the Katz firmware answers in any mode
   bool lockstep = true;
-  std::uint32_t command_timeout_us = 25'000;  // CAN_TIMEOUT default 1000 cycles of the 40 kHz loop; 0 = none
-  float bus_voltage_V = 24.0f;             // reported in the 7-byte format
-  std::uint8_t temperature_C = 30;         // reported in the 8-byte format
+  std::uint32_t command_timeout_us =
+      25'000;                       // CAN_TIMEOUT default 1000 cycles of the 40 kHz loop; 0 = none
+  float bus_voltage_V = 24.0f;      // reported in the 7-byte format
+  std::uint8_t temperature_C = 30;  // reported in the 8-byte format
 };
 
 enum class MotorMode : std::uint8_t { kRest, kMotor };
@@ -82,7 +83,8 @@ class SimulatedMotor {
       }
     }
     Command c{};
-    if (decode_command(rx, cfg_.motor_id, cfg_.ranges, c) != Status::kOk) return count(bus::RxVerdict::kMalformed);
+    if (decode_command(rx, cfg_.motor_id, cfg_.ranges, c) != Status::kOk)
+      return count(bus::RxVerdict::kMalformed);
     command_ = c;
     ++commands_;
     last_command_us_ = now_us;
@@ -125,10 +127,12 @@ class SimulatedMotor {
   float applied_torque_Nm(float p_rad, float v_radps) const {
     if (mode_ != MotorMode::kMotor) return 0.0f;
     const float p = p_rad - zero_offset_rad_;
-    const float tau = command_.kp_Nm_per_rad * (command_.p_des_rad - p) + command_.kd_Nm_s_per_rad * (command_.v_des_radps - v_radps) +
+    const float tau = command_.kp_Nm_per_rad * (command_.p_des_rad - p) +
+                      command_.kd_Nm_s_per_rad * (command_.v_des_radps - v_radps) +
                       command_.t_ff_Nm;
     if (!(tau == tau)) return 0.0f;
-    return tau > cfg_.ranges.t_max_Nm ? cfg_.ranges.t_max_Nm : (tau < -cfg_.ranges.t_max_Nm ? -cfg_.ranges.t_max_Nm : tau);
+    return tau > cfg_.ranges.t_max_Nm ? cfg_.ranges.t_max_Nm
+                                      : (tau < -cfg_.ranges.t_max_Nm ? -cfg_.ranges.t_max_Nm : tau);
   }
 
   // Fault injection: the error code of the 8-byte reply; a motor that stops answering.
@@ -160,14 +164,18 @@ class SimulatedMotor {
     RawReply r{};
     r.motor_id = cfg_.motor_id;
     r.p = wire_bits(float_to_uint(p_rad_, -g.p_max_rad, g.p_max_rad, kPositionBits), kPositionBits);
-    r.v = wire_bits(float_to_uint(v_radps_, -g.v_max_radps, g.v_max_radps, kVelocityBits), kVelocityBits);
+    r.v = wire_bits(float_to_uint(v_radps_, -g.v_max_radps, g.v_max_radps, kVelocityBits),
+                    kVelocityBits);
     // Within +-t_max by construction, so it cannot carry into the velocity's nibble as an
     // overflowing t_int would in the firmware's packer.
-    r.t = wire_bits(float_to_uint(applied_torque_Nm(p_rad_ + zero_offset_rad_, v_radps_), -g.t_max_Nm, g.t_max_Nm, kTorqueBits),
+    r.t = wire_bits(float_to_uint(applied_torque_Nm(p_rad_ + zero_offset_rad_, v_radps_),
+                                  -g.t_max_Nm, g.t_max_Nm, kTorqueBits),
                     kTorqueBits);
     r.format = cfg_.reply_format;
     if (r.format == ReplyFormat::kKatzBusVoltage) {
-      r.byte6 = static_cast<std::uint8_t>(wire_bits(float_to_uint(cfg_.bus_voltage_V, 0.0f, kBusVoltageMax_V, kBusVoltageBits), kBusVoltageBits));
+      r.byte6 = static_cast<std::uint8_t>(
+          wire_bits(float_to_uint(cfg_.bus_voltage_V, 0.0f, kBusVoltageMax_V, kBusVoltageBits),
+                    kBusVoltageBits));
     }
     if (r.format == ReplyFormat::kCubeMars) {
       r.byte6 = cfg_.temperature_C;

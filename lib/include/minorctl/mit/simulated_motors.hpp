@@ -49,7 +49,8 @@ class SimulatedMotors {
   void boot(std::uint32_t /*now_us*/, can::Outbox<N>& /*out*/) {}
   // Lockstep: the first reply of motor mode is the one to enter-motor-mode, sent at once by the motor.
   template <typename Vector, std::size_t N>
-  void send_first_feedback(const Vector& /*q_rad*/, const Vector& /*dq_radps*/, can::Outbox<N>& /*out*/) {}
+  void send_first_feedback(const Vector& /*q_rad*/, const Vector& /*dq_radps*/,
+                           can::Outbox<N>& /*out*/) {}
   // Lockstep: every motor in motor mode holds a command, and one at least is in motor mode.
   bool all_commanded() const {
     bool any = false;
@@ -69,13 +70,15 @@ class SimulatedMotors {
       float p = 0, v = 0;
       motor_state(i, q_rad, dq_radps, p, v);
       const MotorGearing& g = gearing_[i];
-      tau[static_cast<int>(i)] = motor_torque_to_joint(static_cast<Scalar>(motors_[i].applied_torque_Nm(p, v)), g.ratio, g.sign);
+      tau[static_cast<int>(i)] = motor_torque_to_joint(
+          static_cast<Scalar>(motors_[i].applied_torque_Nm(p, v)), g.ratio, g.sign);
     }
   }
   // Bit i: motor i is in rest mode, so its joint's brake holds (as the CiA 402 plant's).
   unsigned braked_mask() const {
     unsigned m = 0;
-    for (std::size_t i = 0; i < count_; ++i) m |= motors_[i].mode() != MotorMode::kMotor ? (1u << i) : 0u;
+    for (std::size_t i = 0; i < count_; ++i)
+      m |= motors_[i].mode() != MotorMode::kMotor ? (1u << i) : 0u;
     return m;
   }
   // The state the motors' next replies report (special frames, and every reply in real time).
@@ -93,8 +96,10 @@ class SimulatedMotors {
     for (std::size_t i = 0; i < count_; ++i) {
       float p = 0, v = 0;
       motor_state(i, q_rad, dq_radps, p, v);
-      if (motors_[i].has_pending_command()) motors_[i].send_feedback(p, v, out);
-      else motors_[i].set_state(p, v);
+      if (motors_[i].has_pending_command())
+        motors_[i].send_feedback(p, v, out);
+      else
+        motors_[i].set_state(p, v);
     }
   }
 
@@ -115,10 +120,13 @@ class SimulatedMotors {
 
  private:
   template <typename Vector>
-  void motor_state(std::size_t i, const Vector& q_rad, const Vector& dq_radps, float& p, float& v) const {
+  void motor_state(std::size_t i, const Vector& q_rad, const Vector& dq_radps, float& p,
+                   float& v) const {
     const MotorGearing& g = gearing_[i];
-    p = static_cast<float>(joint_to_motor(static_cast<double>(q_rad[static_cast<int>(i)]), g.ratio, g.sign));
-    v = static_cast<float>(joint_to_motor(static_cast<double>(dq_radps[static_cast<int>(i)]), g.ratio, g.sign));
+    p = static_cast<float>(
+        joint_to_motor(static_cast<double>(q_rad[static_cast<int>(i)]), g.ratio, g.sign));
+    v = static_cast<float>(
+        joint_to_motor(static_cast<double>(dq_radps[static_cast<int>(i)]), g.ratio, g.sign));
   }
   std::uint32_t sum(std::uint32_t (SimulatedMotor::*counter)() const) const {
     std::uint32_t n = 0;

@@ -18,7 +18,8 @@ namespace minorctl::models {
 
 // A line of length L over T with the paper's profile: |a| = 4 L / T^2.
 template <typename Scalar>
-Vec<Scalar, 3> line_acceleration(const Vec<Scalar, 3>& direction, Scalar length_m, Scalar duration_s) {
+Vec<Scalar, 3> line_acceleration(const Vec<Scalar, 3>& direction, Scalar length_m,
+                                 Scalar duration_s) {
   return direction.normalized() * (Scalar(4) * length_m / (duration_s * duration_s));
 }
 
@@ -34,14 +35,16 @@ Scenario<SerialArm<7, M, Scalar>> panda_scenario() {
   s.arm = panda<M, Scalar>();
   s.accel_mps2.setZero();
   if constexpr (M == 3) {
-    s.q0_rad << Scalar(-0.3606), Scalar(0.5626), Scalar(-1.8249), Scalar(-2.4130), Scalar(0.1854), Scalar(1.2493),
-        Scalar(-1.5943);
-    s.accel_mps2.template head<3>() = line_acceleration<Scalar>(
-        Vec<Scalar, 3>(Scalar(-0.0707), Scalar(0.9599), Scalar(-0.2714)), Scalar(0.5), s.duration_s);
-  } else {
-    s.q0_rad << Scalar(0.9), Scalar(-0.2), Scalar(1.6), Scalar(-0.7), Scalar(-1.0), Scalar(1.8), Scalar(1.0);
+    s.q0_rad << Scalar(-0.3606), Scalar(0.5626), Scalar(-1.8249), Scalar(-2.4130), Scalar(0.1854),
+        Scalar(1.2493), Scalar(-1.5943);
     s.accel_mps2.template head<3>() =
-        line_acceleration<Scalar>(Vec<Scalar, 3>(Scalar(1), Scalar(0), Scalar(0)), Scalar(0.5), s.duration_s);
+        line_acceleration<Scalar>(Vec<Scalar, 3>(Scalar(-0.0707), Scalar(0.9599), Scalar(-0.2714)),
+                                  Scalar(0.5), s.duration_s);
+  } else {
+    s.q0_rad << Scalar(0.9), Scalar(-0.2), Scalar(1.6), Scalar(-0.7), Scalar(-1.0), Scalar(1.8),
+        Scalar(1.0);
+    s.accel_mps2.template head<3>() = line_acceleration<Scalar>(
+        Vec<Scalar, 3>(Scalar(1), Scalar(0), Scalar(0)), Scalar(0.5), s.duration_s);
   }
   return s;
 }
@@ -50,10 +53,11 @@ template <int M, typename Scalar = double>
 Scenario<SerialArm<7, M, Scalar>> iiwa14_scenario() {
   Scenario<SerialArm<7, M, Scalar>> s;
   s.arm = iiwa14<M, Scalar>();
-  s.q0_rad << Scalar(1.5), Scalar(-0.4), Scalar(-0.5), Scalar(-0.8), Scalar(-0.1), Scalar(1.0), Scalar(1.7);
+  s.q0_rad << Scalar(1.5), Scalar(-0.4), Scalar(-0.5), Scalar(-0.8), Scalar(-0.1), Scalar(1.0),
+      Scalar(1.7);
   s.accel_mps2.setZero();
-  s.accel_mps2.template head<3>() =
-      line_acceleration<Scalar>(Vec<Scalar, 3>(Scalar(-0.97), Scalar(-0.15), Scalar(0.18)), Scalar(0.5), s.duration_s);
+  s.accel_mps2.template head<3>() = line_acceleration<Scalar>(
+      Vec<Scalar, 3>(Scalar(-0.97), Scalar(-0.15), Scalar(0.18)), Scalar(0.5), s.duration_s);
   return s;
 }
 

@@ -10,18 +10,18 @@ namespace minorctl::odrive {
 // Why the bus is not usable; the first one met is kept.
 enum class ODriveFault : std::uint8_t {
   kNone = 0,
-  kBadConfig,          // a joint's node id or gearing or torque limit is invalid, or two joints share a node
-  kNoHeartbeat,        // an axis sent no heartbeat within the timeout after start() (detail: 0)
-  kAxisError,          // a heartbeat reports axis_error != 0 (detail: the 0.6 error bits)
-  kHeartbeatLost,      // the heartbeats of an axis stopped (detail: us since the last one)
-  kFeedbackLost,       // no estimate younger than the maximum age, beyond the tolerance (detail: cycles in a row)
-  kEnableTimeout,      // an axis did not report CLOSED_LOOP_CONTROL in time (detail: its last axis_state)
-  kLeftClosedLoop,     // an enabled axis reports another state (detail: that axis_state)
+  kBadConfig,  // a joint's node id or gearing or torque limit is invalid, or two joints share a node
+  kNoHeartbeat,    // an axis sent no heartbeat within the timeout after start() (detail: 0)
+  kAxisError,      // a heartbeat reports axis_error != 0 (detail: the 0.6 error bits)
+  kHeartbeatLost,  // the heartbeats of an axis stopped (detail: us since the last one)
+  kFeedbackLost,  // no estimate younger than the maximum age, beyond the tolerance (detail: cycles in a row)
+  kEnableTimeout,  // an axis did not report CLOSED_LOOP_CONTROL in time (detail: its last axis_state)
+  kLeftClosedLoop,  // an enabled axis reports another state (detail: that axis_state)
   kDuplicateFeedback,  // more estimates from one node than one drive sends (detail: estimates in the window)
   kBusOff,             // the CAN controller went bus-off
-  kErrorPassive,       // the CAN controller is error passive
-  kCanController,      // the CAN controller reported a problem (overflow, ...)
-  kController,         // raised by the controller through the seam
+  kErrorPassive,   // the CAN controller is error passive
+  kCanController,  // the CAN controller reported a problem (overflow, ...)
+  kController,     // raised by the controller through the seam
 };
 
 constexpr const char* to_string(ODriveFault f) {
@@ -34,7 +34,8 @@ constexpr const char* to_string(ODriveFault f) {
     case ODriveFault::kFeedbackLost: return "encoder estimates too old";
     case ODriveFault::kEnableTimeout: return "axis did not enter closed loop control";
     case ODriveFault::kLeftClosedLoop: return "axis left closed loop control";
-    case ODriveFault::kDuplicateFeedback: return "more encoder estimates than one axis sends (duplicate node id?)";
+    case ODriveFault::kDuplicateFeedback:
+      return "more encoder estimates than one axis sends (duplicate node id?)";
     case ODriveFault::kBusOff: return "CAN bus-off";
     case ODriveFault::kErrorPassive: return "CAN error passive";
     case ODriveFault::kCanController: return "CAN controller problem";
@@ -70,8 +71,9 @@ struct FaultInfo {
 };
 
 constexpr bus::DriveFault to_drive_fault(const FaultInfo& f) {
-  return bus::DriveFault{kind_of(f.fault), bus::Protocol::kODrive, f.node, 0, static_cast<std::uint32_t>(f.fault), f.detail,
-                         to_string(f.fault)};
+  return bus::DriveFault{
+      kind_of(f.fault), bus::Protocol::kODrive, f.node, 0, static_cast<std::uint32_t>(f.fault),
+      f.detail,         to_string(f.fault)};
 }
 
 }  // namespace minorctl::odrive

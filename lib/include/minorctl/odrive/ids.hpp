@@ -44,7 +44,8 @@ constexpr bool is_known_command(std::uint8_t cmd) {
 
 // What a drive sends (the rest is what a host sends).
 constexpr bool is_drive_to_host(Command c) {
-  return c == Command::kHeartbeat || c == Command::kGetEncoderEstimates || c == Command::kGetTorques;
+  return c == Command::kHeartbeat || c == Command::kGetEncoderEstimates ||
+         c == Command::kGetTorques;
 }
 
 struct ArbitrationId {
@@ -66,7 +67,8 @@ constexpr Status make_id(std::uint8_t node, Command command, std::uint32_t& id) 
 
 constexpr Status split_id(std::uint32_t id, ArbitrationId& out) {
   if (id > can::kMaxStandardId) return Status::kIdOutOfRange;
-  out = ArbitrationId{static_cast<std::uint8_t>(id >> kCommandBits), static_cast<std::uint8_t>(id & kMaxCommandId)};
+  out = ArbitrationId{static_cast<std::uint8_t>(id >> kCommandBits),
+                      static_cast<std::uint8_t>(id & kMaxCommandId)};
   return Status::kOk;
 }
 

@@ -128,8 +128,12 @@ namespace detail {
 // Without <cmath>, so that it stays constexpr: NaN and the infinities give x - x = NaN.
 constexpr bool is_finite(float x) { return (x - x) == (x - x); }
 
-constexpr void put_f32(can::le::Bytes& d, std::size_t at, float v) { can::le::put_u32(d, at, std::bit_cast<std::uint32_t>(v)); }
-constexpr float get_f32(const can::le::Bytes& d, std::size_t at) { return std::bit_cast<float>(can::le::get_u32(d, at)); }
+constexpr void put_f32(can::le::Bytes& d, std::size_t at, float v) {
+  can::le::put_u32(d, at, std::bit_cast<std::uint32_t>(v));
+}
+constexpr float get_f32(const can::le::Bytes& d, std::size_t at) {
+  return std::bit_cast<float>(can::le::get_u32(d, at));
+}
 
 // A frame of `command` for `node`, all data bytes zero.
 constexpr Status start_frame(std::uint8_t node, Command command, std::uint8_t dlc, can::Frame& f) {
@@ -156,7 +160,9 @@ constexpr Status check_frame(const can::Frame& f, Command command, std::uint8_t&
 
 constexpr Status encode(const Heartbeat& m, can::Frame& out) {
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kHeartbeat, kHeartbeatDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kHeartbeat, kHeartbeatDlc, f);
+      s != Status::kOk)
+    return s;
   can::le::put_u32(f.data, 0, m.axis_error);
   f.data[4] = m.axis_state;
   f.data[5] = m.procedure_result;
@@ -166,21 +172,27 @@ constexpr Status encode(const Heartbeat& m, can::Frame& out) {
 }
 constexpr Status encode(const Estop& m, can::Frame& out) {
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kEstop, kEstopDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kEstop, kEstopDlc, f); s != Status::kOk)
+    return s;
   out = f;
   return Status::kOk;
 }
 constexpr Status encode(const SetAxisState& m, can::Frame& out) {
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kSetAxisState, kSetAxisStateDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kSetAxisState, kSetAxisStateDlc, f);
+      s != Status::kOk)
+    return s;
   can::le::put_u32(f.data, 0, m.requested_state);
   out = f;
   return Status::kOk;
 }
 constexpr Status encode(const EncoderEstimates& m, can::Frame& out) {
-  if (!detail::is_finite(m.position_turn) || !detail::is_finite(m.velocity_turnps)) return Status::kNotFinite;
+  if (!detail::is_finite(m.position_turn) || !detail::is_finite(m.velocity_turnps))
+    return Status::kNotFinite;
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kGetEncoderEstimates, kEncoderEstimatesDlc, f); s != Status::kOk) {
+  if (const Status s =
+          detail::start_frame(m.node, Command::kGetEncoderEstimates, kEncoderEstimatesDlc, f);
+      s != Status::kOk) {
     return s;
   }
   detail::put_f32(f.data, 0, m.position_turn);
@@ -190,7 +202,9 @@ constexpr Status encode(const EncoderEstimates& m, can::Frame& out) {
 }
 constexpr Status encode(const SetControllerMode& m, can::Frame& out) {
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kSetControllerMode, kSetControllerModeDlc, f); s != Status::kOk) {
+  if (const Status s =
+          detail::start_frame(m.node, Command::kSetControllerMode, kSetControllerModeDlc, f);
+      s != Status::kOk) {
     return s;
   }
   can::le::put_u32(f.data, 0, m.control_mode);
@@ -201,22 +215,29 @@ constexpr Status encode(const SetControllerMode& m, can::Frame& out) {
 constexpr Status encode(const SetInputTorque& m, can::Frame& out) {
   if (!detail::is_finite(m.torque_Nm)) return Status::kNotFinite;
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kSetInputTorque, kSetInputTorqueDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kSetInputTorque, kSetInputTorqueDlc, f);
+      s != Status::kOk)
+    return s;
   detail::put_f32(f.data, 0, m.torque_Nm);
   out = f;
   return Status::kOk;
 }
 constexpr Status encode(const ClearErrors& m, can::Frame& out) {
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kClearErrors, kClearErrorsDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kClearErrors, kClearErrorsDlc, f);
+      s != Status::kOk)
+    return s;
   f.data[0] = m.identify;
   out = f;
   return Status::kOk;
 }
 constexpr Status encode(const Torques& m, can::Frame& out) {
-  if (!detail::is_finite(m.target_Nm) || !detail::is_finite(m.estimate_Nm)) return Status::kNotFinite;
+  if (!detail::is_finite(m.target_Nm) || !detail::is_finite(m.estimate_Nm))
+    return Status::kNotFinite;
   can::Frame f;
-  if (const Status s = detail::start_frame(m.node, Command::kGetTorques, kTorquesDlc, f); s != Status::kOk) return s;
+  if (const Status s = detail::start_frame(m.node, Command::kGetTorques, kTorquesDlc, f);
+      s != Status::kOk)
+    return s;
   detail::put_f32(f.data, 0, m.target_Nm);
   detail::put_f32(f.data, 4, m.estimate_Nm);
   out = f;
@@ -229,7 +250,8 @@ constexpr Status encode(const Torques& m, can::Frame& out) {
 
 constexpr Status decode(const can::Frame& f, Heartbeat& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kHeartbeat, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kHeartbeat, node); s != Status::kOk)
+    return s;
   if (f.dlc != kHeartbeatDlc) return Status::kWrongDlc;
   out = Heartbeat{node, can::le::get_u32(f.data, 0), f.data[4], f.data[5], (f.data[6] & 1u) != 0};
   return Status::kOk;
@@ -243,14 +265,17 @@ constexpr Status decode(const can::Frame& f, Estop& out) {
 }
 constexpr Status decode(const can::Frame& f, SetAxisState& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kSetAxisState, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kSetAxisState, node); s != Status::kOk)
+    return s;
   if (f.dlc != 4 && f.dlc != kSetAxisStateDlc) return Status::kWrongDlc;
   out = SetAxisState{node, can::le::get_u32(f.data, 0)};
   return Status::kOk;
 }
 constexpr Status decode(const can::Frame& f, EncoderEstimates& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kGetEncoderEstimates, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kGetEncoderEstimates, node);
+      s != Status::kOk)
+    return s;
   if (f.dlc != kEncoderEstimatesDlc) return Status::kWrongDlc;
   const float pos = detail::get_f32(f.data, 0);
   const float vel = detail::get_f32(f.data, 4);
@@ -260,14 +285,16 @@ constexpr Status decode(const can::Frame& f, EncoderEstimates& out) {
 }
 constexpr Status decode(const can::Frame& f, SetControllerMode& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kSetControllerMode, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kSetControllerMode, node); s != Status::kOk)
+    return s;
   if (f.dlc != kSetControllerModeDlc) return Status::kWrongDlc;
   out = SetControllerMode{node, can::le::get_u32(f.data, 0), can::le::get_u32(f.data, 4)};
   return Status::kOk;
 }
 constexpr Status decode(const can::Frame& f, SetInputTorque& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kSetInputTorque, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kSetInputTorque, node); s != Status::kOk)
+    return s;
   if (f.dlc != 4 && f.dlc != kSetInputTorqueDlc) return Status::kWrongDlc;
   const float t = detail::get_f32(f.data, 0);
   if (!detail::is_finite(t)) return Status::kNotFinite;
@@ -276,14 +303,16 @@ constexpr Status decode(const can::Frame& f, SetInputTorque& out) {
 }
 constexpr Status decode(const can::Frame& f, ClearErrors& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kClearErrors, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kClearErrors, node); s != Status::kOk)
+    return s;
   if (f.dlc != kClearErrorsDlc) return Status::kWrongDlc;
   out = ClearErrors{node, f.data[0]};
   return Status::kOk;
 }
 constexpr Status decode(const can::Frame& f, Torques& out) {
   std::uint8_t node = 0;
-  if (const Status s = detail::check_frame(f, Command::kGetTorques, node); s != Status::kOk) return s;
+  if (const Status s = detail::check_frame(f, Command::kGetTorques, node); s != Status::kOk)
+    return s;
   if (f.dlc != kTorquesDlc) return Status::kWrongDlc;
   const float target = detail::get_f32(f.data, 0);
   const float estimate = detail::get_f32(f.data, 4);

@@ -71,11 +71,12 @@ template <typename Scalar, std::size_t MaxJoints = bus::kMaxJointsPerBus>
 struct ODriveBusConfig {
   std::array<JointConfig<Scalar>, MaxJoints> joints{};
   std::size_t joint_count = 0;
-  std::uint32_t heartbeat_timeout_us = 250'000;  // 2.5 periods of the 0.6 default heartbeat (100 ms)
-  std::uint32_t max_feedback_age_us = 2'000;     // an estimate older than this is missing
-  std::uint32_t feedback_tolerance_cycles = 3;   // misses in a row that are still tolerated
+  std::uint32_t heartbeat_timeout_us =
+      250'000;                                  // 2.5 periods of the 0.6 default heartbeat (100 ms)
+  std::uint32_t max_feedback_age_us = 2'000;    // an estimate older than this is missing
+  std::uint32_t feedback_tolerance_cycles = 3;  // misses in a row that are still tolerated
   std::uint32_t enabling_timeout_us = 1'000'000;
-  std::uint32_t estimate_period_us = 0;          // the axes' encoder message period; 0: lockstep
+  std::uint32_t estimate_period_us = 0;  // the axes' encoder message period; 0: lockstep
 
   constexpr bool add(const JointConfig<Scalar>& j) {
     if (joint_count == MaxJoints) return false;
@@ -107,7 +108,8 @@ class ODriveBus {
     bool torques_seen = false;
     Torques torques{};  // Get_Torques, where the axis sends it (not needed for control)
     std::uint32_t estimates_this_cycle = 0;
-    std::array<std::uint32_t, kFeedbackWindow - 1> estimate_counts{};  // the finished cycles, a ring
+    std::array<std::uint32_t, kFeedbackWindow - 1>
+        estimate_counts{};  // the finished cycles, a ring
     std::uint32_t counts_sum = 0;
     std::uint32_t missed_in_row = 0;
     std::uint32_t missed_cycles = 0;
@@ -121,10 +123,12 @@ class ODriveBus {
     for (std::size_t i = 0; i < count_; ++i) {
       const JointConfig<Scalar>& j = cfg.joints[i];
       joint_[i].cfg = j;
-      const bool limit_ok = detail::finite(j.motor_torque_limit_Nm) && j.motor_torque_limit_Nm > Scalar(0);
+      const bool limit_ok =
+          detail::finite(j.motor_torque_limit_Nm) && j.motor_torque_limit_Nm > Scalar(0);
       bool unique = true;
       for (std::size_t k = 0; k < i; ++k) unique = unique && cfg.joints[k].node != j.node;
-      if (j.node == 0 || j.node > kMaxNodeId || validate(j.gearing) != Status::kOk || !limit_ok || !unique) {
+      if (j.node == 0 || j.node > kMaxNodeId || validate(j.gearing) != Status::kOk || !limit_ok ||
+          !unique) {
         raise(ODriveFault::kBadConfig, j.node, static_cast<std::uint32_t>(i));
       }
     }
@@ -150,7 +154,8 @@ class ODriveBus {
     start_us_ = now_us;
     for (std::size_t i = 0; i < count_; ++i) {
       push(ClearErrors{node_of(i), 0}, out);
-      push(SetControllerMode{node_of(i), control_mode::kTorqueControl, input_mode::kPassthrough}, out);
+      push(SetControllerMode{node_of(i), control_mode::kTorqueControl, input_mode::kPassthrough},
+           out);
     }
     poll(now_us, out);
   }
@@ -176,7 +181,8 @@ class ODriveBus {
       return;
     }
     const int i = index_of(a.node);
-    if (i < 0 || s == Status::kUnknownCommand || !is_drive_to_host(static_cast<Command>(a.command))) {
+    if (i < 0 || s == Status::kUnknownCommand ||
+        !is_drive_to_host(static_cast<Command>(a.command))) {
       ++foreign_;  // another node, a command we do not use, or another host's command
       return;
     }
@@ -213,7 +219,8 @@ class ODriveBus {
     if (cycles_begun_) {  // the cycle that ends here joins the window
       for (std::size_t i = 0; i < count_; ++i) {
         Joint& j = joint_[i];
-        if (counts_filled_ == j.estimate_counts.size()) j.counts_sum -= j.estimate_counts[counts_next_];
+        if (counts_filled_ == j.estimate_counts.size())
+          j.counts_sum -= j.estimate_counts[counts_next_];
         j.estimate_counts[counts_next_] = j.estimates_this_cycle;
         j.counts_sum += j.estimates_this_cycle;
       }
@@ -242,9 +249,11 @@ class ODriveBus {
       Joint& j = joint_[i];
       // Lockstep (no estimate period): the estimate of this cycle, as the plant sends one per step;
       // real time: one young enough, whenever it came.
-      const bool fresh = cfg_.estimate_period_us == 0
-                             ? j.estimate_fresh
-                             : j.estimate_seen && static_cast<std::uint32_t>(now_us - j.last_estimate_us) <= cfg_.max_feedback_age_us;
+      const bool fresh =
+          cfg_.estimate_period_us == 0
+              ? j.estimate_fresh
+              : j.estimate_seen && static_cast<std::uint32_t>(now_us - j.last_estimate_us) <=
+                                       cfg_.max_feedback_age_us;
       if (fresh) {
         j.missed_in_row = 0;
         continue;
@@ -265,8 +274,11 @@ class ODriveBus {
       Scalar q = 0;
       Scalar dq = 0;
       if (!j.estimate_seen) return false;
-      if (motor_turns_to_joint_rad(static_cast<Scalar>(j.estimate.position_turn), j.cfg.gearing, q) != Status::kOk) return false;
-      if (motor_turnps_to_joint_radps(static_cast<Scalar>(j.estimate.velocity_turnps), j.cfg.gearing, dq) != Status::kOk) {
+      if (motor_turns_to_joint_rad(static_cast<Scalar>(j.estimate.position_turn), j.cfg.gearing,
+                                   q) != Status::kOk)
+        return false;
+      if (motor_turnps_to_joint_radps(static_cast<Scalar>(j.estimate.velocity_turnps),
+                                      j.cfg.gearing, dq) != Status::kOk) {
         return false;
       }
       q_rad[static_cast<int>(i)] = q;
@@ -281,7 +293,8 @@ class ODriveBus {
     enabling_start_us_ = now_us;
     for (std::size_t i = 0; i < count_; ++i) {
       joint_[i].enabled = false;
-      push(SetControllerMode{node_of(i), control_mode::kTorqueControl, input_mode::kPassthrough}, out);
+      push(SetControllerMode{node_of(i), control_mode::kTorqueControl, input_mode::kPassthrough},
+           out);
       push(SetAxisState{node_of(i), axis_state::kClosedLoopControl}, out);
     }
   }
@@ -302,7 +315,8 @@ class ODriveBus {
     for (std::size_t i = 0; i < count_; ++i) {
       Joint& j = joint_[i];
       Scalar motor = 0;
-      if (joint_Nm_to_motor_Nm(static_cast<Scalar>(torque_Nm[static_cast<int>(i)]), j.cfg.gearing, motor) != Status::kOk) {
+      if (joint_Nm_to_motor_Nm(static_cast<Scalar>(torque_Nm[static_cast<int>(i)]), j.cfg.gearing,
+                               motor) != Status::kOk) {
         motor = 0;
         ++j.invalid_torques;
       }
@@ -331,7 +345,8 @@ class ODriveBus {
           for (std::size_t i = 0; i < count_; ++i) push(Estop{node_of(i)}, out);
           break;
         default:
-          for (std::size_t i = 0; i < count_; ++i) push(SetAxisState{node_of(i), axis_state::kIdle}, out);
+          for (std::size_t i = 0; i < count_; ++i)
+            push(SetAxisState{node_of(i), axis_state::kIdle}, out);
           break;
       }
       ++safe_stop_step_;
@@ -345,7 +360,8 @@ class ODriveBus {
 
   // --- faults -------------------------------------------------------------------------------
   bus::DriveFault drive_fault() const {
-    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_ : to_drive_fault(fault_);
+    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_
+                                                           : to_drive_fault(fault_);
   }
   // A controller-side fault through the seam: reported as it was raised (the first one stays).
   void raise(const bus::DriveFault& f) {
@@ -392,7 +408,8 @@ class ODriveBus {
     if (!ready_ && started_) {
       bool clean = true;
       for (std::size_t i = 0; i < count_; ++i) {
-        clean = clean && joint_[i].heartbeat_seen && joint_[i].heartbeat.axis_error == axis_error::kNone;
+        clean = clean && joint_[i].heartbeat_seen &&
+                joint_[i].heartbeat.axis_error == axis_error::kNone;
       }
       ready_ = clean;
     }
@@ -412,13 +429,15 @@ class ODriveBus {
       duplicate = 2 * count > 4 + 3 * cycles;
     } else {
       const std::uint32_t oldest = counts_filled_ == 0 ? cycle_start_us_
-                                   : counts_filled_ == cycle_starts_.size() ? cycle_starts_[counts_next_]
-                                                                            : cycle_starts_[0];
+                                   : counts_filled_ == cycle_starts_.size()
+                                       ? cycle_starts_[counts_next_]
+                                       : cycle_starts_[0];
       const std::uint64_t elapsed = static_cast<std::uint32_t>(now_us - oldest);
       const std::uint64_t period = cfg_.estimate_period_us;
       duplicate = 2 * count * period > 4 * period + 3 * elapsed;
     }
-    if (duplicate && !stopping_) raise(ODriveFault::kDuplicateFeedback, j.cfg.node, static_cast<std::uint32_t>(count));
+    if (duplicate && !stopping_)
+      raise(ODriveFault::kDuplicateFeedback, j.cfg.node, static_cast<std::uint32_t>(count));
   }
 
   void check_time(std::uint32_t now_us) {
@@ -427,15 +446,19 @@ class ODriveBus {
     for (std::size_t i = 0; i < count_; ++i) {
       const Joint& j = joint_[i];
       if (!j.heartbeat_seen) {
-        if (since_start > cfg_.heartbeat_timeout_us) raise(ODriveFault::kNoHeartbeat, j.cfg.node, 0);
+        if (since_start > cfg_.heartbeat_timeout_us)
+          raise(ODriveFault::kNoHeartbeat, j.cfg.node, 0);
         continue;
       }
-      if (!ready_ && j.heartbeat.axis_error != axis_error::kNone && since_start > cfg_.heartbeat_timeout_us) {
+      if (!ready_ && j.heartbeat.axis_error != axis_error::kNone &&
+          since_start > cfg_.heartbeat_timeout_us) {
         raise(ODriveFault::kAxisError, j.cfg.node, j.heartbeat.axis_error);
       }
       const std::uint32_t silent = now_us - j.last_heartbeat_us;
-      if (silent > cfg_.heartbeat_timeout_us) raise(ODriveFault::kHeartbeatLost, j.cfg.node, silent);
-      if (enabling_ && !j.enabled && static_cast<std::uint32_t>(now_us - enabling_start_us_) > cfg_.enabling_timeout_us) {
+      if (silent > cfg_.heartbeat_timeout_us)
+        raise(ODriveFault::kHeartbeatLost, j.cfg.node, silent);
+      if (enabling_ && !j.enabled &&
+          static_cast<std::uint32_t>(now_us - enabling_start_us_) > cfg_.enabling_timeout_us) {
         raise(ODriveFault::kEnableTimeout, j.cfg.node, j.heartbeat.axis_state);
       }
     }
@@ -449,11 +472,13 @@ class ODriveBus {
   std::uint32_t malformed_ = 0;
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
-  bool started_ = false, ready_ = false, enabling_ = false, stopping_ = false, cycles_begun_ = false;
+  bool started_ = false, ready_ = false, enabling_ = false, stopping_ = false,
+       cycles_begun_ = false;
   std::uint32_t start_us_ = 0;
   std::uint32_t enabling_start_us_ = 0;
   std::uint32_t cycle_start_us_ = 0;
-  std::array<std::uint32_t, kFeedbackWindow - 1> cycle_starts_{};  // of the finished cycles, a ring beside the counts
+  std::array<std::uint32_t, kFeedbackWindow - 1>
+      cycle_starts_{};  // of the finished cycles, a ring beside the counts
   std::size_t counts_filled_ = 0;
   std::size_t counts_next_ = 0;
   std::uint8_t safe_stop_step_ = 0;

@@ -80,12 +80,14 @@ class SimulatedAxes {
   }
   // Lockstep: nothing to answer outside closed loop (heartbeats come on the axis's timer).
   template <typename Vector, std::size_t N>
-  void answer_at_rest(const Vector& /*q_rad*/, const Vector& /*dq_radps*/, can::Outbox<N>& /*out*/) {}
+  void answer_at_rest(const Vector& /*q_rad*/, const Vector& /*dq_radps*/,
+                      can::Outbox<N>& /*out*/) {}
 
   // Bit i: axis i is not in closed loop, so its joint's brake holds (as the CiA 402 plant's).
   unsigned braked_mask() const {
     unsigned m = 0;
-    for (std::size_t i = 0; i < count_; ++i) m |= axes_[i].axis_state() != axis_state::kClosedLoopControl ? (1u << i) : 0u;
+    for (std::size_t i = 0; i < count_; ++i)
+      m |= axes_[i].axis_state() != axis_state::kClosedLoopControl ? (1u << i) : 0u;
     return m;
   }
   // Real time: the state the axes' next cyclic estimates report.
@@ -112,10 +114,12 @@ class SimulatedAxes {
 
  private:
   template <typename Vector>
-  void motor_state(std::size_t i, const Vector& q_rad, const Vector& dq_radps, float& p_turn, float& v_turnps) const {
+  void motor_state(std::size_t i, const Vector& q_rad, const Vector& dq_radps, float& p_turn,
+                   float& v_turnps) const {
     double p = 0, v = 0;
     (void)joint_rad_to_motor_turns(static_cast<double>(q_rad[static_cast<int>(i)]), gearing_[i], p);
-    (void)joint_radps_to_motor_turnps(static_cast<double>(dq_radps[static_cast<int>(i)]), gearing_[i], v);
+    (void)joint_radps_to_motor_turnps(static_cast<double>(dq_radps[static_cast<int>(i)]),
+                                      gearing_[i], v);
     p_turn = static_cast<float>(p);
     v_turnps = static_cast<float>(v);
   }

@@ -30,9 +30,10 @@ namespace minorctl::odrive {
 
 struct SimulatedAxisConfig {
   std::uint8_t node = 1;
-  std::uint32_t heartbeat_period_us = 100'000;  // 0.6 default axis0.config.can.heartbeat_msg_rate_ms = 100
-  std::uint32_t estimate_period_us = 0;         // 0: off (lockstep: the plant sends them)
-  std::uint32_t watchdog_timeout_us = 0;        // 0: watchdog off
+  std::uint32_t heartbeat_period_us =
+      100'000;                           // 0.6 default axis0.config.can.heartbeat_msg_rate_ms = 100
+  std::uint32_t estimate_period_us = 0;  // 0: off (lockstep: the plant sends them)
+  std::uint32_t watchdog_timeout_us = 0;  // 0: watchdog off
 };
 
 class SimulatedAxis {
@@ -79,7 +80,8 @@ class SimulatedAxis {
     switch (c) {
       case Command::kHeartbeat:
       case Command::kGetEncoderEstimates:
-      case Command::kGetTorques: return count(bus::RxVerdict::kUnexpected);  // another axis on our id
+      case Command::kGetTorques:
+        return count(bus::RxVerdict::kUnexpected);  // another axis on our id
       case Command::kEstop:
         error_ |= axis_error::kEstopRequested;
         enter_idle(now_us, out);
@@ -98,7 +100,8 @@ class SimulatedAxis {
         input_torque_Nm_ = m.set_input_torque.torque_Nm;
         pending_ = true;
         return bus::RxVerdict::kUsed;
-      case Command::kSetAxisState: return request_state(m.set_axis_state.requested_state, now_us, out);
+      case Command::kSetAxisState:
+        return request_state(m.set_axis_state.requested_state, now_us, out);
     }
     return bus::RxVerdict::kNotForMe;
   }
@@ -123,10 +126,12 @@ class SimulatedAxis {
       error_ |= axis_error::kWatchdogTimerExpired;
       enter_idle(now_us, out);
     }
-    if (cfg_.heartbeat_period_us != 0 && static_cast<std::uint32_t>(now_us - last_heartbeat_us_) >= cfg_.heartbeat_period_us) {
+    if (cfg_.heartbeat_period_us != 0 &&
+        static_cast<std::uint32_t>(now_us - last_heartbeat_us_) >= cfg_.heartbeat_period_us) {
       send_heartbeat(now_us, out);
     }
-    if (cfg_.estimate_period_us != 0 && static_cast<std::uint32_t>(now_us - last_estimate_us_) >= cfg_.estimate_period_us) {
+    if (cfg_.estimate_period_us != 0 &&
+        static_cast<std::uint32_t>(now_us - last_estimate_us_) >= cfg_.estimate_period_us) {
       last_estimate_us_ = now_us;
       send_estimate(out);
     }
@@ -134,7 +139,9 @@ class SimulatedAxis {
 
   // The motor torque the power stage applies: the input torque in closed loop with torque control.
   float applied_torque_Nm() const {
-    return state_ == axis_state::kClosedLoopControl && control_mode_ == control_mode::kTorqueControl ? input_torque_Nm_ : 0.0f;
+    return state_ == axis_state::kClosedLoopControl && control_mode_ == control_mode::kTorqueControl
+               ? input_torque_Nm_
+               : 0.0f;
   }
   // A Set_Input_Torque arrived since the last estimate was sent.
   bool has_pending_command() const { return pending_; }
@@ -184,7 +191,8 @@ class SimulatedAxis {
     state_ = axis_state::kIdle;
     input_torque_Nm_ = 0;
     first_feedback_ = false;
-    send_heartbeat(now_us, out);  // the state or the error changed (a repeated IDLE request: harmless)
+    send_heartbeat(now_us,
+                   out);  // the state or the error changed (a repeated IDLE request: harmless)
   }
 
   template <std::size_t N>

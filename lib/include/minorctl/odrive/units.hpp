@@ -63,11 +63,13 @@ constexpr Status joint_rad_to_motor_turns(Scalar rad, const Gearing<Scalar>& g, 
 }
 // Velocities convert as the angles do (the same factor per second).
 template <typename Scalar>
-constexpr Status motor_turnps_to_joint_radps(Scalar turnps, const Gearing<Scalar>& g, Scalar& radps) {
+constexpr Status motor_turnps_to_joint_radps(Scalar turnps, const Gearing<Scalar>& g,
+                                             Scalar& radps) {
   return motor_turns_to_joint_rad(turnps, g, radps);
 }
 template <typename Scalar>
-constexpr Status joint_radps_to_motor_turnps(Scalar radps, const Gearing<Scalar>& g, Scalar& turnps) {
+constexpr Status joint_radps_to_motor_turnps(Scalar radps, const Gearing<Scalar>& g,
+                                             Scalar& turnps) {
   return joint_rad_to_motor_turns(radps, g, turnps);
 }
 template <typename Scalar>

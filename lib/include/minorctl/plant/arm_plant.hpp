@@ -37,7 +37,7 @@ class ArmPlant {
   }
 
  private:
-  const Arm& arm_;  // the model, shared: the caller keeps it
+  const Arm& arm_;             // the model, shared: the caller keeps it
   typename Arm::Data data_{};  // the integrator's workspace
   JointState<Arm> state_;
   std::uint64_t steps_ = 0;

@@ -16,8 +16,8 @@
 namespace minorctl {
 
 struct OverrunLimits {
-  std::int64_t tolerance_us = 0;    // a start later than this after its schedule is an overrun
-  std::int32_t max_consecutive = 0; // this many overruns in a row: stop (0: never)
+  std::int64_t tolerance_us = 0;     // a start later than this after its schedule is an overrun
+  std::int32_t max_consecutive = 0;  // this many overruns in a row: stop (0: never)
 };
 
 class OverrunMonitor {

@@ -32,7 +32,8 @@ struct SupervisionBounds {
     }
     l.task_error_max_m = task_error_max_m;
     l.orientation_error_max_rad = orientation_error_max_rad;
-    l.position_rate_max_radps = position_rate_max_radps > 0 ? position_rate_max_radps : 2 * joint_velocity_max_radps;
+    l.position_rate_max_radps =
+        position_rate_max_radps > 0 ? position_rate_max_radps : 2 * joint_velocity_max_radps;
     l.near_singular_max_cycles = static_cast<std::int32_t>(near_singular_max_s / period_s + 0.5);
     l.saturated_max_cycles = static_cast<std::int32_t>(saturated_max_s / period_s + 0.5);
     return l;
@@ -42,7 +43,9 @@ struct SupervisionBounds {
 // Each joint's bound the tighter of the two: the supervisor's and the model's own limit (a joint
 // beyond its model's range, speed or torque is off any path the model can follow).
 template <typename Scalar, int N>
-void within_joint_limits(SupervisionLimits<Scalar, N>& l, const std::array<JointLimits<Scalar>, static_cast<std::size_t>(N)>& model) {
+void within_joint_limits(
+    SupervisionLimits<Scalar, N>& l,
+    const std::array<JointLimits<Scalar>, static_cast<std::size_t>(N)>& model) {
   for (std::size_t j = 0; j < static_cast<std::size_t>(N); ++j) {
     JointLimits<Scalar>& b = l.joints[j];
     const JointLimits<Scalar>& m = model[j];

@@ -67,7 +67,7 @@ struct SupervisionLimits {
   std::array<JointLimits<Scalar>, static_cast<std::size_t>(N)> joints{};  // infinite: not watched
   Scalar task_error_max_m = kUnbounded;
   Scalar orientation_error_max_rad = kUnbounded;  // pose tasks only
-  Scalar position_rate_max_radps = kUnbounded;  // largest |q_k - q_{k-1}| / dt between two checks
+  Scalar position_rate_max_radps = kUnbounded;    // largest |q_k - q_{k-1}| / dt between two checks
   std::int32_t near_singular_max_cycles = std::numeric_limits<std::int32_t>::max();  // consecutive
   std::int32_t saturated_max_cycles = std::numeric_limits<std::int32_t>::max();      // consecutive
 };
@@ -121,7 +121,8 @@ class Supervisor {
     if (clamped_run_ > limits_.saturated_max_cycles) {
       int joint = 0;
       while (joint < 31 && ((joint_mask >> joint) & 1u) == 0) ++joint;
-      latch(Breach::kDriveClamped, joint, Scalar(clamped_run_), Scalar(limits_.saturated_max_cycles), cycles_ - 1);
+      latch(Breach::kDriveClamped, joint, Scalar(clamped_run_),
+            Scalar(limits_.saturated_max_cycles), cycles_ - 1);
     }
     return !breached();
   }
@@ -132,12 +133,14 @@ class Supervisor {
 
  private:
   bool check_cycle(const Vec<Scalar, N>& q_rad, const Vec<Scalar, N>& dq_radps, Scalar task_error_m,
-                   const Scalar* orientation_error_rad, const StepOutput<Scalar, N>& law, Scalar elapsed_s) {
+                   const Scalar* orientation_error_rad, const StepOutput<Scalar, N>& law,
+                   Scalar elapsed_s) {
     using std::abs;
     const std::int64_t cycle = cycles_++;
-    const bool orientation_finite = orientation_error_rad == nullptr || std::isfinite(*orientation_error_rad);
-    if (!q_rad.allFinite() || !dq_radps.allFinite() || !std::isfinite(task_error_m) || !orientation_finite ||
-        !(elapsed_s > Scalar(0))) {
+    const bool orientation_finite =
+        orientation_error_rad == nullptr || std::isfinite(*orientation_error_rad);
+    if (!q_rad.allFinite() || !dq_radps.allFinite() || !std::isfinite(task_error_m) ||
+        !orientation_finite || !(elapsed_s > Scalar(0))) {
       latch(Breach::kNonFinite, -1, Scalar(0), Scalar(0), cycle);
     }
     peak_task_error_m_ = task_error_m > peak_task_error_m_ ? task_error_m : peak_task_error_m_;
@@ -147,19 +150,26 @@ class Supervisor {
     if (orientation_error_rad != nullptr) {
       const Scalar e = *orientation_error_rad;
       watched_orientation_ = true;
-      peak_orientation_error_rad_ = e > peak_orientation_error_rad_ ? e : peak_orientation_error_rad_;
-      if (e > limits_.orientation_error_max_rad) latch(Breach::kOrientationError, -1, e, limits_.orientation_error_max_rad, cycle);
+      peak_orientation_error_rad_ =
+          e > peak_orientation_error_rad_ ? e : peak_orientation_error_rad_;
+      if (e > limits_.orientation_error_max_rad)
+        latch(Breach::kOrientationError, -1, e, limits_.orientation_error_max_rad, cycle);
     }
     for (int j = 0; j < N; ++j) {
       const JointLimits<Scalar>& lim = limits_.joints[static_cast<std::size_t>(j)];
-      if (q_rad[j] < lim.q_min_rad) latch(Breach::kPositionLimit, j, q_rad[j], lim.q_min_rad, cycle);
-      if (q_rad[j] > lim.q_max_rad) latch(Breach::kPositionLimit, j, q_rad[j], lim.q_max_rad, cycle);
-      if (abs(dq_radps[j]) > lim.dq_max_radps) latch(Breach::kVelocityLimit, j, dq_radps[j], lim.dq_max_radps, cycle);
+      if (q_rad[j] < lim.q_min_rad)
+        latch(Breach::kPositionLimit, j, q_rad[j], lim.q_min_rad, cycle);
+      if (q_rad[j] > lim.q_max_rad)
+        latch(Breach::kPositionLimit, j, q_rad[j], lim.q_max_rad, cycle);
+      if (abs(dq_radps[j]) > lim.dq_max_radps)
+        latch(Breach::kVelocityLimit, j, dq_radps[j], lim.dq_max_radps, cycle);
       if (abs(law.torque_Nm[j]) > lim.torque_max_Nm) {
         latch(Breach::kTorqueLimit, j, law.torque_Nm[j], lim.torque_max_Nm, cycle);
       }
-      if (have_previous_ && abs(q_rad[j] - q_previous_[j]) > limits_.position_rate_max_radps * elapsed_s) {
-        latch(Breach::kPositionJump, j, (q_rad[j] - q_previous_[j]) / elapsed_s, limits_.position_rate_max_radps, cycle);
+      if (have_previous_ &&
+          abs(q_rad[j] - q_previous_[j]) > limits_.position_rate_max_radps * elapsed_s) {
+        latch(Breach::kPositionJump, j, (q_rad[j] - q_previous_[j]) / elapsed_s,
+              limits_.position_rate_max_radps, cycle);
       }
     }
     q_previous_ = q_rad;
@@ -170,12 +180,15 @@ class Supervisor {
     if (law.status == StepStatus::kNearSingular) ++near_singular_cycles_;
     if (law.status == StepStatus::kTorqueSaturated) ++saturated_cycles_;
     if (near_singular_run_ > limits_.near_singular_max_cycles) {
-      latch(Breach::kNearSingular, -1, Scalar(near_singular_run_), Scalar(limits_.near_singular_max_cycles), cycle);
+      latch(Breach::kNearSingular, -1, Scalar(near_singular_run_),
+            Scalar(limits_.near_singular_max_cycles), cycle);
     }
     if (saturated_run_ > limits_.saturated_max_cycles) {
-      latch(Breach::kTorqueSaturated, -1, Scalar(saturated_run_), Scalar(limits_.saturated_max_cycles), cycle);
+      latch(Breach::kTorqueSaturated, -1, Scalar(saturated_run_),
+            Scalar(limits_.saturated_max_cycles), cycle);
     }
-    if (is_fault(law.status)) latch(Breach::kLawFault, -1, Scalar(static_cast<int>(law.status)), Scalar(0), cycle);
+    if (is_fault(law.status))
+      latch(Breach::kLawFault, -1, Scalar(static_cast<int>(law.status)), Scalar(0), cycle);
     return !breached();
   }
 

@@ -32,8 +32,9 @@ struct HollerbachSuhStep {
 };
 
 template <ArmModel Arm>
-StepStatus HollerbachSuhStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                                        const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+StepStatus HollerbachSuhStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg,
+                                        typename Arm::Data& data, const StepInput<Scalar, N, M>& in,
+                                        StepOutput<Scalar, N>& out) {
   if (!begin_step(in, out)) return out.status;
   const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
   const auto& J = data.J;

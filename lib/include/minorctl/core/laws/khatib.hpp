@@ -23,8 +23,9 @@ struct KhatibStep {
 };
 
 template <ArmModel Arm>
-StepStatus KhatibStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                                 const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+StepStatus KhatibStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg,
+                                 typename Arm::Data& data, const StepInput<Scalar, N, M>& in,
+                                 StepOutput<Scalar, N>& out) {
   if (!begin_step(in, out)) return out.status;
   const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);
   const auto pinv = inertia_weighted_pseudo_inverse(data.J, data.mass, cfg.damping);  // Eq. (2)

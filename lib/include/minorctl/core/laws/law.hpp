@@ -22,7 +22,9 @@ class Law : public Kernel<Arm> {
   Law(const Arm& model, const Config& cfg) : model_(&model), cfg_(cfg) {}
   Law(const Arm&& model, const Config& cfg) = delete;  // the model must outlive the law
 
-  StepStatus step(const Input& in, Output& out) { return Kernel<Arm>::step(*model_, cfg_, data_, in, out); }
+  StepStatus step(const Input& in, Output& out) {
+    return Kernel<Arm>::step(*model_, cfg_, data_, in, out);
+  }
 
   const Arm& model() const { return *model_; }
   const Config& config() const { return cfg_; }

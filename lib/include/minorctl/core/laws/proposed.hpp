@@ -42,8 +42,9 @@ class ProposedStep {
 };
 
 template <ArmModel Arm>
-StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                                   const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg,
+                                   typename Arm::Data& data, const StepInput<Scalar, N, M>& in,
+                                   StepOutput<Scalar, N>& out) {
   if (!begin_step(in, out)) return out.status;
   const bool first = !started_;
   if (first) {
@@ -57,7 +58,8 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
   const auto pinv = pseudo_inverse(J, cfg.damping);
   // The undamped J^+ is a right inverse of J, which the minors' one-redundancy path can reuse.
   KnownRightInverse<Scalar, M, N> right_inverse;
-  if (!pinv.damped && pinv.sigma_min > Scalar(0)) right_inverse = {&pinv.matrix, J.norm() / pinv.sigma_min};
+  if (!pinv.damped && pinv.sigma_min > Scalar(0))
+    right_inverse = {&pinv.matrix, J.norm() / pinv.sigma_min};
   const auto measure =
       minor_measure_with_gradient(J, data.dJ, cfg.minor_epsilon, model.minor_mask(), right_inverse);
   out.sigma_min = pinv.sigma_min;
@@ -73,14 +75,16 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
   Vec<Scalar, N> dq_null = project_onto_null_space(J, pinv.matrix, ascent);
   if (cfg.null_space == NullSpaceForm::kSpeedScaled) {
     const Scalar n = dq_null.norm();
-    dq_null = n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
+    dq_null =
+        n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
   }
   const Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
-  const Vec<Scalar, N> ddq_d =
-      first ? Vec<Scalar, N>::Zero() : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
+  const Vec<Scalar, N> ddq_d = first
+                                   ? Vec<Scalar, N>::Zero()
+                                   : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
   out.ddq_command_radps2 = ddq_d;
-  const Vec<Scalar, N> servo = ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) +
-                               cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
+  const Vec<Scalar, N> servo =
+      ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) + cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
   model.compute_dynamics(data, in.dq_radps);
   const Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
   finish_step(cfg, tau, out);

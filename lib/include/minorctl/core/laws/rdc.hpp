@@ -38,8 +38,9 @@ struct RdcStep {
 };
 
 template <ArmModel Arm>
-StepStatus RdcStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg, typename Arm::Data& data,
-                              const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
+StepStatus RdcStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg,
+                              typename Arm::Data& data, const StepInput<Scalar, N, M>& in,
+                              StepOutput<Scalar, N>& out) {
   using Sets = Subsets<N, M>;
   if (!begin_step(in, out)) return out.status;
   const Vec<Scalar, M> ddx = baseline_terms(model, data, in, cfg.task);

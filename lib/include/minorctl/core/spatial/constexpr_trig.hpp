@@ -18,7 +18,8 @@ constexpr SinCos sin_cos(double x) {
   const double t = x / half_pi;
   long long k = static_cast<long long>(t >= 0 ? t + 0.5 : t - 0.5);  // nearest quadrant
   // Cody-Waite reduction: pi/2 = hi + lo with hi of 30 significant bits, so k hi and x - k hi are exact.
-  const double r = (x - static_cast<double>(k) * 1.570796325802803) - static_cast<double>(k) * 9.920935796805404e-10;
+  const double r = (x - static_cast<double>(k) * 1.570796325802803) -
+                   static_cast<double>(k) * 9.920935796805404e-10;
   // Taylor series of sin r and cos r.
   double s = 0, c = 0, term_s = r, term_c = 1;
   for (int n = 1; n <= 23; n += 2) {

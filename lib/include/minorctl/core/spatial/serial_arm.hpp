@@ -25,8 +25,8 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
   static_assert(M == 3 || M == 6, "the task is the tool position (M = 3) or its pose (M = 6)");
   static_assert(N > M, "a redundant arm has more joints than task coordinates");
   using Types = ArmTypes<ScalarT, N, M>;
-  using typename Types::Scalar;
   using typename Types::JointVector;
+  using typename Types::Scalar;
   using typename Types::TaskVector;
   using Chain = SerialChain<N, Scalar>;
   using V3 = Vec<Scalar, 3>;
@@ -79,7 +79,8 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
       } else {
         // Rodrigues: Rot(a, theta) = I + s [a]x + (1 - c) [a]x^2.
         M3 K;
-        K << Scalar(0), -axis.z(), axis.y(), axis.z(), Scalar(0), -axis.x(), -axis.y(), axis.x(), Scalar(0);
+        K << Scalar(0), -axis.z(), axis.y(), axis.z(), Scalar(0), -axis.x(), -axis.y(), axis.x(),
+            Scalar(0);
         R = Ro * (M3::Identity() + s * K + (Scalar(1) - c) * (K * K));
       }
       d.R[i] = R;
@@ -106,8 +107,8 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
       const V3 sv = d.p[i].cross(sw);
       w += sw;
       vo += sv;
-      aw += w.cross(sw);                   // (v x_m S dtheta), angular part
-      ao += w.cross(sv) + vo.cross(sw);    // linear part
+      aw += w.cross(sw);                 // (v x_m S dtheta), angular part
+      ao += w.cross(sv) + vo.cross(sw);  // linear part
     }
     const V3 vt = vo + w.cross(d.p_tool);
     d.jdot_qdot.template head<3>() = ao + aw.cross(d.p_tool) + w.cross(vt);
@@ -176,8 +177,8 @@ class SerialArm : public ArmTypes<ScalarT, N, M>, public ArmQueries<SerialArm<N,
     TaskVector e;
     e.template head<3>() = x_d.template head<3>() - d.p_tool;
     if constexpr (M == 6) {
-      e.template tail<3>() =
-          orientation_error<Scalar>(rotation_from_vector<Scalar>(V3(x_d.template tail<3>())), d.R_tool);
+      e.template tail<3>() = orientation_error<Scalar>(
+          rotation_from_vector<Scalar>(V3(x_d.template tail<3>())), d.R_tool);
     }
     return e;
   }

@@ -30,7 +30,7 @@ struct LinkInertia {
 
 template <typename Scalar>
 struct RevoluteJoint {
-  Transform3<Scalar> origin{};                                  // parent joint frame -> this frame at theta = 0
+  Transform3<Scalar> origin{};  // parent joint frame -> this frame at theta = 0
   std::array<Scalar, 3> axis{Scalar(0), Scalar(0), Scalar(1)};  // unit, in this frame
   LinkInertia<Scalar> link{};                                   // the child link, in this frame
   JointLimits<Scalar> limits{};

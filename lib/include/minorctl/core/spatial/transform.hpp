@@ -13,17 +13,24 @@ template <typename Scalar>
 struct Transform3 {
   std::array<Scalar, 9> R{Scalar(1), Scalar(0), Scalar(0), Scalar(0), Scalar(1),
                           Scalar(0), Scalar(0), Scalar(0), Scalar(1)};  // row-major
-  std::array<Scalar, 3> p{};                                           // m
+  std::array<Scalar, 3> p{};                                            // m
 
   // URDF <origin xyz rpy>: R = Rz(yaw) Ry(pitch) Rx(roll), fixed-axis roll, pitch, yaw.
-  static constexpr Transform3 from_xyz_rpy(double x, double y, double z, double roll, double pitch, double yaw) {
+  static constexpr Transform3 from_xyz_rpy(double x, double y, double z, double roll, double pitch,
+                                           double yaw) {
     const auto r = constexpr_trig::sin_cos(roll);
     const auto p = constexpr_trig::sin_cos(pitch);
     const auto w = constexpr_trig::sin_cos(yaw);
     Transform3 t;
-    const double m[9] = {w.c * p.c, w.c * p.s * r.s - w.s * r.c, w.c * p.s * r.c + w.s * r.s,  //
-                         w.s * p.c, w.s * p.s * r.s + w.c * r.c, w.s * p.s * r.c - w.c * r.s,  //
-                         -p.s,      p.c * r.s,                   p.c * r.c};
+    const double m[9] = {w.c * p.c,
+                         w.c * p.s * r.s - w.s * r.c,
+                         w.c * p.s * r.c + w.s * r.s,  //
+                         w.s * p.c,
+                         w.s * p.s * r.s + w.c * r.c,
+                         w.s * p.s * r.c - w.c * r.s,  //
+                         -p.s,
+                         p.c * r.s,
+                         p.c * r.c};
     for (int i = 0; i < 9; ++i) t.R[i] = static_cast<Scalar>(m[i]);
     t.p = {static_cast<Scalar>(x), static_cast<Scalar>(y), static_cast<Scalar>(z)};
     return t;
@@ -37,7 +44,8 @@ struct Transform3 {
     Transform3 t;
     const double m[9] = {1, 0, 0, 0, al.c, -al.s, 0, al.s, al.c};
     for (int i = 0; i < 9; ++i) t.R[i] = static_cast<Scalar>(m[i]);
-    t.p = {static_cast<Scalar>(a_m), static_cast<Scalar>(-al.s * d_m), static_cast<Scalar>(al.c * d_m)};
+    t.p = {static_cast<Scalar>(a_m), static_cast<Scalar>(-al.s * d_m),
+           static_cast<Scalar>(al.c * d_m)};
     return t;
   }
 

@@ -58,7 +58,8 @@ void print_line(const char* name, double value) noexcept;  // not linked unless 
 }  // namespace minorctl::board
 
 // The assert handler (newlib's assert() and Eigen's eigen_assert end here): zero torque, report, exit.
-extern "C" [[noreturn]] void minorctl_assert_handler(const char* file, int line, const char* function,
+extern "C" [[noreturn]] void minorctl_assert_handler(const char* file, int line,
+                                                     const char* function,
                                                      const char* expression) noexcept;
 
 // Linker-script symbols of the stack region (for the stack-painting measurements).

@@ -31,9 +31,10 @@ namespace minorctl::board {
 // What a chip's register layer must offer the driver (a concept, so the seam is written down; a
 // test double with call counters can stand in, as in the host tests of the codec).
 template <typename R>
-concept CanRegisters = requires(R& r, const can::Frame& frame, can::Frame& out, std::uint64_t& stamp_ns) {
+concept CanRegisters = requires(R& r, const can::Frame& frame, can::Frame& out,
+                                std::uint64_t& stamp_ns) {
   { r.tx_mailbox_free() } -> std::same_as<bool>;
-  { r.write_tx_mailbox(frame) } -> std::same_as<void>;  // and request transmission
+  { r.write_tx_mailbox(frame) } -> std::same_as<void>;      // and request transmission
   { r.read_rx_fifo(out, stamp_ns) } -> std::same_as<bool>;  // false: the hardware FIFO is empty
   { r.rx_overrun() } -> std::same_as<bool>;                 // reads and clears FOVR / RF0L
 };
@@ -70,7 +71,8 @@ class ControllerCan {
       queue_.push(event);
     }
     can::Received item{};
-    while (!queue_.full() && registers_.read_rx_fifo(item.frame, item.timestamp_ns)) queue_.push(item);
+    while (!queue_.full() && registers_.read_rx_fifo(item.frame, item.timestamp_ns))
+      queue_.push(item);
   }
 
  private:

@@ -70,7 +70,8 @@ class TextBuffer {
   // Scientific notation with significant_digits digits, computed in T's own arithmetic: close to, not
   // always exactly, the correctly rounded decimal (a few units in the last digit). put_bits() is exact.
   template <std::floating_point T>
-  TextBuffer& put_real(T value, int significant_digits = std::numeric_limits<T>::max_digits10) noexcept {
+  TextBuffer& put_real(T value,
+                       int significant_digits = std::numeric_limits<T>::max_digits10) noexcept {
     if (value != value) return put("nan");
     if (sign_bit(value)) {
       put('-');
@@ -78,7 +79,8 @@ class TextBuffer {
     }
     if (value > std::numeric_limits<T>::max()) return put("inf");
     if (value == T(0)) return put("0");
-    const int digits = significant_digits < 1 ? 1 : (significant_digits > 17 ? 17 : significant_digits);
+    const int digits =
+        significant_digits < 1 ? 1 : (significant_digits > 17 ? 17 : significant_digits);
 
     // Normalise to 1 <= value < 10 with binary powers of ten: at most ~9 roundings.
     int exponent10 = 0;
@@ -105,7 +107,8 @@ class TextBuffer {
 
     // Integer mantissa of `digits` digits, rounded; a carry to 10^digits moves the exponent.
     std::uint64_t scale = 1;
-    T scale_real = T(1);  // the same power of ten, exact in T (10^16 < 2^53; floats use at most 10^8)
+    T scale_real =
+        T(1);  // the same power of ten, exact in T (10^16 < 2^53; floats use at most 10^8)
     for (int i = 1; i < digits; ++i) {
       scale *= 10u;
       scale_real *= T(10);
@@ -152,8 +155,12 @@ class TextBuffer {
   }
 
   // The IEEE 754 bit pattern: exact, for comparing target and host results.
-  TextBuffer& put_bits(float value) noexcept { return put_hex(std::bit_cast<std::uint32_t>(value), 8); }
-  TextBuffer& put_bits(double value) noexcept { return put_hex(std::bit_cast<std::uint64_t>(value), 16); }
+  TextBuffer& put_bits(float value) noexcept {
+    return put_hex(std::bit_cast<std::uint32_t>(value), 8);
+  }
+  TextBuffer& put_bits(double value) noexcept {
+    return put_hex(std::bit_cast<std::uint64_t>(value), 16);
+  }
 
  private:
   template <std::size_t>
@@ -183,12 +190,14 @@ class TextBuffer {
     if (decimals == 0) return;
     put('.');
     const std::uint64_t frac_digits = n % scale;
-    for (std::uint64_t d = scale / 10u; d > 0; d /= 10u) put(static_cast<char>('0' + (frac_digits / d) % 10u));
+    for (std::uint64_t d = scale / 10u; d > 0; d /= 10u)
+      put(static_cast<char>('0' + (frac_digits / d) % 10u));
   }
   // 0 <= n < 2^53 to T without the 64-bit conversion helpers (as to_uint).
   template <std::floating_point T>
   static T to_real(std::uint64_t n) noexcept {
-    return T(static_cast<std::uint32_t>(n >> 32)) * T(4294967296.0) + T(static_cast<std::uint32_t>(n));
+    return T(static_cast<std::uint32_t>(n >> 32)) * T(4294967296.0) +
+           T(static_cast<std::uint32_t>(n));
   }
 
   static bool sign_bit(float v) noexcept { return (std::bit_cast<std::uint32_t>(v) >> 31) != 0; }
@@ -202,7 +211,8 @@ class TextBuffer {
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(value);
     const int exponent = static_cast<int>((bits >> 52) & 0x7FFu) - 1023;
     if (exponent < 0) return 0;
-    const std::uint64_t significand = (bits & ((std::uint64_t{1} << 52) - 1u)) | (std::uint64_t{1} << 52);
+    const std::uint64_t significand =
+        (bits & ((std::uint64_t{1} << 52) - 1u)) | (std::uint64_t{1} << 52);
     return exponent <= 52 ? significand >> (52 - exponent) : significand << (exponent - 52);
   }
 

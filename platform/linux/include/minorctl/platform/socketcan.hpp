@@ -67,7 +67,8 @@ inline constexpr std::uint8_t kCanErrCrtlActive = 0x40u;
 // controller problem (overflow, TX timeout, unspecified), lost arbitration, no ACK, transceiver,
 // protocol violation, other (only the error counters, or an unknown class). The raw frame stays in
 // Received::frame so a caller can look at every class.
-can::BusEvent decode_bus_event(std::uint32_t error_class, const std::array<std::uint8_t, can::kMaxDlc>& data);
+can::BusEvent decode_bus_event(std::uint32_t error_class,
+                               const std::array<std::uint8_t, can::kMaxDlc>& data);
 
 // A fixed-capacity set of kernel receive filters (CAN_RAW_FILTER). Data frames whose identifier
 // matches no entry never reach the socket; error frames are not affected.
@@ -97,11 +98,12 @@ class CanIdFilter {
 };
 
 struct SocketCanOptions {
-  std::uint32_t error_mask = kCanErrAll;  // CAN_RAW_ERR_FILTER; bus errors can flood on a broken bus
-  bool loopback = true;                   // CAN_RAW_LOOPBACK: other sockets on this host see our frames
-  bool receive_own = false;               // CAN_RAW_RECV_OWN_MSGS: this socket sees its own frames
+  std::uint32_t error_mask =
+      kCanErrAll;            // CAN_RAW_ERR_FILTER; bus errors can flood on a broken bus
+  bool loopback = true;      // CAN_RAW_LOOPBACK: other sockets on this host see our frames
+  bool receive_own = false;  // CAN_RAW_RECV_OWN_MSGS: this socket sees its own frames
   SendRetryPolicy send_retry{};
-  int receive_buffer_bytes = 0;           // SO_RCVBUF; 0 keeps the kernel's default
+  int receive_buffer_bytes = 0;  // SO_RCVBUF; 0 keeps the kernel's default
 };
 
 class SocketCan {
@@ -146,7 +148,7 @@ class SocketCan {
   SocketCanError error_ = SocketCanError::kNone;
   int errno_ = 0;
   SocketCanCounters counters_{};
-  std::array<char, 16> name_{};      // IFNAMSIZ
+  std::array<char, 16> name_{};  // IFNAMSIZ
   std::array<char, 192> message_{};
 };
 

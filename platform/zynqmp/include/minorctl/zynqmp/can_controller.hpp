@@ -41,7 +41,8 @@ constexpr const char* to_string(CanStatus s) {
     case CanStatus::kOk: return "ok";
     case CanStatus::kBadConfig: return "bad configuration (filters)";
     case CanStatus::kNoBitTiming: return "no exact bit timing for this reference clock and bitrate";
-    case CanStatus::kConfigModeTimeout: return "no configuration mode after the reset (dead or absent controller)";
+    case CanStatus::kConfigModeTimeout:
+      return "no configuration mode after the reset (dead or absent controller)";
     case CanStatus::kTimingNotAccepted: return "bit timing registers did not read back as written";
     case CanStatus::kFilterBusyTimeout: return "acceptance filters stayed busy";
     case CanStatus::kEnableTimeout: return "no normal mode after enabling";
@@ -67,7 +68,8 @@ struct BitTiming {
 // clock into exactly bitrate_bps with a sample point between 75 % and 87.5 % (CiA 301 asks for
 // 87.5 %; the latest point not above it is taken). One bit = 1 (sync) + tseg1 + tseg2 tq;
 // SJW = min(4, tseg2). kNoBitTiming when no exact split exists.
-constexpr CanStatus bit_timing(std::uint32_t ref_clock_hz, std::uint32_t bitrate_bps, BitTiming& out) {
+constexpr CanStatus bit_timing(std::uint32_t ref_clock_hz, std::uint32_t bitrate_bps,
+                               BitTiming& out) {
   if (ref_clock_hz == 0 || bitrate_bps == 0 || ref_clock_hz % bitrate_bps != 0) {
     return CanStatus::kNoBitTiming;
   }
@@ -76,7 +78,7 @@ constexpr CanStatus bit_timing(std::uint32_t ref_clock_hz, std::uint32_t bitrate
     if (clocks_per_bit % prescaler != 0) continue;
     const std::uint32_t tq = clocks_per_bit / prescaler;
     if (tq > 25) continue;
-    if (tq < 8) break;  // a larger prescaler only gives fewer quanta
+    if (tq < 8) break;                          // a larger prescaler only gives fewer quanta
     std::uint32_t tseg1 = (7u * tq) / 8u - 1u;  // sample point 1 + tseg1 <= 7/8 of the bit
     if (tseg1 > 16u) tseg1 = 16u;
     const std::uint32_t tseg2 = tq - 1u - tseg1;
@@ -103,7 +105,7 @@ struct CanConfig {
   WordLayout layout = WordLayout::kUg1085;
   bool loopback = false;  // MSR.LBACK: frames sent are received back, nothing reaches the bus
   std::array<CanFilter, reg::kFilterCount> filters{};
-  std::uint8_t filter_count = 0;  // 0: every frame is accepted (AFR = 0)
+  std::uint8_t filter_count = 0;    // 0: every frame is accepted (AFR = 0)
   std::uint32_t tx_wait_us = 1000;  // longest wait for room in a full TX FIFO
   // Longest wait for a mode change; leaving config mode takes 11 recessive bits (1.1 ms at
   // 10 kbit/s).
@@ -139,7 +141,8 @@ class CanController {
     overflow_pending_ = false;
     if (config.filter_count > reg::kFilterCount) return CanStatus::kBadConfig;
     for (std::size_t i = 0; i < config.filter_count; ++i) {
-      if (config.filters[i].id > can::kMaxStandardId || config.filters[i].id_mask > can::kMaxStandardId) {
+      if (config.filters[i].id > can::kMaxStandardId ||
+          config.filters[i].id_mask > can::kMaxStandardId) {
         return CanStatus::kBadConfig;
       }
     }
@@ -164,7 +167,8 @@ class CanController {
     // Filter registers take writes only while their UAF bit is 0 and ACFBSY is clear.
     regs_.write(reg::kAfr, 0u);
     if (config.filter_count > 0) {
-      if (!wait_for_sr(config.mode_wait_us, [](std::uint32_t s) { return (s & sr::kAcfbsy) == 0; })) {
+      if (!wait_for_sr(config.mode_wait_us,
+                       [](std::uint32_t s) { return (s & sr::kAcfbsy) == 0; })) {
         return CanStatus::kFilterBusyTimeout;
       }
       std::uint32_t enable = 0;
@@ -258,7 +262,8 @@ class CanController {
   bool wait_for_tx_room() noexcept {
     if ((regs_.read(reg::kSr) & sr::kTxfll) == 0) return true;
     ++counters_.tx_full_waits;
-    if (wait_for_sr(tx_wait_us_, [](std::uint32_t s) { return (s & sr::kTxfll) == 0; })) return true;
+    if (wait_for_sr(tx_wait_us_, [](std::uint32_t s) { return (s & sr::kTxfll) == 0; }))
+      return true;
     ++counters_.tx_buffer_full;
     return false;
   }

@@ -105,7 +105,9 @@ inline constexpr std::uint32_t kAcfbsy = 1u << 11;
 inline constexpr std::uint32_t kSnoop = 1u << 12;
 inline constexpr std::uint32_t kModeMask = kConfig | kLback | kSleep | kNormal | kSnoop;
 inline constexpr std::uint32_t kReservedMask = ~((1u << 13) - 1u);  // bits 31:13 read 0
-constexpr std::uint32_t estat(std::uint32_t sr_value) { return (sr_value & kEstatMask) >> kEstatShift; }
+constexpr std::uint32_t estat(std::uint32_t sr_value) {
+  return (sr_value & kEstatMask) >> kEstatShift;
+}
 }  // namespace sr
 
 // ISR, IER and ICR share these bit positions.
@@ -131,8 +133,9 @@ inline constexpr std::uint32_t kAll = (1u << 15) - 1u;
 // The ID word in UG1085 form (also the AFMR/AFIR layout).
 namespace id_word {
 inline constexpr std::uint32_t kIdhShift = 21, kIdhMask = 0x7FFu << kIdhShift;  // standard id
-inline constexpr std::uint32_t kSrrRtr = 1u << 20;  // RTR of a standard frame, SRR of an extended one
-inline constexpr std::uint32_t kIde = 1u << 19;     // extended frame
+inline constexpr std::uint32_t kSrrRtr = 1u
+                                         << 20;  // RTR of a standard frame, SRR of an extended one
+inline constexpr std::uint32_t kIde = 1u << 19;  // extended frame
 inline constexpr std::uint32_t kIdlShift = 1, kIdlMask = 0x3FFFFu << kIdlShift;
 inline constexpr std::uint32_t kRtr = 1u << 0;  // RTR of an extended frame
 }  // namespace id_word
@@ -233,7 +236,8 @@ struct FilterWords {
   std::uint32_t mask = 0;  // AFMR
   std::uint32_t id = 0;    // AFIR
 };
-constexpr FilterWords filter_words(std::uint32_t filter_id, std::uint32_t id_mask, WordLayout layout) {
+constexpr FilterWords filter_words(std::uint32_t filter_id, std::uint32_t id_mask,
+                                   WordLayout layout) {
   if (layout == WordLayout::kUg1085) {
     return {pack_standard_id(id_mask, layout) | id_word::kIde | id_word::kSrrRtr,
             pack_standard_id(filter_id, layout)};

@@ -10,7 +10,8 @@ namespace minorctl::zynqmp {
 // reference design: 500 MHz), and this constant must be set to that board's value.
 inline constexpr std::uint64_t kCpuClock_hz = 1'000'000'000u;
 inline constexpr std::uint64_t kCyclesPerUs = kCpuClock_hz / 1'000'000u;
-static_assert(kCpuClock_hz % 1'000'000u == 0, "now_us() divides by a whole number of cycles per us");
+static_assert(kCpuClock_hz % 1'000'000u == 0,
+              "now_us() divides by a whole number of cycles per us");
 
 // The 64-bit count from the previous one and the counter's 32 bits now: right as long as fewer than
 // 2^32 cycles passed since the previous read (4.29 s at 1 GHz, 7.1 s at 600 MHz).
@@ -18,7 +19,8 @@ constexpr std::uint64_t extend_cycles(std::uint64_t previous, std::uint32_t coun
   const std::uint32_t elapsed = counter - static_cast<std::uint32_t>(previous);  // modulo 2^32
   return previous + elapsed;
 }
-static_assert(extend_cycles(0x0'FFFF'FFF0u, 0x10u) == 0x1'0000'0010u, "a wrap of the counter carries");
+static_assert(extend_cycles(0x0'FFFF'FFF0u, 0x10u) == 0x1'0000'0010u,
+              "a wrap of the counter carries");
 static_assert(extend_cycles(0x1'0000'0010u, 0x20u) == 0x1'0000'0020u, "no wrap, no carry");
 
 class CycleClock {

@@ -16,7 +16,8 @@ inline constexpr std::uint32_t kControlRxReset = 1u << 0;
 inline constexpr std::uint32_t kControlTxReset = 1u << 1;
 inline constexpr std::uint32_t kControlRxEnable = 1u << 2;
 inline constexpr std::uint32_t kControlTxEnable = 1u << 4;
-inline constexpr std::uint32_t kMode8N1 = 0x20u;  // 8 data bits, no parity (PAR = 0b100), 1 stop bit
+inline constexpr std::uint32_t kMode8N1 =
+    0x20u;  // 8 data bits, no parity (PAR = 0b100), 1 stop bit
 inline constexpr std::uint32_t kStatusTxEmpty = 1u << 3;
 inline constexpr std::uint32_t kStatusTxFull = 1u << 4;
 

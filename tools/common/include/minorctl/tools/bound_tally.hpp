@@ -25,7 +25,8 @@ class BoundTally {
       return Supervisor<double, N>(one);
     };
     watch_[0] = only([&](Limits& l) { l.task_error_max_m = all.task_error_max_m; });
-    watch_[1] = only([&](Limits& l) { l.orientation_error_max_rad = all.orientation_error_max_rad; });
+    watch_[1] =
+        only([&](Limits& l) { l.orientation_error_max_rad = all.orientation_error_max_rad; });
     watch_[2] = only([&](Limits& l) {
       for (std::size_t j = 0; j < l.joints.size(); ++j) {
         l.joints[j].q_min_rad = all.joints[j].q_min_rad;
@@ -33,10 +34,12 @@ class BoundTally {
       }
     });
     watch_[3] = only([&](Limits& l) {
-      for (std::size_t j = 0; j < l.joints.size(); ++j) l.joints[j].dq_max_radps = all.joints[j].dq_max_radps;
+      for (std::size_t j = 0; j < l.joints.size(); ++j)
+        l.joints[j].dq_max_radps = all.joints[j].dq_max_radps;
     });
     watch_[4] = only([&](Limits& l) {
-      for (std::size_t j = 0; j < l.joints.size(); ++j) l.joints[j].torque_max_Nm = all.joints[j].torque_max_Nm;
+      for (std::size_t j = 0; j < l.joints.size(); ++j)
+        l.joints[j].torque_max_Nm = all.joints[j].torque_max_Nm;
     });
     watch_[5] = only([&](Limits& l) { l.position_rate_max_radps = all.position_rate_max_radps; });
     watch_[6] = only([&](Limits& l) { l.near_singular_max_cycles = all.near_singular_max_cycles; });
@@ -53,7 +56,8 @@ class BoundTally {
     for (std::size_t i = 0; i < watch_.size(); ++i) {
       const StepOutput<double, N>& out = i == kClamped ? ok_law : law;
       if constexpr (M == 6) {
-        watch_[i].check(row.q_rad, row.dq_radps, row.task_err_m, row.orient_err_rad, out, elapsed_s);
+        watch_[i].check(row.q_rad, row.dq_radps, row.task_err_m, row.orient_err_rad, out,
+                        elapsed_s);
       } else {
         watch_[i].check(row.q_rad, row.dq_radps, row.task_err_m, out, elapsed_s);
       }
@@ -72,10 +76,14 @@ class BoundTally {
     int n = 0;
     for (const auto& s : watch_) {
       if (!s.breached()) continue;
-      const bool seen = std::any_of(first.begin(), first.begin() + n, [&](const auto* b) { return b->what == s.breach().what; });
-      if (!seen) first[static_cast<std::size_t>(n++)] = &s.breach();  // a non-finite value latches in every watcher: once
+      const bool seen = std::any_of(first.begin(), first.begin() + n,
+                                    [&](const auto* b) { return b->what == s.breach().what; });
+      if (!seen)
+        first[static_cast<std::size_t>(n++)] =
+            &s.breach();  // a non-finite value latches in every watcher: once
     }
-    std::sort(first.begin(), first.begin() + n, [](const auto* a, const auto* b) { return a->cycle < b->cycle; });
+    std::sort(first.begin(), first.begin() + n,
+              [](const auto* a, const auto* b) { return a->cycle < b->cycle; });
     std::string text;
     for (int i = 0; i < n; ++i) {
       const BreachInfo<double>& b = *first[static_cast<std::size_t>(i)];

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "minorctl/can/frame_bits.hpp"
 #include "minorctl/can/frame.hpp"
+#include "minorctl/can/frame_bits.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
 
 namespace minorctl::tools {
@@ -30,22 +30,32 @@ class BusTraffic {
   std::uint64_t feedback_incomplete_cycles() const { return incomplete_; }
 
   // Load in percent at the control rate: the bits of an average cycle, rate_hz times a second.
-  double load_percent(std::uint64_t bits, std::uint64_t cycles, double rate_hz, double bitrate) const {
-    return cycles == 0 ? 0.0 : 100.0 * static_cast<double>(bits) / static_cast<double>(cycles) * rate_hz / bitrate;
+  double load_percent(std::uint64_t bits, std::uint64_t cycles, double rate_hz,
+                      double bitrate) const {
+    return cycles == 0 ? 0.0
+                       : 100.0 * static_cast<double>(bits) / static_cast<double>(cycles) * rate_hz /
+                             bitrate;
   }
 
   // One line of the summary.
-  std::string line(std::size_t bus, const std::string& iface, std::uint64_t cycles, double rate_hz, double bitrate) const {
+  std::string line(std::size_t bus, const std::string& iface, std::uint64_t cycles, double rate_hz,
+                   double bitrate) const {
     char buf[400];
-    const double per_cycle = cycles == 0 ? 0.0 : static_cast<double>(frames_out_ + frames_in_) / static_cast<double>(cycles);
+    const double per_cycle =
+        cycles == 0 ? 0.0
+                    : static_cast<double>(frames_out_ + frames_in_) / static_cast<double>(cycles);
     std::snprintf(buf, sizeof buf,
-                  "bus %zu (%s): frames out %llu, in %llu (%.2f per cycle), load at %.0f Hz and %.0f kbit/s %.2f %% nominal, "
-                  "%.2f %% worst-case stuffing; feedback complete after p50 %.1f us, p99 %.1f us, max %.1f us "
+                  "bus %zu (%s): frames out %llu, in %llu (%.2f per cycle), load at %.0f Hz and "
+                  "%.0f kbit/s %.2f %% nominal, "
+                  "%.2f %% worst-case stuffing; feedback complete after p50 %.1f us, p99 %.1f us, "
+                  "max %.1f us "
                   "(%llu cycles without)\n",
-                  bus, iface.c_str(), static_cast<unsigned long long>(frames_out_), static_cast<unsigned long long>(frames_in_),
-                  per_cycle, rate_hz, bitrate / 1e3, load_percent(bits_nominal_, cycles, rate_hz, bitrate),
-                  load_percent(bits_worst_, cycles, rate_hz, bitrate), feedback_.quantile_us(0.5), feedback_.quantile_us(0.99),
-                  feedback_.max_us(), static_cast<unsigned long long>(incomplete_));
+                  bus, iface.c_str(), static_cast<unsigned long long>(frames_out_),
+                  static_cast<unsigned long long>(frames_in_), per_cycle, rate_hz, bitrate / 1e3,
+                  load_percent(bits_nominal_, cycles, rate_hz, bitrate),
+                  load_percent(bits_worst_, cycles, rate_hz, bitrate), feedback_.quantile_us(0.5),
+                  feedback_.quantile_us(0.99), feedback_.max_us(),
+                  static_cast<unsigned long long>(incomplete_));
     return buf;
   }
 
@@ -56,7 +66,8 @@ class BusTraffic {
     bits_worst_ += can::worst_case_bits(f.dlc);
   }
 
-  std::uint64_t frames_out_ = 0, frames_in_ = 0, bits_nominal_ = 0, bits_worst_ = 0, incomplete_ = 0;
+  std::uint64_t frames_out_ = 0, frames_in_ = 0, bits_nominal_ = 0, bits_worst_ = 0,
+                incomplete_ = 0;
   DurationHistogram feedback_;
 };
 

@@ -34,10 +34,10 @@ struct LoggedFrame {
   std::string timestamp;  // without the parentheses; empty when the line has none
   std::string interface;
   LoggedKind kind = LoggedKind::kData;
-  std::uint32_t id = 0;          // as logged: 11 or 29 bits, an error frame's class bits with bit 29
+  std::uint32_t id = 0;  // as logged: 11 or 29 bits, an error frame's class bits with bit 29
   std::vector<std::uint8_t> data;  // the payload as logged (none for a remote frame)
-  can::Frame frame{};            // kData, kRemote
-  std::string raw;               // the frame in candump -l notation, upper case: 181#0000100000000000
+  can::Frame frame{};              // kData, kRemote
+  std::string raw;  // the frame in candump -l notation, upper case: 181#0000100000000000
 };
 
 enum class LineKind : std::uint8_t { kFrame, kBlank, kMalformed };
@@ -99,7 +99,8 @@ inline bool parse_id(std::string_view text, LoggedFrame& f, std::string& error) 
 }
 
 // Hex byte pairs, optionally separated by '.' (as cansend accepts), at most `max` bytes.
-inline bool parse_hex_bytes(std::string_view text, std::size_t max, std::vector<std::uint8_t>& out, std::string& error) {
+inline bool parse_hex_bytes(std::string_view text, std::size_t max, std::vector<std::uint8_t>& out,
+                            std::string& error) {
   out.clear();
   std::size_t i = 0;
   while (i < text.size()) {
@@ -135,7 +136,8 @@ inline void append_hex(std::string& s, std::uint32_t v, int digits) {
 
 // `frame` and `raw` from kind, id and data (the requested dlc of a remote frame in remote_dlc).
 inline void finish(LoggedFrame& f, std::uint8_t remote_dlc, unsigned fd_flags) {
-  const bool short_id = f.id <= can::kMaxStandardId && f.kind != LoggedKind::kError && f.kind != LoggedKind::kExtended;
+  const bool short_id = f.id <= can::kMaxStandardId && f.kind != LoggedKind::kError &&
+                        f.kind != LoggedKind::kExtended;
   f.raw.clear();
   append_hex(f.raw, f.id, short_id ? 3 : 8);
   f.raw += '#';
@@ -152,7 +154,8 @@ inline void finish(LoggedFrame& f, std::uint8_t remote_dlc, unsigned fd_flags) {
   f.frame = can::Frame{};
   if (f.kind == LoggedKind::kData || f.kind == LoggedKind::kRemote) {
     f.frame.id = f.id;
-    f.frame.dlc = f.kind == LoggedKind::kRemote ? remote_dlc : static_cast<std::uint8_t>(f.data.size());
+    f.frame.dlc =
+        f.kind == LoggedKind::kRemote ? remote_dlc : static_cast<std::uint8_t>(f.data.size());
     for (std::size_t i = 0; i < f.data.size() && i < can::kMaxDlc; ++i) f.frame.data[i] = f.data[i];
   }
 }
@@ -212,7 +215,8 @@ inline bool parse_log_frame(std::string_view text, LoggedFrame& f, std::string& 
 }
 
 // candump's default format after the interface: ID [len] bytes... | remote request ['ascii'].
-inline bool parse_columns(const std::vector<std::string_view>& w, std::size_t at, LoggedFrame& f, std::string& error) {
+inline bool parse_columns(const std::vector<std::string_view>& w, std::size_t at, LoggedFrame& f,
+                          std::string& error) {
   if (w.size() < at + 2) {
     error = "expected 'ID [len] bytes' after the interface";
     return false;

@@ -9,7 +9,8 @@ namespace minorctl::tools {
 
 // Parses argv into app. Returns the exit status when the program should stop here (help shown or
 // a bad flag), nothing when it should go on.
-inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* program) {
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv,
+                                             const char* program) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

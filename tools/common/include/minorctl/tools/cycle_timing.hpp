@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-
 namespace minorctl::tools {
 
 inline std::int64_t monotonic_ns() {
@@ -66,7 +65,8 @@ class PeriodicClock {
     const bool on_time = now <= due;
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_, nullptr) == EINTR) {
     }
-    late_ns_ = monotonic_ns() - due;  // after the sleep: a stall during it makes this cycle late too
+    late_ns_ =
+        monotonic_ns() - due;  // after the sleep: a stall during it makes this cycle late too
     advance();
     return on_time;
   }
@@ -103,8 +103,8 @@ struct TimingSummary {
 // feedback latency (BusTraffic) are kept in one.
 class DurationHistogram {
  public:
-  static constexpr int kFineBins = 10'000;    // 1 us each: 0 .. 10 ms
-  static constexpr int kCoarseBins = 9'900;   // 100 us each: 10 ms .. 1 s
+  static constexpr int kFineBins = 10'000;   // 1 us each: 0 .. 10 ms
+  static constexpr int kCoarseBins = 9'900;  // 100 us each: 10 ms .. 1 s
   DurationHistogram() : bins_(kFineBins + kCoarseBins + 1, 0) {}
 
   void record(std::int64_t ns) {
@@ -120,7 +120,8 @@ class DurationHistogram {
   // above the exact maximum. 0 when empty.
   double quantile_us(double q) const {
     if (count_ == 0) return 0;
-    const std::uint64_t rank = static_cast<std::uint64_t>(std::llround(q * static_cast<double>(count_ - 1))) + 1;
+    const std::uint64_t rank =
+        static_cast<std::uint64_t>(std::llround(q * static_cast<double>(count_ - 1))) + 1;
     std::uint64_t seen = 0;
     for (std::size_t b = 0; b < bins_.size(); ++b) {
       seen += bins_[b];

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "minorctl/bus/drive_fault.hpp"
 #include "minorctl/canopen/cia402.hpp"
 #include "minorctl/canopen/classify.hpp"
 #include "minorctl/mit/codec.hpp"
-#include "minorctl/bus/drive_fault.hpp"
 #include "minorctl/mit/ranges.hpp"
 #include "minorctl/odrive/ids.hpp"
 #include "minorctl/odrive/messages.hpp"
@@ -39,8 +39,8 @@ struct DecodeConfig {
 
 // nodes empty: every id the protocol allows. False with error when an id is out of the protocol's
 // range or given twice, the ranges are invalid, or (MIT) the master id is above 0x7FF or a motor's.
-inline bool make_decode_config(Protocol p, const std::vector<int>& nodes, const mit::Ranges& ranges, std::uint32_t master_id,
-                               DecodeConfig& out, std::string& error) {
+inline bool make_decode_config(Protocol p, const std::vector<int>& nodes, const mit::Ranges& ranges,
+                               std::uint32_t master_id, DecodeConfig& out, std::string& error) {
   const int lo = p == Protocol::kODrive ? 0 : 1;
   const int hi = p == Protocol::kODrive ? odrive::kMaxNodeId : 127;
   std::vector<int> ids = nodes;
@@ -53,8 +53,8 @@ inline bool make_decode_config(Protocol p, const std::vector<int>& nodes, const 
   c.master_id = master_id;
   for (const int id : ids) {
     if (id < lo || id > hi) {
-      error = "--nodes: " + std::to_string(id) + " outside " + std::to_string(lo) + ".." + std::to_string(hi) + " for " +
-              to_string(p);
+      error = "--nodes: " + std::to_string(id) + " outside " + std::to_string(lo) + ".." +
+              std::to_string(hi) + " for " + to_string(p);
       return false;
     }
     if (c.node[static_cast<std::size_t>(id)]) {
@@ -108,7 +108,8 @@ inline std::string fixed(double v, int decimals) {
 }
 
 inline FrameText raw(Protocol p, Verdict v, const LoggedFrame& f, const std::string& why) {
-  return FrameText{v, std::string(to_string(p)) + " " + f.raw + (v == Verdict::kMalformed ? " malformed: " : " foreign: ") + why};
+  return FrameText{v, std::string(to_string(p)) + " " + f.raw +
+                          (v == Verdict::kMalformed ? " malformed: " : " foreign: ") + why};
 }
 
 // --- CiA 402 ------------------------------------------------------------------------------------
@@ -195,9 +196,11 @@ inline FrameText cia402(const LoggedFrame& f, const DecodeConfig& c) {
   canopen::Message m;
   const canopen::Status st = canopen::decode(f.frame, c.canopen_nodes, m);
   if (st == canopen::Status::kUnknownNode) {
-    return raw(P, Verdict::kForeign, f, "node " + std::to_string(canopen::node_of(f.frame.id)) + " not in --nodes");
+    return raw(P, Verdict::kForeign, f,
+               "node " + std::to_string(canopen::node_of(f.frame.id)) + " not in --nodes");
   }
-  if (st == canopen::Status::kUnknownCobId) return raw(P, Verdict::kForeign, f, canopen::to_string(st));
+  if (st == canopen::Status::kUnknownCobId)
+    return raw(P, Verdict::kForeign, f, canopen::to_string(st));
   if (st != canopen::Status::kOk) return raw(P, Verdict::kMalformed, f, canopen::to_string(st));
   std::string s = "cia402";
   if (m.what.node != 0) appendf(s, " node %u", static_cast<unsigned>(m.what.node));
@@ -215,39 +218,53 @@ inline FrameText cia402(const LoggedFrame& f, const DecodeConfig& c) {
       if (m.sync.counter != 0) appendf(s, " counter %u", static_cast<unsigned>(m.sync.counter));
       break;
     case canopen::MessageType::kEmcy:
-      appendf(s, " EMCY code 0x%04X%s register 0x%02X vendor %02X %02X %02X %02X %02X", static_cast<unsigned>(m.emcy.error_code),
-              emcy_code_name(m.emcy.error_code), static_cast<unsigned>(m.emcy.error_register), m.emcy.vendor[0], m.emcy.vendor[1],
+      appendf(s, " EMCY code 0x%04X%s register 0x%02X vendor %02X %02X %02X %02X %02X",
+              static_cast<unsigned>(m.emcy.error_code), emcy_code_name(m.emcy.error_code),
+              static_cast<unsigned>(m.emcy.error_register), m.emcy.vendor[0], m.emcy.vendor[1],
               m.emcy.vendor[2], m.emcy.vendor[3], m.emcy.vendor[4]);
       break;
     case canopen::MessageType::kTpdo1:
-      appendf(s, " TPDO1 position %ld inc velocity %ld inc/s", static_cast<long>(m.tpdo1.position_actual_inc),
+      appendf(s, " TPDO1 position %ld inc velocity %ld inc/s",
+              static_cast<long>(m.tpdo1.position_actual_inc),
               static_cast<long>(m.tpdo1.velocity_actual_inc_per_s));
       break;
     case canopen::MessageType::kRpdo1:
-      appendf(s, " RPDO1 controlword 0x%04X (%s) target torque %d permille", static_cast<unsigned>(m.rpdo1.controlword),
-              controlword_name(m.rpdo1.controlword), static_cast<int>(m.rpdo1.target_torque_permille));
+      appendf(s, " RPDO1 controlword 0x%04X (%s) target torque %d permille",
+              static_cast<unsigned>(m.rpdo1.controlword), controlword_name(m.rpdo1.controlword),
+              static_cast<int>(m.rpdo1.target_torque_permille));
       break;
     case canopen::MessageType::kTpdo2:
-      appendf(s, " TPDO2 statusword 0x%04X (%s) torque %d permille", static_cast<unsigned>(m.tpdo2.statusword),
-              statusword_name(m.tpdo2.statusword), static_cast<int>(m.tpdo2.torque_actual_permille));
+      appendf(s, " TPDO2 statusword 0x%04X (%s) torque %d permille",
+              static_cast<unsigned>(m.tpdo2.statusword), statusword_name(m.tpdo2.statusword),
+              static_cast<int>(m.tpdo2.torque_actual_permille));
       break;
     case canopen::MessageType::kSdoRequest: {
       const canopen::SdoRequest& r = m.sdo_request;
-      const char* what = r.type == canopen::SdoRequestType::kDownload ? "download" : r.type == canopen::SdoRequestType::kUpload ? "upload" : "abort";
-      appendf(s, " SDO request %s 0x%04X:%02X", what, static_cast<unsigned>(r.index), static_cast<unsigned>(r.subindex));
+      const char* what = r.type == canopen::SdoRequestType::kDownload ? "download"
+                         : r.type == canopen::SdoRequestType::kUpload ? "upload"
+                                                                      : "abort";
+      appendf(s, " SDO request %s 0x%04X:%02X", what, static_cast<unsigned>(r.index),
+              static_cast<unsigned>(r.subindex));
       if (r.type == canopen::SdoRequestType::kDownload) append_sdo_value(s, r.value, r.size);
-      if (r.type == canopen::SdoRequestType::kAbort) appendf(s, " code 0x%08X", static_cast<unsigned>(r.abort_code));
+      if (r.type == canopen::SdoRequestType::kAbort)
+        appendf(s, " code 0x%08X", static_cast<unsigned>(r.abort_code));
       break;
     }
     case canopen::MessageType::kSdoResponse: {
       const canopen::SdoResponse& r = m.sdo_response;
-      const char* what = r.type == canopen::SdoResponseType::kDownloadAck ? "download done" : r.type == canopen::SdoResponseType::kUploadData ? "upload" : "abort";
-      appendf(s, " SDO response %s 0x%04X:%02X", what, static_cast<unsigned>(r.index), static_cast<unsigned>(r.subindex));
+      const char* what = r.type == canopen::SdoResponseType::kDownloadAck  ? "download done"
+                         : r.type == canopen::SdoResponseType::kUploadData ? "upload"
+                                                                           : "abort";
+      appendf(s, " SDO response %s 0x%04X:%02X", what, static_cast<unsigned>(r.index),
+              static_cast<unsigned>(r.subindex));
       if (r.type == canopen::SdoResponseType::kUploadData) append_sdo_value(s, r.value, r.size);
-      if (r.type == canopen::SdoResponseType::kAbort) appendf(s, " code 0x%08X", static_cast<unsigned>(r.abort_code));
+      if (r.type == canopen::SdoResponseType::kAbort)
+        appendf(s, " code 0x%08X", static_cast<unsigned>(r.abort_code));
       break;
     }
-    case canopen::MessageType::kHeartbeat: appendf(s, " heartbeat %s", nmt_state_name(m.heartbeat.state)); break;
+    case canopen::MessageType::kHeartbeat:
+      appendf(s, " heartbeat %s", nmt_state_name(m.heartbeat.state));
+      break;
   }
   return FrameText{Verdict::kDecoded, s};
 }
@@ -320,7 +337,8 @@ template <typename Message, typename Describe>
 FrameText odrive_message(const LoggedFrame& f, std::string s, Describe describe) {
   Message m{};
   const odrive::Status st = odrive::decode(f.frame, m);
-  if (st != odrive::Status::kOk) return raw(Protocol::kODrive, Verdict::kMalformed, f, odrive::to_string(st));
+  if (st != odrive::Status::kOk)
+    return raw(Protocol::kODrive, Verdict::kMalformed, f, odrive::to_string(st));
   describe(s, m);
   return FrameText{Verdict::kDecoded, s};
 }
@@ -331,50 +349,66 @@ inline FrameText odrive_frame(const LoggedFrame& f, const DecodeConfig& c) {
   if (const odrive::Status st = odrive::split_id(f.frame.id, a); st != odrive::Status::kOk) {
     return raw(P, Verdict::kMalformed, f, odrive::to_string(st));
   }
-  if (!c.node[a.node]) return raw(P, Verdict::kForeign, f, "node " + std::to_string(a.node) + " not in --nodes");
+  if (!c.node[a.node])
+    return raw(P, Verdict::kForeign, f, "node " + std::to_string(a.node) + " not in --nodes");
   if (!odrive::is_known_command(a.command)) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%s 0x%02X", odrive::to_string(odrive::Status::kUnknownCommand), static_cast<unsigned>(a.command));
+    std::snprintf(buf, sizeof buf, "%s 0x%02X", odrive::to_string(odrive::Status::kUnknownCommand),
+                  static_cast<unsigned>(a.command));
     return raw(P, Verdict::kForeign, f, buf);
   }
   const auto cmd = static_cast<odrive::Command>(a.command);
   std::string s = "odrive node " + std::to_string(a.node) + " " + odrive_command_name(cmd);
   // A remote frame asks the drive for that message (Get_Encoder_Estimates on RTR, DRIVES.md).
-  if (f.kind == LoggedKind::kRemote) return FrameText{Verdict::kDecoded, s + " request (remote frame)"};
+  if (f.kind == LoggedKind::kRemote)
+    return FrameText{Verdict::kDecoded, s + " request (remote frame)"};
   switch (cmd) {
     case odrive::Command::kHeartbeat:
-      return odrive_message<odrive::Heartbeat>(f, s, [](std::string& t, const odrive::Heartbeat& m) {
-        appendf(t, " axis_error 0x%08X%s state %u%s procedure_result %u%s trajectory_done %d", static_cast<unsigned>(m.axis_error),
-                axis_error_names(m.axis_error).c_str(), static_cast<unsigned>(m.axis_state), axis_state_name(m.axis_state),
-                static_cast<unsigned>(m.procedure_result), procedure_result_name(m.procedure_result), m.trajectory_done ? 1 : 0);
-      });
+      return odrive_message<odrive::Heartbeat>(
+          f, s, [](std::string& t, const odrive::Heartbeat& m) {
+            appendf(t, " axis_error 0x%08X%s state %u%s procedure_result %u%s trajectory_done %d",
+                    static_cast<unsigned>(m.axis_error), axis_error_names(m.axis_error).c_str(),
+                    static_cast<unsigned>(m.axis_state), axis_state_name(m.axis_state),
+                    static_cast<unsigned>(m.procedure_result),
+                    procedure_result_name(m.procedure_result), m.trajectory_done ? 1 : 0);
+          });
     case odrive::Command::kEstop:
       return odrive_message<odrive::Estop>(f, s, [](std::string&, const odrive::Estop&) {});
     case odrive::Command::kSetAxisState:
-      return odrive_message<odrive::SetAxisState>(f, s, [](std::string& t, const odrive::SetAxisState& m) {
-        appendf(t, " %u%s", static_cast<unsigned>(m.requested_state), axis_state_name(m.requested_state));
-      });
+      return odrive_message<odrive::SetAxisState>(
+          f, s, [](std::string& t, const odrive::SetAxisState& m) {
+            appendf(t, " %u%s", static_cast<unsigned>(m.requested_state),
+                    axis_state_name(m.requested_state));
+          });
     case odrive::Command::kGetEncoderEstimates:
-      return odrive_message<odrive::EncoderEstimates>(f, s, [](std::string& t, const odrive::EncoderEstimates& m) {
-        t += " position " + fixed(m.position_turn, 4) + " turn velocity " + fixed(m.velocity_turnps, 4) + " turn/s";
-      });
+      return odrive_message<odrive::EncoderEstimates>(
+          f, s, [](std::string& t, const odrive::EncoderEstimates& m) {
+            t += " position " + fixed(m.position_turn, 4) + " turn velocity " +
+                 fixed(m.velocity_turnps, 4) + " turn/s";
+          });
     case odrive::Command::kSetControllerMode:
-      return odrive_message<odrive::SetControllerMode>(f, s, [](std::string& t, const odrive::SetControllerMode& m) {
-        appendf(t, " control_mode %u%s input_mode %u%s", static_cast<unsigned>(m.control_mode),
-                m.control_mode == odrive::control_mode::kTorqueControl ? " (torque control)" : "", static_cast<unsigned>(m.input_mode),
+      return odrive_message<odrive::SetControllerMode>(
+          f, s, [](std::string& t, const odrive::SetControllerMode& m) {
+            appendf(
+                t, " control_mode %u%s input_mode %u%s", static_cast<unsigned>(m.control_mode),
+                m.control_mode == odrive::control_mode::kTorqueControl ? " (torque control)" : "",
+                static_cast<unsigned>(m.input_mode),
                 m.input_mode == odrive::input_mode::kPassthrough ? " (passthrough)" : "");
-      });
+          });
     case odrive::Command::kSetInputTorque:
-      return odrive_message<odrive::SetInputTorque>(f, s, [](std::string& t, const odrive::SetInputTorque& m) {
-        t += " " + fixed(m.torque_Nm, 3) + " N m";
-      });
+      return odrive_message<odrive::SetInputTorque>(
+          f, s, [](std::string& t, const odrive::SetInputTorque& m) {
+            t += " " + fixed(m.torque_Nm, 3) + " N m";
+          });
     case odrive::Command::kClearErrors:
-      return odrive_message<odrive::ClearErrors>(f, s, [](std::string& t, const odrive::ClearErrors& m) {
-        appendf(t, " identify %u", static_cast<unsigned>(m.identify));
-      });
+      return odrive_message<odrive::ClearErrors>(
+          f, s, [](std::string& t, const odrive::ClearErrors& m) {
+            appendf(t, " identify %u", static_cast<unsigned>(m.identify));
+          });
     case odrive::Command::kGetTorques:
       return odrive_message<odrive::Torques>(f, s, [](std::string& t, const odrive::Torques& m) {
-        t += " target " + fixed(m.target_Nm, 3) + " N m estimate " + fixed(m.estimate_Nm, 3) + " N m";
+        t += " target " + fixed(m.target_Nm, 3) + " N m estimate " + fixed(m.estimate_Nm, 3) +
+             " N m";
       });
   }
   return raw(P, Verdict::kForeign, f, "unknown command");
@@ -403,24 +437,27 @@ inline FrameText mit_frame(const LoggedFrame& f, const DecodeConfig& c) {
   if (f.frame.id == c.master_id) {
     // A reply: the motor id is byte 0; a reply of a motor not in --nodes is foreign.
     if (f.frame.dlc >= 1 && mit::valid_motor_id(f.frame.data[0]) && !c.node[f.frame.data[0]]) {
-      return raw(P, Verdict::kForeign, f, "reply of motor " + std::to_string(f.frame.data[0]) + " not in --nodes");
+      return raw(P, Verdict::kForeign, f,
+                 "reply of motor " + std::to_string(f.frame.data[0]) + " not in --nodes");
     }
     mit::Reply y;
     const mit::Status st = mit::decode_reply(f.frame, c.master_id, c.ranges, y);
     if (st != mit::Status::kOk) return raw(P, Verdict::kMalformed, f, mit::to_string(st));
-    std::string s = "mit reply motor " + std::to_string(y.motor_id) + " p " + fixed(y.p_rad, 3) + " rad v " + fixed(y.v_radps, 3) +
-                    " rad/s t " + fixed(y.t_Nm, 3) + " N m";
-    if (y.format == mit::ReplyFormat::kKatzBusVoltage) s += " bus " + fixed(y.bus_voltage_V, 1) + " V";
+    std::string s = "mit reply motor " + std::to_string(y.motor_id) + " p " + fixed(y.p_rad, 3) +
+                    " rad v " + fixed(y.v_radps, 3) + " rad/s t " + fixed(y.t_Nm, 3) + " N m";
+    if (y.format == mit::ReplyFormat::kKatzBusVoltage)
+      s += " bus " + fixed(y.bus_voltage_V, 1) + " V";
     if (y.format == mit::ReplyFormat::kCubeMars) {
-      appendf(s, " temperature %u C error %u (%s)", static_cast<unsigned>(y.temperature_C), static_cast<unsigned>(y.error_code),
-              mit::cubemars_error_text(y.error_code));
+      appendf(s, " temperature %u C error %u (%s)", static_cast<unsigned>(y.temperature_C),
+              static_cast<unsigned>(y.error_code), mit::cubemars_error_text(y.error_code));
     }
     appendf(s, " (dlc %u)", static_cast<unsigned>(f.frame.dlc));
     return FrameText{Verdict::kDecoded, s};
   }
   if (!mit::valid_motor_id(f.frame.id) || !c.node[f.frame.id]) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "id 0x%03X is neither a motor in --nodes nor --master-id", static_cast<unsigned>(f.frame.id));
+    std::snprintf(buf, sizeof buf, "id 0x%03X is neither a motor in --nodes nor --master-id",
+                  static_cast<unsigned>(f.frame.id));
     return raw(P, Verdict::kForeign, f, buf);
   }
   const auto motor = static_cast<std::uint8_t>(f.frame.id);
@@ -432,9 +469,10 @@ inline FrameText mit_frame(const LoggedFrame& f, const DecodeConfig& c) {
   mit::Command cmd;
   st = mit::decode_command(f.frame, motor, c.ranges, cmd);
   if (st != mit::Status::kOk) return raw(P, Verdict::kMalformed, f, mit::to_string(st));
-  return FrameText{Verdict::kDecoded, s + " command p " + fixed(cmd.p_des_rad, 3) + " rad v " + fixed(cmd.v_des_radps, 3) +
-                                          " rad/s kp " + gain(cmd.kp_Nm_per_rad) + " kd " + gain(cmd.kd_Nm_s_per_rad) + " t " +
-                                          fixed(cmd.t_ff_Nm, 3) + " N m"};
+  return FrameText{Verdict::kDecoded,
+                   s + " command p " + fixed(cmd.p_des_rad, 3) + " rad v " +
+                       fixed(cmd.v_des_radps, 3) + " rad/s kp " + gain(cmd.kp_Nm_per_rad) + " kd " +
+                       gain(cmd.kd_Nm_s_per_rad) + " t " + fixed(cmd.t_ff_Nm, 3) + " N m"};
 }
 
 }  // namespace frame_text_detail

@@ -50,12 +50,14 @@ inline KDL::Frame kdl_frame(const Transform3<double>& t) {
 inline KDL::Joint kdl_revolute_joint(const std::array<double, 3>& axis, const std::string& name) {
   if (axis[0] == 0.0 && axis[1] == 0.0 && axis[2] == 1.0) return KDL::Joint(name, KDL::Joint::RotZ);
   const double n = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-  return KDL::Joint(name, KDL::Vector::Zero(), KDL::Vector(axis[0] / n, axis[1] / n, axis[2] / n), KDL::Joint::RotAxis);
+  return KDL::Joint(name, KDL::Vector::Zero(), KDL::Vector(axis[0] / n, axis[1] / n, axis[2] / n),
+                    KDL::Joint::RotAxis);
 }
 
 // A link's inertia (given in its joint frame) expressed in the frame reached from the joint frame by
 // `tip` (the segment's tip frame): centre of mass R^T (c - p), inertia about it R^T I_c R.
-inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>& link, const Transform3<double>& tip) {
+inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>& link,
+                                                      const Transform3<double>& tip) {
   const KDL::Frame to_tip = kdl_frame(tip).Inverse();  // joint frame -> tip frame coordinates
   const KDL::Vector com = to_tip * KDL::Vector(link.com_m[0], link.com_m[1], link.com_m[2]);
   const auto& v = link.inertia_kgm2;   // Ixx, Iyy, Izz, Ixy, Ixz, Iyz (KDL's order too)
@@ -67,8 +69,9 @@ inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>&
     for (int b = 0; b < 3; ++b)
       for (int k = 0; k < 3; ++k)
         for (int l = 0; l < 3; ++l) It[a][b] += Rt(a, k) * I[k][l] * Rt(b, l);
-  return KDL::RigidBodyInertia(link.mass_kg, com,
-                               KDL::RotationalInertia(It[0][0], It[1][1], It[2][2], It[0][1], It[0][2], It[1][2]));
+  return KDL::RigidBodyInertia(
+      link.mass_kg, com,
+      KDL::RotationalInertia(It[0][0], It[1][1], It[2][2], It[0][1], It[0][2], It[1][2]));
 }
 
 // The KDL chain of a SerialChain: N + 1 segments (a fixed one to joint 1's frame, then one per joint),
@@ -76,12 +79,14 @@ inline KDL::RigidBodyInertia kdl_inertia_in_tip_frame(const LinkInertia<double>&
 template <int N>
 KDL::Chain kdl_chain(const SerialChain<N, double>& chain) {
   KDL::Chain out;
-  out.addSegment(KDL::Segment("base", KDL::Joint("base_fixed", KDL::Joint::Fixed), kdl_frame(chain.joints[0].origin)));
+  out.addSegment(KDL::Segment("base", KDL::Joint("base_fixed", KDL::Joint::Fixed),
+                              kdl_frame(chain.joints[0].origin)));
   for (int i = 0; i < N; ++i) {
     const Transform3<double>& tip = i + 1 < N ? chain.joints[i + 1].origin : chain.tool;
     const std::string name = "link" + std::to_string(i + 1);
-    out.addSegment(KDL::Segment(name, kdl_revolute_joint(chain.joints[i].axis, "joint" + std::to_string(i + 1)),
-                                kdl_frame(tip), kdl_inertia_in_tip_frame(chain.joints[i].link, tip)));
+    out.addSegment(KDL::Segment(
+        name, kdl_revolute_joint(chain.joints[i].axis, "joint" + std::to_string(i + 1)),
+        kdl_frame(tip), kdl_inertia_in_tip_frame(chain.joints[i].link, tip)));
   }
   return out;
 }

@@ -8,13 +8,16 @@
 namespace minorctl::tools {
 
 template <std::size_t Capacity>
-bool build_node_list(const std::vector<int>& ids, std::size_t joints, canopen::NodeList<Capacity>& out, std::string& error) {
+bool build_node_list(const std::vector<int>& ids, std::size_t joints,
+                     canopen::NodeList<Capacity>& out, std::string& error) {
   if (ids.size() != joints) {
-    error = "--nodes: " + std::to_string(joints) + " node-ids needed (one per joint), got " + std::to_string(ids.size());
+    error = "--nodes: " + std::to_string(joints) + " node-ids needed (one per joint), got " +
+            std::to_string(ids.size());
     return false;
   }
   if (ids.size() > Capacity) {
-    error = "--nodes: at most " + std::to_string(Capacity) + " node-ids on one bus, got " + std::to_string(ids.size());
+    error = "--nodes: at most " + std::to_string(Capacity) + " node-ids on one bus, got " +
+            std::to_string(ids.size());
     return false;
   }
   canopen::NodeList<Capacity> list;

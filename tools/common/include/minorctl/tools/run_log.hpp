@@ -89,7 +89,8 @@ std::string run_status(const RunSummary<N, M>& s, bool supervised = true) {
 // column gives the smallest kept minor reached and which it was. supervised = false: the runs'
 // bounds were not enforced (run_status).
 template <int N, int M = 2>
-std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N, M>>>& runs, bool supervised = true) {
+std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N, M>>>& runs,
+                          bool supervised = true) {
   std::string out;
   char buf[256];
   const MinorMask<N, M> mask = runs.empty() ? MinorMask<N, M>::all() : runs.front().second.mask;
@@ -115,14 +116,16 @@ std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N,
   out += " status\n";
   for (const auto& [name, s] : runs) {
     // A diverging run's torques reach 1e50 and beyond: those in scientific notation.
-    std::snprintf(buf, sizeof buf, s.peak_tau_norm_Nm < 1e6 ? "%-15s %10.1f %10.1f" : "%-15s %10.2e %10.2e", name.c_str(),
-                  s.peak_tau_norm_Nm, s.rms_tau_norm_Nm());
+    std::snprintf(buf, sizeof buf,
+                  s.peak_tau_norm_Nm < 1e6 ? "%-15s %10.1f %10.1f" : "%-15s %10.2e %10.2e",
+                  name.c_str(), s.peak_tau_norm_Nm, s.rms_tau_norm_Nm());
     out += buf;
     if (per_minor) {
       for (int c = 0; c < RunSummary<N, M>::kMinors; ++c) {
         if (!mask.kept[c]) continue;
         // Spatial minors can be small numbers (m^3, m^3 rad^3): scientific notation there.
-        std::snprintf(buf, sizeof buf, (M != 2 && s.smallest_abs_minor[c] < 1e-3) ? " %9.2e" : " %9.4f",
+        std::snprintf(buf, sizeof buf,
+                      (M != 2 && s.smallest_abs_minor[c] < 1e-3) ? " %9.2e" : " %9.4f",
                       s.smallest_abs_minor[c]);
         out += buf;
       }
@@ -132,8 +135,8 @@ std::string summary_table(const std::vector<std::pair<std::string, RunSummary<N,
       std::snprintf(buf, sizeof buf, " %10.3e %7s", v, c < 0 ? "-" : minor_name<N, M>(c).c_str());
       out += buf;
     }
-    std::snprintf(buf, sizeof buf, " %6s %9.4f m %9.4f m", s.minor_sign_changed ? "yes" : "no", s.final_task_err_m,
-                  s.max_task_err_m);
+    std::snprintf(buf, sizeof buf, " %6s %9.4f m %9.4f m", s.minor_sign_changed ? "yes" : "no",
+                  s.final_task_err_m, s.max_task_err_m);
     out += buf;
     if constexpr (M == 6) {
       std::snprintf(buf, sizeof buf, " %8.4f rad", s.max_orient_err_rad);

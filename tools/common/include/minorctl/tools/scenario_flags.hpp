@@ -22,38 +22,68 @@ struct ScenarioFlags {
   std::vector<double> q0_deg{140, -50, -10};
   std::vector<double> accel_mps2{1.4, -1.1};
   double clik_per_s = 0;
-  double torque_limit_Nm = 0;  // 0: no limit
+  double torque_limit_Nm = 0;   // 0: no limit
   double minor_epsilon = 1e-6;  // the guard of grad H, in the minors' unit (m^M)
-  std::string null_space = "measure";  // the null-space form of Eq. (6): measure | log-measure | speed-scaled
+  std::string null_space =
+      "measure";  // the null-space form of Eq. (6): measure | log-measure | speed-scaled
   CLI::Option* q0_option = nullptr;
   CLI::Option* accel_option = nullptr;
 
   // with_dt = false leaves out --dt (minorctl-ctrl takes the period from --rate).
   void add_to(CLI::App& app, bool with_dt = true) {
-    app.add_option("--gravity", gravity_mps2, "gravity in m/s^2, along -y (planar) or -z (spatial arms); 0: none")
-        ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-    app.add_option("--kappa", kappa, "null-space gain of Eq. (6)")->capture_default_str()->check(CLI::Range(0.0, 1e3));
-    app.add_option("--kp", kp_per_s2, "position gain K_p = K'_p in s^-2")->capture_default_str()->check(CLI::Range(0.0, 1e6));
-    app.add_option("--kv", kv_per_s, "velocity gain K_v = K'_v in s^-1")->capture_default_str()->check(CLI::Range(0.0, 1e4));
-    if (with_dt) app.add_option("--dt", dt_s, "sampling period in s")->capture_default_str()->check(CLI::Range(1e-5, 0.1));
-    app.add_option("--duration", duration_s, "trajectory duration T in s")->capture_default_str()->check(CLI::Range(1e-3, 3600.0));
-    q0_option = app.add_option("--q0", q0_deg, "initial joint angles in degrees, comma separated (one per joint)")
-        ->delimiter(',')->expected(1, 16)->capture_default_str();
-    accel_option = app.add_option("--accel", accel_mps2,
-                                  "tool acceleration over the first half in m/s^2 (x,y planar; x,y,z spatial)")
-        ->delimiter(',')->expected(1, 16)->capture_default_str();
-    app.add_option("--clik", clik_per_s, "closed-loop task correction gain of the proposed law in s^-1 (0: off, as the paper)")
-        ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+    app.add_option("--gravity", gravity_mps2,
+                   "gravity in m/s^2, along -y (planar) or -z (spatial arms); 0: none")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
+    app.add_option("--kappa", kappa, "null-space gain of Eq. (6)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e3));
+    app.add_option("--kp", kp_per_s2, "position gain K_p = K'_p in s^-2")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--kv", kv_per_s, "velocity gain K_v = K'_v in s^-1")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e4));
+    if (with_dt)
+      app.add_option("--dt", dt_s, "sampling period in s")
+          ->capture_default_str()
+          ->check(CLI::Range(1e-5, 0.1));
+    app.add_option("--duration", duration_s, "trajectory duration T in s")
+        ->capture_default_str()
+        ->check(CLI::Range(1e-3, 3600.0));
+    q0_option = app.add_option("--q0", q0_deg,
+                               "initial joint angles in degrees, comma separated (one per joint)")
+                    ->delimiter(',')
+                    ->expected(1, 16)
+                    ->capture_default_str();
+    accel_option =
+        app.add_option("--accel", accel_mps2,
+                       "tool acceleration over the first half in m/s^2 (x,y planar; x,y,z spatial)")
+            ->delimiter(',')
+            ->expected(1, 16)
+            ->capture_default_str();
+    app.add_option(
+           "--clik", clik_per_s,
+           "closed-loop task correction gain of the proposed law in s^-1 (0: off, as the paper)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e4));
     app.add_option("--null-space", null_space,
-                   "the null-space term of Eq. (6): measure (kappa P grad H, the paper) | log-measure (kappa P grad "
-                   "log H, kappa in 1/s) | speed-scaled (kappa |J+ dx_d| along P grad H, kappa without unit)")
-        ->capture_default_str()->check(CLI::IsMember({"measure", "log-measure", "speed-scaled"}));
-    app.add_option("--minor-epsilon", minor_epsilon,
-                   "guard of the minor-measure gradient in the minors' unit (m^M): |Delta| is taken as "
-                   "sqrt(Delta^2 + eps^2) in the gradient")
-        ->capture_default_str()->check(CLI::Range(0.0, 1e3));
-    app.add_option("--torque-limit", torque_limit_Nm, "per-joint torque limit in N m (0: none, as the paper)")
-        ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+                   "the null-space term of Eq. (6): measure (kappa P grad H, the paper) | "
+                   "log-measure (kappa P grad "
+                   "log H, kappa in 1/s) | speed-scaled (kappa |J+ dx_d| along P grad H, kappa "
+                   "without unit)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"measure", "log-measure", "speed-scaled"}));
+    app.add_option(
+           "--minor-epsilon", minor_epsilon,
+           "guard of the minor-measure gradient in the minors' unit (m^M): |Delta| is taken as "
+           "sqrt(Delta^2 + eps^2) in the gradient")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e3));
+    app.add_option("--torque-limit", torque_limit_Nm,
+                   "per-joint torque limit in N m (0: none, as the paper)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e6));
   }
 
   // The scenario; false (with a message) on values the flags' own checks cannot catch. sc holds
@@ -63,27 +93,43 @@ struct ScenarioFlags {
     constexpr int N = Arm::kJoints;
     constexpr bool kPlanar = Arm::kTaskDim == 2;
     constexpr int kLine = kPlanar ? 2 : 3;  // the line's coordinates
-    const std::pair<const char*, double> scalars[] = {
-        {"--gravity", gravity_mps2}, {"--kappa", kappa}, {"--kp", kp_per_s2}, {"--kv", kv_per_s},
-        {"--dt", dt_s}, {"--duration", duration_s}, {"--clik", clik_per_s}, {"--torque-limit", torque_limit_Nm},
-        {"--minor-epsilon", minor_epsilon}};
+    const std::pair<const char*, double> scalars[] = {{"--gravity", gravity_mps2},
+                                                      {"--kappa", kappa},
+                                                      {"--kp", kp_per_s2},
+                                                      {"--kv", kv_per_s},
+                                                      {"--dt", dt_s},
+                                                      {"--duration", duration_s},
+                                                      {"--clik", clik_per_s},
+                                                      {"--torque-limit", torque_limit_Nm},
+                                                      {"--minor-epsilon", minor_epsilon}};
     for (const auto& [name, v] : scalars) {
-      if (!std::isfinite(v)) { error = std::string(name) + ": value must be finite"; return false; }
+      if (!std::isfinite(v)) {
+        error = std::string(name) + ": value must be finite";
+        return false;
+      }
     }
     for (double v : q0_deg) {
-      if (!std::isfinite(v)) { error = "--q0: angles must be finite"; return false; }
+      if (!std::isfinite(v)) {
+        error = "--q0: angles must be finite";
+        return false;
+      }
     }
     for (double v : accel_mps2) {
-      if (!std::isfinite(v)) { error = "--accel: values must be finite"; return false; }
+      if (!std::isfinite(v)) {
+        error = "--accel: values must be finite";
+        return false;
+      }
     }
     const bool q0_given = kPlanar || (q0_option != nullptr && q0_option->count() > 0);
     const bool accel_given = kPlanar || (accel_option != nullptr && accel_option->count() > 0);
     if (q0_given && static_cast<int>(q0_deg.size()) != N) {
-      error = "--q0: the arm has " + std::to_string(N) + " joints, got " + std::to_string(q0_deg.size()) + " angles";
+      error = "--q0: the arm has " + std::to_string(N) + " joints, got " +
+              std::to_string(q0_deg.size()) + " angles";
       return false;
     }
     if (accel_given && static_cast<int>(accel_mps2.size()) != kLine) {
-      error = "--accel: expected " + std::to_string(kLine) + " values, got " + std::to_string(accel_mps2.size());
+      error = "--accel: expected " + std::to_string(kLine) + " values, got " +
+              std::to_string(accel_mps2.size());
       return false;
     }
     if constexpr (kPlanar) {

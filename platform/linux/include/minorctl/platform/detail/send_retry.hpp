@@ -18,12 +18,14 @@ struct SocketCanCounters {
   std::uint64_t tx_eagain_retries = 0;   // waits after EAGAIN (socket send buffer full)
   std::uint64_t tx_buffer_full = 0;      // sends given up after the bounded retries (kBufferFull)
   std::uint64_t tx_short_writes = 0;     // writes that took fewer bytes than a whole frame
-  std::uint64_t tx_errors = 0;           // failed sends other than kBufferFull, short writes included
-  std::uint64_t rx_errors = 0;           // failed or malformed receives
-  std::uint64_t rx_ignored = 0;          // extended, remote or CAN FD frames: not CANopen 2.0A data
-  std::uint64_t rx_missing_timestamps = 0;  // frames without a kernel time stamp (read the clock instead)
-  std::uint64_t interrupted = 0;         // system calls restarted after EINTR
-  std::uint32_t rx_kernel_drops = 0;     // frames the kernel dropped on a full receive queue (SO_RXQ_OVFL)
+  std::uint64_t tx_errors = 0;   // failed sends other than kBufferFull, short writes included
+  std::uint64_t rx_errors = 0;   // failed or malformed receives
+  std::uint64_t rx_ignored = 0;  // extended, remote or CAN FD frames: not CANopen 2.0A data
+  std::uint64_t rx_missing_timestamps =
+      0;                          // frames without a kernel time stamp (read the clock instead)
+  std::uint64_t interrupted = 0;  // system calls restarted after EINTR
+  std::uint32_t rx_kernel_drops =
+      0;  // frames the kernel dropped on a full receive queue (SO_RXQ_OVFL)
 };
 
 struct SendRetryPolicy {
@@ -42,8 +44,9 @@ inline constexpr int kMaxEintrRestarts = 16;
 //   void sleep(std::int32_t duration_us);
 // Returns kOk only when the whole frame was taken; error_number keeps the last errno.
 template <typename Sys>
-can::IoStatus send_with_retry(Sys& sys, const void* bytes, std::size_t size, const SendRetryPolicy& policy,
-                              SocketCanCounters& counters, int& error_number) {
+can::IoStatus send_with_retry(Sys& sys, const void* bytes, std::size_t size,
+                              const SendRetryPolicy& policy, SocketCanCounters& counters,
+                              int& error_number) {
   std::int32_t retries = 0;
   int restarts = 0;
   for (;;) {
