@@ -30,6 +30,10 @@ if(NOT MINORCTL_BARE_METAL)
   add_library(minorctl_arms INTERFACE)
   target_link_libraries(minorctl_arms INTERFACE minorctl_arms_planar3 minorctl_arms_serial7)
   add_library(minorctl::arms ALIAS minorctl_arms)
+  if(NOT MINORCTL_IS_TOP_LEVEL)
+    # In another project (add_subdirectory: a user's, or tests/target/checks) only when linked.
+    set_target_properties(minorctl_arms_planar3 minorctl_arms_serial7 PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
 endif()
 
 if(MINORCTL_IS_TOP_LEVEL AND NOT MINORCTL_BARE_METAL)
