@@ -411,6 +411,74 @@ TEST(Cia402Bus, MoreFeedbackFramesThanSyncsFromOneNodeAreADuplicateNodeId) {
   EXPECT_EQ(b.master.fault().detail, 3u);
 }
 
+// docs/protocol.md, "Which cycle a reply answers": a TPDO1 that comes after its cycle (written off
+// there) is recognised when it comes: the next cycle's feedback is not complete with it alone, and
+// the state is the TPDO1 that answers that cycle's SYNC.
+TEST(Cia402Bus, Tpdo1AfterItsCycleIsNotTheNextCyclesFeedback) {
+  canopen::Cia402BusConfig mc;
+  mc.feedback_tolerance_cycles = 2;  // real time
+  mc.tpdo_timeout_us = 1'000'000;
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
+  b.boot_and_configure();
+  b.master.arm_tpdo_timeout(b.now);
+  for (int k = 1; k <= 5; ++k) b.cycle(Eigen::Vector3d::Zero(), 1000 * k);
+  ASSERT_FALSE(b.master.faulted());
+  // The drives answer a SYNC with the position it latched; node 2's answer is held back.
+  auto sync_held = [&](std::int32_t pos_inc, std::vector<can::Frame>& node2) {
+    b.now += 2000;
+    b.master.begin_cycle();
+    for (auto& d : b.drives) {
+      d.latch(b.from_drives);
+      d.send_tpdo1(pos_inc, 0, b.from_drives);
+    }
+    can::Outbox<> rest;
+    for (std::size_t i = 0; i < b.from_drives.size(); ++i) {
+      if (b.from_drives[i].id == 0x182)
+        node2.push_back(b.from_drives[i]);
+      else
+        (void)rest.push(b.from_drives[i]);
+    }
+    b.from_drives = rest;
+    b.deliver();
+  };
+  std::vector<can::Frame> late, current;
+  sync_held(6000, late);
+  EXPECT_EQ(b.master.end_collection(), 1u);  // node 2's TPDO1 missed its cycle
+  b.master.send_torques(Eigen::Vector3d::Zero(), b.now, b.from_master);
+  b.deliver();
+  sync_held(7000, current);
+  ASSERT_EQ(late.size(), 1u);
+  ASSERT_EQ(current.size(), 1u);
+  b.master.on_frame(late[0], b.now, b.from_master);
+  EXPECT_FALSE(b.master.feedback_complete());  // it may be the late one: it is
+  b.master.on_frame(current[0], b.now, b.from_master);
+  EXPECT_TRUE(b.master.feedback_complete());
+  EXPECT_EQ(b.master.end_collection(), 0u);
+  Eigen::Vector3d q, dq;
+  ASSERT_TRUE(b.master.joint_state(q, dq));
+  EXPECT_DOUBLE_EQ(q[1], 7000 * 2 * M_PI / (1u << 20));  // this cycle's SYNC, not the last one's
+  EXPECT_EQ(b.master.late_replies(), 1u);
+  EXPECT_EQ(b.master.stale_replies(), 0u);
+  EXPECT_FALSE(b.master.faulted());
+}
+
+// Lockstep (no missed cycle tolerated): a TPDO1 late by one cycle is a lost one, naming the node.
+TEST(Cia402Bus, Tpdo1LateByACycleInLockstepStopsNamingTheNode) {
+  canopen::Cia402BusConfig mc;
+  mc.feedback_tolerance_cycles = 0;
+  mc.tpdo_timeout_us = 1'000'000;
+  Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
+  b.boot_and_configure();
+  b.master.arm_tpdo_timeout(b.now);
+  for (int k = 0; k < 3; ++k) b.cycle(Eigen::Vector3d::Zero());
+  ASSERT_FALSE(b.master.faulted());
+  b.tpdo1_frames = {1, 1, 0};  // node 3's answer to this SYNC comes in the next cycle
+  b.cycle(Eigen::Vector3d::Zero());
+  ASSERT_TRUE(b.master.faulted());
+  EXPECT_EQ(b.master.fault().fault, canopen::BusFault::kTpdoTimeout);
+  EXPECT_EQ(b.master.fault().node, 3);
+}
+
 // --- the seam: bus::ControllerSequence over Cia402Bus and SimulatedDrives, frames on the wire ---
 namespace {
 

@@ -59,6 +59,11 @@ foreach(proto odrive mit)
   hil_case(HilProtocol_${proto}_JointThatNeverAnswersIsReported protocol ${proto}:never-answers)
   hil_case(HilProtocol_${proto}_MalformedFramesAreCountedAndIgnored protocol ${proto}:malformed)
 endforeach()
+# The drives' first replies 30 ms late, past the controller's first retry: the lockstep run is the
+# one without the delay, for every protocol (docs/protocol.md, "Which cycle a reply answers").
+foreach(proto cia402 odrive mit)
+  hil_case(HilLateFirstReply_${proto}_RunEqualsTheUndelayedOne late-first-reply ${proto})
+endforeach()
 # Two buses (vcan3 and vcan5): joints 1-2 on one, joint 3 on the other, for every protocol.
 foreach(proto cia402 odrive mit)
   hil_case(HilTwoBuses_${proto}_LockstepEqualsOneBus twobus ${proto}:lockstep)

@@ -253,6 +253,7 @@ class Hil:
             check(False, "minorctl-ctrl finished within %d s" % timeout_s)
             return 124, e.stdout or "", e.stderr or "", time.monotonic() - t0
         dt = time.monotonic() - t0
+        self.last_ctrl_out = r.stdout
         print("ctrl exit %d after %.2f s\nctrl stdout:\n%s\nctrl stderr:\n%s" % (r.returncode, dt, r.stdout.rstrip(),
                                                                                 r.stderr.rstrip()), flush=True)
         return r.returncode, r.stdout, r.stderr, dt
@@ -320,7 +321,7 @@ def compare_with_bound(sim, ctrl, bound, model, n, cols, method, dt):
           % (method, max_model))
 
 
-def case_lockstep(h, method, proto="cia402"):
+def case_lockstep(h, method, proto="cia402", plant_extra=()):
     """Lockstep over vcan against minorctl-sim, within the bound measured by hil-quantisation-bound."""
     a = h.a
     flags = PROTOCOL_FLAGS[proto]
@@ -334,7 +335,7 @@ def case_lockstep(h, method, proto="cia402"):
         bound_flags += ["--mit-ranges", MIT_RANGES]
     subprocess.run([a.bound, "--method", method, "--out", h.path("bound.csv"), "--model", h.path("model.csv")] + bound_flags,
                    check=True)
-    h.start_plant("--lockstep", *flags, log="plant.csv")
+    h.start_plant("--lockstep", *flags, *plant_extra, log="plant.csv")
     # The baselines leave any sane bound on this line (peak |dq_j| 21-147 rad/s, |tau_j| 5-204 kN m;
     # the case "supervision" shows the stop): compared with the simulator unsupervised.
     supervision = [] if method == "proposed" else ["--no-supervision"]
@@ -1185,6 +1186,21 @@ def case_protocol_clamped(h, proto):
     check("every bound held" not in out, "no success reported")
 
 
+def case_late_first_reply(h, proto):
+    """The drives' first replies held 30 ms, past the controller's first retry (MIT: 20 ms): the
+    lockstep run is the one without the delay (every check of the lockstep case, the bus-rounding
+    model to 1e-6 among them), and the stale replies are counted, not used."""
+    if proto not in PROTOCOL_FLAGS:
+        check(False, "late-first-reply: unknown protocol '%s' (%s)" % (proto, ", ".join(PROTOCOL_FLAGS)))
+        return
+    case_lockstep(h, "proposed", proto, plant_extra=("--first-reply-delay", "0.03"))
+    out = getattr(h, "last_ctrl_out", "")
+    if proto == "mit":
+        m = re.search(r"stale replies (\d+)", out)
+        check(m is not None and int(m.group(1)) > 0,
+              "the replies to the retried zero commands are counted as stale (%s)" % (m.group(0) if m else "no count"))
+
+
 def case_protocol(h, spec):
     proto, _, what = spec.partition(":")
     if proto not in ("odrive", "mit"):
@@ -1556,6 +1572,7 @@ def main():
     h = Hil(a, iface)
     print("bus: %s (runner %s)" % (iface, os.environ.get("MINORCTL_VCAN_RUNNER", "?")), flush=True)
     cases = {"lockstep": lambda: case_lockstep(h, a.arg), "realtime": lambda: case_realtime(h, a.arg),
+             "late-first-reply": lambda: case_late_first_reply(h, a.arg),
              "plant-killed": lambda: case_plant_killed(h), "ctrl-killed": lambda: case_ctrl_killed(h),
              "malformed": lambda: case_malformed(h), "error-frame": lambda: case_error_frame(h, a.arg),
              "bad-iface": lambda: case_bad_iface(h), "never-boots": lambda: case_never_boots(h),

@@ -76,9 +76,36 @@ struct Rig {
         const double k = cfgs[j].sign * static_cast<double>(cfgs[j].gear_ratio);
         motor[i].send_feedback(static_cast<float>(k * q[j]), static_cast<float>(k * dq[j]), mout);
       }
+      dq_after_step.push_back(dq);
     }
     for (auto& m : motor) m.tick(now_us);
-    mout.flush(side);
+    deliver();
+  }
+  // The motors' replies onto the wire, as the test scripts them: all held until
+  // hold_replies_until_us, those of late_id one motors_side() later, those of twice_id twice.
+  void deliver() {
+    if (now_us < hold_replies_until_us) return;  // they wait in mout, in order
+    can::Outbox<128> wire_now;
+    for (std::size_t i = 0; i < late.size(); ++i) (void)wire_now.push(late[i]);
+    late.clear();
+    for (std::size_t i = 0; i < mout.size(); ++i) {
+      const can::Frame& f = mout[i];
+      if (f.data[0] == late_id) {
+        (void)late.push(f);
+        continue;
+      }
+      (void)wire_now.push(f);
+      if (f.data[0] == twice_id) (void)wire_now.push(f);
+    }
+    mout.clear();
+    wire_now.flush(side);
+  }
+  // One received frame to the bus, as minorctl-ctrl's pump takes them; false when none is waiting.
+  bool host_one() {
+    can::Received rx;
+    if (host.receive(rx, 0) != can::IoStatus::kOk) return false;
+    mit.on_frame(rx.frame, now_us, out);
+    return true;
   }
   void host_side() {
     can::Received rx;
@@ -97,7 +124,17 @@ struct Rig {
   bus::BringUp bring_up(std::uint32_t max_ms = 1000) {
     mit.start(now_us, out);
     for (std::uint32_t t = 0; t < max_ms && mit.bring_up() == bus::BringUp::kWaiting; ++t) {
-      exchange();
+      if (one_at_a_time) {
+        // minorctl-ctrl: one frame, then the bus is polled; the rest wait in the socket.
+        out.flush(host);
+        motors_side();
+        if (host_one()) {
+          mit.poll(now_us, out);
+          continue;
+        }
+      } else {
+        exchange();
+      }
       now_us += kPeriodUs;
       mit.poll(now_us, out);
     }
@@ -107,7 +144,12 @@ struct Rig {
   std::uint32_t cycle(const Vec3& tau) {
     mit.begin_cycle(now_us, out);
     out.flush(host);
-    host_side();
+    if (one_at_a_time) {
+      while (!mit.feedback_complete() && host_one()) {  // minorctl-ctrl: until complete
+      }
+    } else {
+      host_side();
+    }
     last_missing = mit.end_collection(now_us);
     (void)mit.joint_state(jq, jdq);
     const std::uint32_t mask = mit.send_torques(tau, now_us, out);
@@ -137,6 +179,12 @@ struct Rig {
   std::array<double, 8> q{}, dq{};
   Vec3 jq = Vec3::Zero(), jdq = Vec3::Zero();
   std::size_t last_missing = 0;
+  // Scripted delivery (deliver()) and reading (host_one()).
+  std::uint32_t hold_replies_until_us = 0;
+  std::uint8_t late_id = 0, twice_id = 0;
+  can::Outbox<32> late;
+  bool one_at_a_time = false;
+  std::vector<std::array<double, 8>> dq_after_step;  // the plant's joint velocities, per step
 };
 
 TEST(MitBus, BringUpSendsTheZeroCommandFirst) {
@@ -426,3 +474,100 @@ TEST(MitBus, DisableSendsZeroCommands) {
 }
 
 }  // namespace
+
+// docs/protocol.md, "Which cycle a reply answers": the motors' first replies come 30 ms after the
+// first zero command, after its retry (20 ms). The reply to the retry is stale: not the motor-mode
+// acknowledgement, not a cycle's state; the run is the run without the delay, to the bit.
+TEST(MitBus, FirstReplyAfterTheRetryLeavesTheRunAsWithoutTheDelay) {
+  auto run = [](bool delayed, std::vector<Vec3>& jq, std::uint32_t& stale) {
+    Rig r(three_joints());
+    r.one_at_a_time = true;
+    if (delayed) r.hold_replies_until_us = r.now_us + 30'000;
+    ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
+    r.enable();
+    ASSERT_TRUE(r.mit.all_enabled());
+    const Vec3 target(0.5, -0.3, 0.2);
+    for (int k = 0; k < 60; ++k) {
+      Vec3 tau = Vec3::Zero();
+      for (int i = 0; i < 3; ++i) tau[i] = 2.0 * (target[i] - r.jq[i]) - 0.1 * r.jdq[i];
+      r.cycle(tau);
+      ASSERT_FALSE(r.mit.faulted()) << k << " " << r.mit.drive_fault().what;
+      jq.push_back(r.jq);
+    }
+    EXPECT_EQ(r.mit.missed_feedback_cycles(), 0u);
+    EXPECT_EQ(r.mit.late_replies(), 0u);
+    stale = r.mit.stale_replies();
+  };
+  std::vector<Vec3> plain, delayed;
+  std::uint32_t stale_plain = 0, stale_delayed = 0;
+  run(false, plain, stale_plain);
+  run(true, delayed, stale_delayed);
+  ASSERT_EQ(plain.size(), delayed.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) EXPECT_EQ(plain[k], delayed[k]) << "cycle " << k;
+  EXPECT_GT((plain.back() - plain.front()).norm(), 0.1);  // the arm moved: a shift would show
+  EXPECT_EQ(stale_plain, 0u);
+  EXPECT_EQ(stale_delayed, 3u);  // each motor's reply to the retry
+}
+
+TEST(MitBus, MotorThatAnswersEveryFrameTwiceIsNamed) {
+  Rig r(three_joints());
+  r.one_at_a_time = true;
+  ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
+  r.enable();
+  r.twice_id = 2;
+  int cycles = 0;
+  while (!r.mit.faulted() && cycles < 20) {
+    r.cycle(Vec3::Zero());
+    ++cycles;
+  }
+  EXPECT_LE(cycles, 5);
+  EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kDuplicateFeedback);
+  EXPECT_EQ(r.mit.drive_fault().node, 2);
+}
+
+// One reply a cycle late, in real time (a tolerance of 2): written off in its cycle, recognised
+// when it comes, and the state of the cycle after is the newest reply, not the late one.
+TEST(MitBus, ReplyOneCycleLateIsMatchedNotShifted) {
+  Rig r(three_joints());
+  r.one_at_a_time = true;
+  ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
+  r.enable();
+  const Vec3 tau(0.5, 0.0, 0.0);  // joint 1 accelerates: each step's velocity is ~0.1 rad/s apart
+  for (int k = 0; k < 40; ++k) {
+    r.late_id = k == 20 ? 1 : 0;  // the reply to cycle 20's command comes after cycle 21's
+    r.cycle(tau);
+    ASSERT_FALSE(r.mit.faulted()) << k << " " << r.mit.drive_fault().what;
+    if (k == 21) {
+      EXPECT_EQ(r.last_missing, 1u);
+    } else if (k > 21) {
+      // This cycle's state is the reply to the last command: the velocity after the last step.
+      const double want = r.dq_after_step[r.dq_after_step.size() - 2][0];
+      const double older = r.dq_after_step[r.dq_after_step.size() - 3][0];
+      EXPECT_NEAR(r.jdq[0], want, 0.03) << "cycle " << k;
+      EXPECT_GT(std::abs(r.jdq[0] - older), 0.05) << "cycle " << k;
+    }
+  }
+  EXPECT_EQ(r.mit.late_replies(), 1u);
+  EXPECT_EQ(r.mit.missed_feedback_cycles(), 1u);
+}
+
+// In lockstep no cycle is missed: a reply a cycle late is a lost one, and the stop names the motor.
+TEST(MitBus, RepliesOneCycleLateInLockstepStopNamingTheMotor) {
+  MitBusConfig bcfg;
+  bcfg.feedback_tolerance_cycles = 0;  // minorctl-ctrl --lockstep
+  Rig r(three_joints(), bcfg);
+  r.one_at_a_time = true;
+  ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
+  r.enable();
+  for (int k = 0; k < 10; ++k) r.cycle(Vec3::Zero());
+  ASSERT_FALSE(r.mit.faulted());
+  r.late_id = 3;
+  int cycles = 0;
+  while (!r.mit.faulted() && cycles < 20) {
+    r.cycle(Vec3::Zero());
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 2);  // the first late reply is due in the cycle after
+  EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kFeedbackLost);
+  EXPECT_EQ(r.mit.drive_fault().node, 3);
+}

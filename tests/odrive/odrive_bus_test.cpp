@@ -47,6 +47,9 @@ struct Rig {
   std::vector<Gearing<double>> gearing;  // of each axis's plant
   std::vector<double> q, dq;             // joint side
   std::vector<bool> silent;
+  std::vector<bool> twice;          // lockstep: the axis sends each estimate twice
+  std::vector<bool> late;           // its frames reach the wire one axes_run() later
+  std::vector<can::Outbox<>> held;  // of the late axes
   bus::BusOutbox host_out;
   std::uint32_t now_us = 0;
   bool lockstep = true;
@@ -58,6 +61,9 @@ struct Rig {
     q.assign(axes.size(), 0.0);
     dq.assign(axes.size(), 0.0);
     silent.assign(axes.size(), false);
+    twice.assign(axes.size(), false);
+    late.assign(axes.size(), false);
+    held.resize(axes.size());
     for (std::size_t i = 0; i < axes.size(); ++i) {
       can::Outbox<> o;
       axes[i].boot(now_us, o);
@@ -102,6 +108,7 @@ struct Rig {
         if (axes[i].has_pending_command()) {
           integrate(i, dt);
           set_motor_state(i, true, o);
+          if (twice[i]) set_motor_state(i, true, o);
         } else if (axes[i].wants_first_feedback()) {
           set_motor_state(i, true, o);
         }
@@ -110,6 +117,11 @@ struct Rig {
         set_motor_state(i, false, o);
       }
       EXPECT_EQ(o.dropped(), 0u);
+      (void)held[i].flush(axis_ep[i]);  // what an axis held back last time goes out first
+      if (late[i]) {
+        for (std::size_t k = 0; k < o.size(); ++k) (void)held[i].push(o[k]);
+        o.clear();
+      }
       (void)o.flush(axis_ep[i]);
     }
   }
@@ -464,6 +476,43 @@ TEST(ODriveBus, TwoAxesOnOneNodeAreDuplicateFeedback) {
   EXPECT_EQ(d.kind, bus::FaultKind::kDuplicateFeedback);
   EXPECT_EQ(d.node, 2);
   EXPECT_LE(cycles, 6);
+}
+
+// docs/protocol.md, "Which cycle a reply answers": ODrive estimates carry no sequence number and are
+// not replies, so the bus cannot match them to a command; an axis that sends each one twice is
+// duplicate feedback, stopped naming it within the rule's window (kFeedbackWindow cycles; until then
+// the second copy stands for the next cycle's estimate: docs/protocol.md says so).
+TEST(ODriveBus, AnAxisSendingEachEstimateTwiceIsDuplicateFeedback) {
+  Rig rig(bus_config(), lockstep_axes({1, 2, 3}), kGears);
+  run_to_cycles(rig);
+  rig.twice[2] = true;
+  int cycles = 0;
+  while (!rig.bus.faulted() && cycles < 20) {
+    rig.cycle(0.0);
+    ++cycles;
+  }
+  EXPECT_EQ(rig.bus.drive_fault().kind, bus::FaultKind::kDuplicateFeedback);
+  EXPECT_EQ(rig.bus.drive_fault().node, 3);
+  EXPECT_LE(cycles, static_cast<int>(Bus::kFeedbackWindow));
+}
+
+// Lockstep (minorctl-ctrl: no missed cycle tolerated): an estimate a cycle late is a lost one.
+TEST(ODriveBus, EstimatesACycleLateInLockstepAreFeedbackLostNamingTheAxis) {
+  Bus::Config c = bus_config();
+  c.feedback_tolerance_cycles = 0;
+  Rig rig(c, lockstep_axes({1, 2, 3}), kGears);
+  run_to_cycles(rig);
+  for (int k = 0; k < 5; ++k) rig.cycle(0.1);
+  ASSERT_FALSE(rig.bus.faulted()) << rig.bus.drive_fault().what;
+  rig.late[0] = true;
+  int cycles = 0;
+  while (!rig.bus.faulted() && cycles < 20) {
+    rig.cycle(0.1);
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 2);  // the first still has the estimate sent before the axis fell behind
+  EXPECT_EQ(rig.bus.drive_fault().kind, bus::FaultKind::kFeedbackLost);
+  EXPECT_EQ(rig.bus.drive_fault().node, 1);
 }
 
 TEST(ODriveBus, MalformedAndForeignFramesAreCountedAndIgnored) {

@@ -452,6 +452,17 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
         saturated_mask, ctl.send_failures(),
         static_cast<unsigned long long>(seq.group().missed_feedback_cycles()),
         bus::to_string(Bus::kProtocol));
+    // Replies matched to the frame they answer (MIT: docs/protocol.md, "Which cycle a reply
+    // answers"): stale ones were dropped, late ones came after their cycle had written them off.
+    if constexpr (requires(const Bus& cb) { cb.stale_replies(); }) {
+      std::uint32_t stale = 0, late = 0;
+      for (std::size_t b = 0; b < seq.group().buses(); ++b) {
+        stale += seq.bus(b).stale_replies();
+        late += seq.bus(b).late_replies();
+      }
+      std::printf("bus: replies matched to their frames: stale replies %u, late replies %u\n",
+                  stale, late);
+    }
     for (std::size_t b = 0; b < seq.group().buses(); ++b) {
       std::printf("%s", ctl.traffic(b).line(b, ifaces[b], cycles, rate_hz, c.o.bitrate).c_str());
     }

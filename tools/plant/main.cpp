@@ -14,6 +14,8 @@
 //                ("Lockstep without SYNC").
 //   real time  : the arm is integrated on the wall clock every period; a CiA 402 RPDO1 takes
 //                effect at the next SYNC, as drives do; ODrive and MIT drives act on arrival.
+// --first-reply-delay S: the drives' frames from the first one received on are held for S, then
+//                sent at once in order (docs/protocol.md, "Which cycle a reply answers").
 // Readiness: --ready-file PATH (docs/hil.md): removed at start, then written in one rename once the
 // drives are on the bus (CiA 402: after their boot-up frames), one line
 // "ready pid=P protocol=NAME iface=IFACES mode=lockstep|realtime period_s=T"; callers wait for it.
@@ -26,6 +28,7 @@
 #include <cstdio>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "minorctl/bus/bus_group.hpp"
@@ -90,7 +93,29 @@ struct Plant {
   double period_s = 0.002;
   std::uint32_t send_failures = 0;
 
+  // --first-reply-delay: from the first frame received, for delay_us, every frame the drives
+  // send is held, then all of them go out at once, in order (a slow drive or simulator at start).
+  std::uint32_t first_reply_delay_us = 0;
+  bool heard = false;
+  std::uint32_t heard_us = 0;
+  std::vector<std::pair<std::size_t, can::Frame>> held;
+  void on_received(std::uint32_t at_us) {
+    if (heard) return;
+    heard = true;
+    heard_us = at_us;
+  }
   void flush() {
+    const bool holding = first_reply_delay_us > 0 && heard &&
+                         static_cast<std::uint32_t>(now_us() - heard_us) < first_reply_delay_us;
+    if (holding) {
+      for (std::size_t b = 0; b < sides.size(); ++b) {
+        for (std::size_t i = 0; i < sides[b].out.size(); ++i) held.emplace_back(b, sides[b].out[i]);
+        sides[b].out.clear();
+      }
+      return;
+    }
+    for (const auto& [b, f] : held) send_failures += can[b].send(f) == can::IoStatus::kOk ? 0u : 1u;
+    held.clear();
     for (std::size_t b = 0; b < sides.size(); ++b)
       send_failures += static_cast<std::uint32_t>(sides[b].out.flush(can[b]));
   }
@@ -196,6 +221,7 @@ struct PlantFlags {
   double heartbeat_s = 0.1;
   double estimate_period_s = 0;
   double run_for_s = 0;
+  double first_reply_delay_s = 0;
   std::string log_path;
   std::string ready_path;
 };
@@ -275,6 +301,7 @@ int run_cia402(Plant<Arm, canopen::SimulatedDrives<>>& p, const PlantOptions& o)
     const can::IoStatus st = receive(p.can, rx, b, lockstep, next_step_ns);
     if (st == can::IoStatus::kOk && rx.event == can::BusEvent::kNone) {
       const std::uint32_t rx_us = now_us();
+      p.on_received(rx_us);
       Side& side = p.sides[b];
       if (side.drives.on_frame(rx.frame, rx_us, side.out)) {
         ++syncs;
@@ -392,6 +419,7 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
     std::size_t b = 0;
     const can::IoStatus st = receive(p.can, rx, b, o.lockstep, next_step_ns);
     if (st == can::IoStatus::kOk && rx.event == can::BusEvent::kNone) {
+      p.on_received(now_us());
       p.sides[b].drives.on_frame(rx.frame, now_us(), p.sides[b].out);
       if (o.lockstep) {
         p.with_state(b, [&](Side& s, const Vec<double, kN>& qb, const Vec<double, kN>& dqb) {
@@ -487,6 +515,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     p.ifaces = drive_flags.ifaces;
     p.period_s = period_s;
     p.log = log;
+    p.first_reply_delay_us = static_cast<std::uint32_t>(f.first_reply_delay_s * 1e6);
   };
   int status = 0;
   if (drive_flags.protocol == bus::Protocol::kODrive) {
@@ -625,6 +654,11 @@ int main(int argc, char** argv) {
                  "exit after this many wall-clock seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--first-reply-delay", f.first_reply_delay_s,
+                 "hold every frame the drives send for this many s from the first frame they "
+                 "receive, then send them all, in order (a drive or simulator slow at start)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
   app.add_option("--ready-file", f.ready_path,
                  "readiness for callers: PATH is removed at start and, once the drives are on the "

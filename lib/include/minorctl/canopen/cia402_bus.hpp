@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "minorctl/bus/drive_bus.hpp"
+#include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/outbox.hpp"
 #include "minorctl/can/transport.hpp"
 #include "minorctl/canopen/canopen.hpp"
@@ -66,7 +67,7 @@ class Cia402Bus {
  public:
   using Nodes = canopen::NodeList<MaxNodes>;
   static constexpr std::size_t kFeedbackWindow =
-      8;  // cycles over which TPDO1s are counted against SYNCs
+      bus::ReplyMatch::kWindow;  // cycles over which TPDO1s are counted against SYNCs
 
   struct Node {
     std::uint8_t id = 0;
@@ -78,12 +79,8 @@ class Cia402Bus {
     std::uint8_t config_step = 0;
     canopen::DriveScaling scaling{};
     canopen::Tpdo1 tpdo1{};
-    bool tpdo1_fresh = false;                                      // received since the last SYNC
-    std::uint8_t tpdo1_count = 0;                                  // received since the last SYNC
-    std::array<std::uint8_t, kFeedbackWindow - 1> tpdo1_counts{};  // of the cycles before, a ring
-    std::uint8_t counts_filled = 0;  // how many of tpdo1_counts hold a finished cycle
-    std::uint8_t counts_next = 0;    // the ring's oldest entry
-    int counts_sum = 0;
+    // Which SYNC each TPDO1 answers (one per SYNC, in order): a late one is not this cycle's.
+    bus::ReplyMatch tpdo1_match{};
     bool tpdo1_seen = false;
     std::uint32_t last_tpdo1_us = 0;
     std::uint16_t statusword = 0;
@@ -139,19 +136,19 @@ class Cia402Bus {
         if (st.consumed) advance_configuration(n, now_us, out);
         break;
       }
-      case canopen::MessageType::kTpdo1:
-        if (n.tpdo1_count < 0xFF) ++n.tpdo1_count;
-        {  // frames over the window (this cycle and the finished ones) against its SYNCs
-          const int surplus = n.counts_sum + n.tpdo1_count - (n.counts_filled + 1);
-          if (surplus >= cfg_.duplicate_feedback_frames) {
-            raise(BusFault::kDuplicateFeedback, n.id, static_cast<std::uint32_t>(surplus));
-          }
+      case canopen::MessageType::kTpdo1: {
+        // frames over the window (this cycle and the finished ones) beyond its SYNCs
+        const bus::ReplyMatch::Reply r = n.tpdo1_match.on_reply();
+        const int surplus = n.tpdo1_match.surplus_in_window();
+        if (surplus >= cfg_.duplicate_feedback_frames) {
+          raise(BusFault::kDuplicateFeedback, n.id, static_cast<std::uint32_t>(surplus));
         }
+        if (r == bus::ReplyMatch::Reply::kStale) break;  // the answer to an earlier SYNC
         n.tpdo1 = m.tpdo1;
-        n.tpdo1_fresh = true;
         n.tpdo1_seen = true;
         n.last_tpdo1_us = now_us;
         break;
+      }
       case canopen::MessageType::kTpdo2: {
         n.statusword = m.tpdo2.statusword;
         n.statusword_seen = true;
@@ -258,33 +255,20 @@ class Cia402Bus {
   // Marks the start of a cycle (call when sending SYNC).
   void begin_cycle() {
     for (std::size_t i = 0; i < size(); ++i) {
-      Node& n = node_[i];
-      if (!cycle_open_) break;  // the first SYNC: no cycle has finished yet
-      if (n.counts_filled == n.tpdo1_counts.size()) {
-        n.counts_sum -= n.tpdo1_counts[n.counts_next];
-      } else {
-        ++n.counts_filled;
-      }
-      n.tpdo1_counts[n.counts_next] = n.tpdo1_count;
-      n.counts_sum += n.tpdo1_count;
-      n.counts_next = static_cast<std::uint8_t>((n.counts_next + 1) % n.tpdo1_counts.size());
+      node_[i].tpdo1_match.on_request();  // this SYNC, which every started node answers
+      node_[i].tpdo1_match.begin_cycle();
     }
-    for (std::size_t i = 0; i < size(); ++i) {
-      node_[i].tpdo1_fresh = false;
-      node_[i].tpdo1_count = 0;
-    }
-    cycle_open_ = true;
   }
   bool all_tpdo1_fresh() const {
     for (std::size_t i = 0; i < size(); ++i) {
-      if (!node_[i].tpdo1_fresh) return false;
+      if (!node_[i].tpdo1_match.fresh()) return false;
     }
     return true;
   }
   // The first node whose TPDO1 of this cycle is missing, or 0.
   std::uint8_t first_stale_node() const {
     for (std::size_t i = 0; i < size(); ++i) {
-      if (!node_[i].tpdo1_fresh) return node_[i].id;
+      if (!node_[i].tpdo1_match.fresh()) return node_[i].id;
     }
     return 0;
   }
@@ -295,7 +279,7 @@ class Cia402Bus {
     std::size_t missing = 0;
     for (std::size_t i = 0; i < size(); ++i) {
       Node& n = node_[i];
-      if (n.tpdo1_fresh) {
+      if (n.tpdo1_match.end_collection(true)) {
         n.missed_in_row = 0;
         continue;
       }
@@ -305,6 +289,18 @@ class Cia402Bus {
         raise(BusFault::kTpdoTimeout, n.id, n.missed_in_row);
     }
     return missing;
+  }
+  // TPDO1s that answered an earlier SYNC than the awaited one (dropped), and those that came after
+  // their cycle had written them off; summed over the nodes.
+  std::uint32_t stale_replies() const {
+    std::uint32_t sum = 0;
+    for (std::size_t i = 0; i < size(); ++i) sum += node_[i].tpdo1_match.stale_replies();
+    return sum;
+  }
+  std::uint32_t late_replies() const {
+    std::uint32_t sum = 0;
+    for (std::size_t i = 0; i < size(); ++i) sum += node_[i].tpdo1_match.late_replies();
+    return sum;
   }
   // Cycles without a TPDO1, summed over the nodes.
   std::uint64_t missed_feedback_cycles() const {
@@ -560,7 +556,6 @@ class Cia402Bus {
   std::uint32_t malformed_ = 0;
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
-  bool cycle_open_ = false;  // begin_cycle() has been called: a cycle is running
   bool started_ = false, configuration_started_ = false, nodes_started_ = false,
        cycles_begun_ = false;
   std::uint8_t safe_stop_step_ = 0;

@@ -16,7 +16,15 @@
 //   per cycle         one command per joint, torque only (kp, kd from the configuration, default
 //                     0), clamped to +-t_max; the feedback is each motor's reply.
 //   disable()         a zero command; safe_stop() zero commands then exit motor mode (FF..FD),
-//                     each twice, one step per call; release() exit motor mode.
+//                     each twice, one step per call; release() exit motor mode once more (so the
+//                     wire of a safe stop shows zero x2, then exit x3).
+//
+// Which frame a reply answers: MIT mode has no sequence number, so the bus counts (bus::ReplyMatch).
+// A motor answers every frame once, in order (the Katz firmware answers in its CAN interrupt,
+// before acting), so a reply to a frame older than the one awaited (a bring-up zero command
+// answered after its retry) is stale: never a state, never the motor-mode acknowledgement. A
+// cycle's feedback is the reply to the last frame sent before begin_cycle(). docs/protocol.md,
+// "Which cycle a reply answers", says what is assumed and what is tolerated.
 // Joint = sign * motor / gear_ratio for position and velocity; motor torque = sign * joint / ratio.
 #include <array>
 #include <cstddef>
@@ -25,6 +33,7 @@
 
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/bus/drive_fault.hpp"
+#include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/frame.hpp"
 #include "minorctl/can/transport.hpp"
 #include "minorctl/mit/codec.hpp"
@@ -51,8 +60,9 @@ struct MitBusConfig {
   // A joint whose reply is missing from more than this many consecutive cycles is lost
   // (kFeedbackLost, detail: the cycles missed); until then its last values stand.
   std::uint32_t feedback_tolerance_cycles = 2;
-  // Replies beyond the frames sent to a motor, summed over kFeedbackWindow cycles, that make it a
-  // duplicate (two motors on one id). A late reply only moves from one cycle to the next.
+  // Replies beyond the frames sent to a motor (after the late replies are taken for their
+  // write-offs), summed over kFeedbackWindow cycles, that make it a duplicate: two motors on one
+  // id, or a motor that answers a frame twice.
   std::uint8_t duplicate_feedback_frames = 3;
 };
 
@@ -63,22 +73,17 @@ class MitBus {
 
  public:
   static constexpr bus::Protocol kProtocol = bus::Protocol::kMit;
-  static constexpr std::size_t kFeedbackWindow = 8;  // cycles over which surplus replies are summed
-  static constexpr std::uint8_t kMaxCredit = 2;      // frames sent whose reply may still come
+  static constexpr std::size_t kFeedbackWindow =
+      bus::ReplyMatch::kWindow;  // cycles over which surplus replies are summed
 
   struct Joint {
     JointConfig cfg{};
     bool answered = false;  // a reply in bring-up (or any time)
     bool enable_sent = false;
-    bool enabled = false;  // a reply after enter motor mode
-    bool fresh = false;    // a reply since begin_cycle()
+    bool enabled = false;  // the reply to enter motor mode came
     bool seen = false;     // a state to report
     Reply reply{};
-    std::uint8_t credit = 0;   // frames sent and not yet answered, capped
-    std::uint8_t surplus = 0;  // replies without credit this cycle
-    std::array<std::uint8_t, kFeedbackWindow - 1> surplus_ring{};
-    std::uint8_t ring_next = 0;
-    int surplus_sum = 0;  // over the ring
+    bus::ReplyMatch match{};  // which frame each reply answers
     std::uint32_t missed_in_row = 0, missed_cycles = 0;
     std::uint32_t torque_clamps = 0;
     std::uint32_t replies = 0;
@@ -156,20 +161,18 @@ class MitBus {
       return;
     }
     Joint& j = *jp;
-    j.reply = to_reply(raw, j.cfg.ranges);
-    j.answered = j.seen = j.fresh = true;
+    j.answered = true;
     ++j.replies;
-    if (j.enable_sent) j.enabled = true;
-    if (j.credit > 0) {
-      --j.credit;
-    } else if (cycle_open_) {
-      if (j.surplus < 0xFF) ++j.surplus;
-      const int total = j.surplus_sum + j.surplus;
-      if (total >= cfg_.duplicate_feedback_frames)
-        set_fault(MitFault::kDuplicateFeedback, j.cfg.motor_id, static_cast<std::uint32_t>(total));
-    }
     if (raw.format == ReplyFormat::kCubeMars && raw.byte7 != 0)
       set_fault(MitFault::kMotorError, j.cfg.motor_id, raw.byte7);
+    const bus::ReplyMatch::Reply r = j.match.on_reply();
+    const int surplus = j.match.surplus_in_window();
+    if (cycle_open_ && surplus >= cfg_.duplicate_feedback_frames)
+      set_fault(MitFault::kDuplicateFeedback, j.cfg.motor_id, static_cast<std::uint32_t>(surplus));
+    if (r == bus::ReplyMatch::Reply::kStale) return;  // answers an older frame than the awaited one
+    j.reply = to_reply(raw, j.cfg.ranges);
+    j.seen = true;
+    if (j.enable_sent && j.match.answered_awaited()) j.enabled = true;
   }
 
   void on_bus_event(can::BusEvent e) {
@@ -208,22 +211,12 @@ class MitBus {
   // --- the cycle ------------------------------------------------------------------------------
   void begin_cycle(std::uint32_t now_us, bus::BusOutbox& out) {
     poll(now_us, out);
-    for (std::size_t i = 0; i < count_ && cycle_open_; ++i) {
-      Joint& j = joint_[i];
-      j.surplus_sum -= j.surplus_ring[j.ring_next];  // the ring starts zeroed: no fill count needed
-      j.surplus_ring[j.ring_next] = j.surplus;
-      j.surplus_sum += j.surplus;
-      j.ring_next = static_cast<std::uint8_t>((j.ring_next + 1) % j.surplus_ring.size());
-    }
-    for (std::size_t i = 0; i < count_; ++i) {
-      joint_[i].fresh = false;
-      joint_[i].surplus = 0;
-    }
+    for (std::size_t i = 0; i < count_; ++i) joint_[i].match.begin_cycle();
     cycle_open_ = true;
   }
   bool feedback_complete() const {
     for (std::size_t i = 0; i < count_; ++i) {
-      if (!joint_[i].fresh) return false;
+      if (!joint_[i].match.fresh()) return false;
     }
     return true;
   }
@@ -231,7 +224,9 @@ class MitBus {
     std::size_t missing = 0;
     for (std::size_t i = 0; i < count_; ++i) {
       Joint& j = joint_[i];
-      if (j.fresh) {
+      // Not enabled yet: enabling's own timeout judges it, and a write-off would pass a stale reply
+      // for the motor-mode acknowledgement.
+      if (j.match.end_collection(j.enabled)) {
         j.missed_in_row = 0;
         continue;
       }
@@ -272,10 +267,13 @@ class MitBus {
     enable_us_ = now_us;
     for (std::size_t i = 0; i < count_; ++i) {
       Joint& j = joint_[i];
-      j.credit = 0;  // a motor silent in rest mode never answered its zero commands
+      // A motor silent in rest mode never answers its zero commands; one that answers may still
+      // owe replies to them (a late first reply and its retry), which must not pass for this one's.
+      if (!cfg_.motors_answer_in_rest_mode) j.match.forget_unanswered();
       j.enabled = false;
       j.enable_sent = true;
       push_special(j, Special::kEnterMotorMode, out);
+      j.match.await_last();
     }
   }
   bool all_enabled() const {
@@ -342,6 +340,10 @@ class MitBus {
     if (faulted()) return;
     controller_fault_ = f;
   }
+  // Over every joint: replies to a frame older than the awaited one (dropped), and replies that came
+  // after their cycle had written them off.
+  std::uint32_t stale_replies() const { return sum(&bus::ReplyMatch::stale_replies); }
+  std::uint32_t late_replies() const { return sum(&bus::ReplyMatch::late_replies); }
   std::uint32_t malformed_frames() const { return malformed_; }
   std::uint32_t foreign_frames() const { return foreign_; }
 
@@ -352,8 +354,10 @@ class MitBus {
     fault_node_ = node;
     fault_detail_ = detail;
   }
-  void add_credit(Joint& j) {
-    if (j.credit < kMaxCredit) ++j.credit;
+  std::uint32_t sum(std::uint32_t (bus::ReplyMatch::*counter)() const) const {
+    std::uint32_t n = 0;
+    for (std::size_t i = 0; i < count_; ++i) n += (joint_[i].match.*counter)();
+    return n;
   }
   void push_command(Joint& j, const Command& c, bus::BusOutbox& out) {
     can::Frame f;
@@ -361,12 +365,12 @@ class MitBus {
       (void)encode_command(j.cfg.motor_id, Command{}, j.cfg.ranges,
                            f);  // not reachable with a valid config
     }
-    if (out.push(f)) add_credit(j);
+    if (out.push(f)) j.match.on_request();
   }
   void push_special(Joint& j, Special s, bus::BusOutbox& out) {
     can::Frame f;
     (void)encode_special(j.cfg.motor_id, s, f);
-    if (out.push(f)) add_credit(j);
+    if (out.push(f)) j.match.on_request();
   }
   // The zero command; only_silent: to the motors that have not answered yet.
   void send_zero(std::uint32_t /*now_us*/, bus::BusOutbox& out, bool only_silent) {
