@@ -61,8 +61,10 @@ foreach(proto odrive mit)
 endforeach()
 # The drives' first replies 30 ms late, past the controller's first retry: the lockstep run is the
 # one without the delay, for every protocol (docs/protocol.md, "Which cycle a reply answers").
+# Held past the answer timeouts (0.3 s): the controller stops at bring-up naming the node.
 foreach(proto cia402 odrive mit)
   hil_case(HilLateFirstReply_${proto}_RunEqualsTheUndelayedOne late-first-reply ${proto})
+  hil_case(HilLateFirstReply_${proto}_PastTheTimeoutStopsNamingTheNode late-first-reply ${proto}:0.3)
 endforeach()
 # Two buses (vcan3 and vcan5): joints 1-2 on one, joint 3 on the other, for every protocol.
 foreach(proto cia402 odrive mit)

@@ -22,6 +22,10 @@ Cases (docs/hil.md explains each and what it checks):
   soak MODE=MINUTES  a long run, not in the test suite (tools/scripts/soak): MODE lockstep (MINUTES
                      of simulated time) or rt (MINUTES of wall clock, only on a kernel with vcan);
                      the line forth and back, resident memory sampled, no fault, counters consistent
+  late-first-reply P[:S]
+                     the plant's first replies held 30 ms (P = cia402, odrive, mit): the lockstep run
+                     passes every check of the lockstep case; held S seconds, past the protocol's
+                     answer timeout: the controller stops at bring-up naming the node, exit 1
   stall              SIGSTOP of the real-time controller for 50 ms: the drives' RPDO timeout fires,
                      no torque computed before the stall goes out after it, both report it, exit 3
   protocol P:WHAT    the same for ODrive (P = odrive) and MIT-mode (P = mit) drives: WHAT is
@@ -1186,10 +1190,16 @@ def case_protocol_clamped(h, proto):
     check("every bound held" not in out, "no success reported")
 
 
-def case_late_first_reply(h, proto):
-    """The drives' first replies held 30 ms, past the controller's first retry (MIT: 20 ms): the
-    lockstep run is the one without the delay (every check of the lockstep case, the bus-rounding
-    model to 1e-6 among them), and the stale replies are counted, not used."""
+def case_late_first_reply(h, spec):
+    """PROTO: the drives' first replies held 30 ms, past the controller's first retry (MIT: 20 ms):
+    the lockstep run is the one without the delay (every check of the lockstep case, the
+    bus-rounding model to 1e-6 among them), and the stale replies are counted, not used.
+    PROTO:SECONDS: held longer than the protocol's answer timeout: the controller stops naming the
+    node, exit 1, and says how long it waited; it never runs."""
+    proto, _, delay = spec.partition(":")
+    if delay:
+        case_late_first_reply_stops(h, proto, delay)
+        return
     if proto not in PROTOCOL_FLAGS:
         check(False, "late-first-reply: unknown protocol '%s' (%s)" % (proto, ", ".join(PROTOCOL_FLAGS)))
         return
@@ -1199,6 +1209,20 @@ def case_late_first_reply(h, proto):
         m = re.search(r"stale replies (\d+)", out)
         check(m is not None and int(m.group(1)) > 0,
               "the replies to the retried zero commands are counted as stale (%s)" % (m.group(0) if m else "no count"))
+
+
+def case_late_first_reply_stops(h, proto, delay):
+    flags = PROTOCOL_FLAGS[proto]
+    h.start_plant("--lockstep", *flags, "--first-reply-delay", delay)
+    rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", *flags)
+    prc, perr, nodes = h.stop_plant()
+    check(rc == 1, "minorctl-ctrl exits 1 at bring-up (got %d)" % rc)
+    m = re.search(r"node (\d+) never (booted|answered) \(no .* within ([0-9.]+) s\)|node (\d+): SDO timeout", err)
+    check(m is not None, "the error names the node that did not answer in time (%s)" % err.strip())
+    if m and m.group(3):
+        check(float(m.group(3)) < float(delay), "the time it says it waited, %s s, is the timeout that fired, under the "
+              "delay of %s s" % (m.group(3), delay))
+    check("proposed " not in out, "no run, no summary row")
 
 
 def case_protocol(h, spec):

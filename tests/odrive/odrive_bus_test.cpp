@@ -335,6 +335,8 @@ TEST(ODriveBus, AnAxisThatNeverAnswersIsNoAnswerNamingIt) {
   EXPECT_EQ(std::string_view(f.what), "no heartbeat from the axis");
   EXPECT_GT(rig.now_us, 250'000u);  // not before the heartbeat timeout
   EXPECT_LT(rig.now_us, 253'000u);
+  EXPECT_GT(f.detail, 250'000u);  // the time waited, which minorctl-ctrl reports
+  EXPECT_LE(f.detail, rig.now_us);
 }
 
 void run_to_cycles(Rig& rig) {

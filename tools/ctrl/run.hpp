@@ -254,13 +254,15 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
   if (seq.phase() == bus::Phase::kFailedToStart) {
     const bus::DriveFault f = seq.fault();
     if (f.kind == bus::FaultKind::kNoAnswer) {
-      // CiA 402 nodes boot (a boot-up message); ODrive axes and MIT motors only answer.
+      // CiA 402 nodes boot (a boot-up message); ODrive axes and MIT motors only answer. The time
+      // waited is the fault's detail (each protocol's own timeout, or the boot timeout).
       const bool cia = Bus::kProtocol == bus::Protocol::kCia402;
-      std::fprintf(stderr, "minorctl-ctrl: error: node %u never %s (no %s on %s within %.1f s)\n",
+      const double waited_s = f.detail != 0 ? f.detail * 1e-6 : boot_timeout_s;
+      std::fprintf(stderr, "minorctl-ctrl: error: node %u never %s (no %s on %s within %.2f s)\n",
                    f.node, cia ? "booted" : "answered",
                    cia ? "boot-up or heartbeat"
                        : (Bus::kProtocol == bus::Protocol::kODrive ? "heartbeat" : "reply"),
-                   ifaces[f.bus].c_str(), boot_timeout_s);
+                   ifaces[f.bus].c_str(), waited_s);
     } else {
       std::fprintf(stderr, "minorctl-ctrl: error: configuration failed: %s\n",
                    describe(f, ifaces).c_str());

@@ -447,7 +447,7 @@ class ODriveBus {
       const Joint& j = joint_[i];
       if (!j.heartbeat_seen) {
         if (since_start > cfg_.heartbeat_timeout_us)
-          raise(ODriveFault::kNoHeartbeat, j.cfg.node, 0);
+          raise(ODriveFault::kNoHeartbeat, j.cfg.node, since_start);  // detail: us waited
         continue;
       }
       if (!ready_ && j.heartbeat.axis_error != axis_error::kNone &&
