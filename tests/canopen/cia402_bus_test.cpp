@@ -495,6 +495,9 @@ struct SequenceBench {
   can::Outbox<> from_drives;
   std::uint32_t now = 1000;
   std::vector<can::Frame> wire;
+  int hold_syncs = 0;            // the TPDO1s answering the first this many SYNCs come late...
+  std::vector<can::Frame> held;  // ...after the next SYNC's
+  int syncs = 0;
 
   explicit SequenceBench(const bus::SequenceConfig& c, canopen::Cia402BusConfig mc = {})
       : master(nodes, mc), seq(master, c) {}
@@ -508,9 +511,20 @@ struct SequenceBench {
       from_drives.clear();
       for (const auto& f : batch) {
         wire.push_back(f);
+        if (f.id == 0x080) ++syncs;
         for (auto& d : drives) {
           d.on_frame(f, now, from_drives);
-          if (f.id == 0x080) d.send_tpdo1(0, 0, from_drives);
+          if (f.id != 0x080) continue;
+          if (syncs <= hold_syncs) {
+            can::Outbox<> o;
+            d.send_tpdo1(syncs, 0, o);  // the position says which SYNC it answers
+            for (std::size_t k = 0; k < o.size(); ++k) held.push_back(o[k]);
+          } else {
+            // What was held goes out first, in order: late, before this SYNC's answer.
+            for (const auto& h : held) (void)from_drives.push(h);
+            held.clear();
+            d.send_tpdo1(syncs, 0, from_drives);
+          }
         }
         seq.on_frame(f, now);
       }
@@ -550,6 +564,47 @@ bus::SequenceConfig short_run() {
   c.ramp_cycles = 2;
   c.disable_cycles = 3;
   return c;
+}
+
+// The first TPDOs late (docs/protocol.md, "Which cycle a reply answers"): the answers to the first
+// SYNC come after the second SYNC's. In real time (a tolerance of 2) the first cycle misses them,
+// they are recognised as late when they come, and the second cycle's state is the second SYNC's;
+// in lockstep (no tolerance) the first cycle's miss is a stop naming the node.
+TEST(Cia402Bus, SeamFirstTpdosAfterTheNextSyncAreLateNotTheNextCyclesState) {
+  canopen::Cia402BusConfig mc;
+  mc.feedback_tolerance_cycles = 2;
+  mc.tpdo_timeout_us = 1'000'000;
+  SequenceBench b(short_run(), mc);
+  b.hold_syncs = 1;
+  b.bring_up();
+  ASSERT_EQ(b.seq.phase(), bus::Phase::kEnabling) << b.seq.fault().what;
+  std::vector<double> q1;  // joint 1 of each cycle's state: the SYNC it answers, in increments
+  for (int i = 0; i < 6 && b.seq.cycling(); ++i) {
+    b.now += 2000;
+    b.seq.begin_cycle(b.now);
+    b.deliver();
+    Eigen::Vector3d q, dq;
+    if (b.seq.end_collection(b.now, q, dq) == bus::Duty::kStop) break;
+    q1.push_back(q[0] / (2 * M_PI / (1u << 20)));
+    b.seq.command(Eigen::Vector3d::Zero(), b.now);
+    b.deliver();
+  }
+  ASSERT_FALSE(b.seq.faulted()) << b.seq.fault().what;
+  ASSERT_GE(q1.size(), 3u);
+  EXPECT_EQ(b.master.missed_feedback_cycles(), 3u);  // each node, in the first cycle
+  EXPECT_EQ(b.master.late_replies(), 3u);
+  for (std::size_t k = 1; k < q1.size(); ++k)
+    EXPECT_NEAR(q1[k], static_cast<double>(k + 1), 1e-6) << "cycle " << k;
+
+  canopen::Cia402BusConfig lockstep = mc;
+  lockstep.feedback_tolerance_cycles = 0;
+  SequenceBench l(short_run(), lockstep);
+  l.hold_syncs = 1;
+  l.bring_up();
+  l.cycle_while(bus::Phase::kEnabling);
+  ASSERT_TRUE(l.seq.faulted());
+  EXPECT_EQ(l.seq.fault().kind, bus::FaultKind::kFeedbackLost);
+  EXPECT_EQ(l.seq.fault().node, 1);
 }
 
 TEST(Cia402Bus, SeamBringUpConfiguresEveryDriveThenStartsThemAll) {
