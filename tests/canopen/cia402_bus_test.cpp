@@ -479,6 +479,27 @@ TEST(Cia402Bus, Tpdo1LateByACycleInLockstepStopsNamingTheNode) {
   EXPECT_EQ(b.master.fault().node, 3);
 }
 
+// The receive filter a program puts on the bus's socket (minorctl-ctrl): CiA 301's pre-defined
+// connection set, written out here: EMCY 0x80, TPDO1 0x180, TPDO2 0x280, SDO response 0x580 and
+// heartbeat 0x700, each + node, exactly; nothing of another node, no SYNC.
+TEST(Cia402Bus, ReceivesEachNodesEmcyTpdosSdoResponsesAndHeartbeatOnly) {
+  struct RecordingFilter {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> entries;
+    bool add_masked(std::uint32_t id, std::uint32_t mask) {
+      entries.emplace_back(id, mask);
+      return true;
+    }
+  } f;
+  Master m(Bench::make_nodes({2, 5}), canopen::Cia402BusConfig{});
+  ASSERT_TRUE(m.add_receive_ids(f));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> want;
+  for (std::uint32_t n : {2u, 5u}) {
+    for (std::uint32_t base : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u})
+      want.emplace_back(base + n, 0x7FFu);
+  }
+  EXPECT_EQ(f.entries, want);
+}
+
 // --- the seam: bus::ControllerSequence over Cia402Bus and SimulatedDrives, frames on the wire ---
 namespace {
 

@@ -505,7 +505,7 @@ def case_duplicate_node(h):
     second.close()
     h.stop_plant()
     check(rc == 3, "with a second TPDO1 per SYNC from node 2 the controller safe-stops, exit 3 (got %d)" % rc)
-    check("SAFE STOP: node 2: two feedback frames per cycle from one node" in err,
+    check("SAFE STOP: node 2: more TPDO1s than SYNCs from one node" in err,
           "the message names node 2 and the duplicate feedback")
     print("info: the second drive sent %d TPDO1s before the stop" % second.sent)
     # The master stops at the third surplus frame it receives (canopen_cia402_bus_test checks that exactly); here

@@ -571,3 +571,23 @@ TEST(MitBus, RepliesOneCycleLateInLockstepStopNamingTheMotor) {
   EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kFeedbackLost);
   EXPECT_EQ(r.mit.drive_fault().node, 3);
 }
+
+// The receive filter a program puts on the bus's socket (minorctl-ctrl): the replies only.
+struct RecordingFilter {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> entries;
+  bool add_masked(std::uint32_t id, std::uint32_t mask) {
+    entries.emplace_back(id, mask);
+    return true;
+  }
+};
+
+TEST(MitBus, ReceivesOnlyTheMasterId) {
+  const auto joints = three_joints();
+  MitBusConfig cfg;
+  cfg.master_id = 0x7F;
+  Bus b(std::span<const JointConfig>(joints), cfg);
+  RecordingFilter f;
+  ASSERT_TRUE(b.add_receive_ids(f));
+  ASSERT_EQ(f.entries.size(), 1u);
+  EXPECT_EQ(f.entries[0], (std::pair<std::uint32_t, std::uint32_t>{0x7F, 0x7FF}));
+}

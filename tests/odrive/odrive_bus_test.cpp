@@ -701,3 +701,30 @@ TEST(ODriveBus, TwoAxesOnOneNodeInRealTimeAreDuplicateFeedback) {
 }
 
 }  // namespace
+
+namespace {
+// The receive filter a program puts on the bus's socket (minorctl-ctrl).
+struct RecordingFilter {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> entries;
+  bool add_masked(std::uint32_t id, std::uint32_t mask) {
+    entries.emplace_back(id, mask);
+    return true;
+  }
+};
+}  // namespace
+
+// CAN Simple: node_id << 5 | cmd_id, so every message of node n is (n << 5) under the mask 0x7E0.
+TEST(ODriveBus, ReceivesEveryMessageOfItsNodesAndNoOther) {
+  Bus b(bus_config());
+  RecordingFilter f;
+  ASSERT_TRUE(b.add_receive_ids(f));
+  ASSERT_EQ(f.entries.size(), 3u);
+  for (std::uint32_t n = 1; n <= 3; ++n) {
+    EXPECT_EQ(f.entries[n - 1], (std::pair<std::uint32_t, std::uint32_t>{n * 32u, 0x7E0u}));
+    const std::uint32_t heartbeat = n * 32u + 0x01, estimates = n * 32u + 0x09;
+    for (std::uint32_t id : {heartbeat, estimates})
+      EXPECT_EQ(id & f.entries[n - 1].second, f.entries[n - 1].first);
+  }
+  const std::uint32_t other_node = 4 * 32u + 0x09;
+  for (const auto& e : f.entries) EXPECT_NE(other_node & e.second, e.first);
+}

@@ -518,7 +518,14 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
   platform::SocketCanSet& can = sockets.set();
 
   const RunContext<Arm> ctx{o, sc, supervision_limits};
-  auto apply_filter = [&](std::size_t b, const platform::CanIdFilter& filter) {
+  // Bus b's socket reads what its protocol's bus reads (each builds its own ids).
+  auto apply_filter = [&](std::size_t b, const auto& drive_bus) {
+    platform::CanIdFilter filter;
+    if (!drive_bus.add_receive_ids(filter)) {
+      std::fprintf(stderr, "minorctl-ctrl: error: bus %zu: more ids than a receive filter holds\n",
+                   b);
+      return false;
+    }
     if (sockets[b].set_filter(filter) == platform::SocketCanError::kNone) return true;
     std::fprintf(stderr, "minorctl-ctrl: error: %s\n", sockets[b].error_message());
     return false;
@@ -541,15 +548,12 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
     buses.reserve(n_buses);
     for (std::size_t b = 0; b < n_buses; ++b) {
       odrive::ODriveBusConfig<double> oc;
-      platform::CanIdFilter filter;
       for (std::size_t j : drive_flags.joints_on(b)) {
         const int node = drive_flags.node_ids[j];
         (void)oc.add(odrive::JointConfig<double>{
             static_cast<std::uint8_t>(node),
             odrive::Gearing<double>{drive_flags.ratio(j), drive_flags.sign(j)},
             motor_torque_limit_Nm});
-        (void)filter.add_masked(static_cast<std::uint32_t>(node) << 5,
-                                0x7E0);  // every command of the node
       }
       oc.max_feedback_age_us = static_cast<std::uint32_t>(tpdo_timeout_s * 1e6);
       oc.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0
@@ -558,8 +562,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
       // Lockstep: one estimate per cycle, sent by the plant after its step; real time: the axes
       // are expected to send one per control period (the duplicate-node rule counts against it).
       oc.estimate_period_us = lockstep ? 0u : static_cast<std::uint32_t>(period_s * 1e6);
-      if (!apply_filter(b, filter)) return 1;
       buses.emplace_back(oc);
+      if (!apply_filter(b, buses.back())) return 1;
     }
     return run_group(buses);
   }
@@ -580,11 +584,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
       mcfg.feedback_tolerance_cycles = feedback_tolerance_cycles >= 0
                                            ? static_cast<std::uint32_t>(feedback_tolerance_cycles)
                                            : 0u;
-      platform::CanIdFilter filter;
-      (void)filter.add(
-          mcfg.master_id);  // every reply comes to the master id, the motor id in byte 0
-      if (!apply_filter(b, filter)) return 1;
       buses.emplace_back(std::span<const mit::JointConfig>(joints), mcfg);
+      if (!apply_filter(b, buses.back())) return 1;
     }
     return run_group(buses);
   }
@@ -608,13 +609,8 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
       std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
       return 2;
     }
-    std::vector<std::uint8_t> node_bytes;
-    for (int id : ids) node_bytes.push_back(static_cast<std::uint8_t>(id));
-    platform::CanIdFilter filter;
-    for (std::uint32_t fc : {0x080u, 0x180u, 0x280u, 0x580u, 0x700u})
-      filter.add_nodes(fc, node_bytes);
-    if (!apply_filter(b, filter)) return 1;
     buses.emplace_back(nodes, mc);
+    if (!apply_filter(b, buses.back())) return 1;
   }
   return run_group(buses);
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "minorctl/can/impairment.hpp"
+#include "minorctl/canopen/cob_id.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/cycle_timing.hpp"
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
   std::string plant_iface = "vcan3";
   std::string direction = "both";
   can::ImpairmentConfig cfg;
-  unsigned cycle_id = 0x080;
+  unsigned cycle_id = static_cast<unsigned>(canopen::FunctionCode::kSync);
   double run_for_s = 0;
   std::uint64_t start_after_cycles = 0;
   std::vector<unsigned> silenced_ids;

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "minorctl/bus/drive_bus.hpp"
+#include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/outbox.hpp"
 #include "minorctl/can/transport.hpp"
@@ -88,8 +89,7 @@ class Cia402Bus {
     std::int16_t torque_actual_permille = 0;
     canopen::Cia402Enabler enabler{};
     std::uint32_t torque_saturations = 0;
-    std::uint32_t missed_in_row = 0;  // consecutive cycles without a TPDO1 (end_collection())
-    std::uint32_t missed_cycles = 0;  // all cycles without a TPDO1
+    bus::MissedCycles missed{};  // cycles without a TPDO1 (end_collection())
   };
 
   Cia402Bus(const Nodes& nodes, const Cia402BusConfig& cfg) : nodes_(nodes), cfg_(cfg) {
@@ -101,6 +101,22 @@ class Cia402Bus {
   }
 
   std::size_t size() const { return nodes_.size(); }
+  // The frames this bus reads, into a receive filter (add_masked(id, mask), e.g. the Linux
+  // platform's CanIdFilter): each node's EMCY, TPDO1, TPDO2, SDO response and heartbeat.
+  template <typename Filter>
+  bool add_receive_ids(Filter& f) const {
+    using canopen::FunctionCode;
+    bool ok = true;
+    for (std::size_t i = 0; i < size(); ++i) {
+      for (FunctionCode fc : {FunctionCode::kEmcy, FunctionCode::kTpdo1, FunctionCode::kTpdo2,
+                              FunctionCode::kSdoTx, FunctionCode::kHeartbeat}) {
+        std::uint32_t id = 0;
+        ok = canopen::make_cob_id(fc, nodes_[i], id) == canopen::Status::kOk &&
+             f.add_masked(id, can::kMaxStandardId) && ok;
+      }
+    }
+    return ok;
+  }
   const Node& node(std::size_t i) const { return node_[i]; }
   const Nodes& nodes() const { return nodes_; }
   const BusFaultInfo& fault() const { return fault_; }
@@ -279,14 +295,10 @@ class Cia402Bus {
     std::size_t missing = 0;
     for (std::size_t i = 0; i < size(); ++i) {
       Node& n = node_[i];
-      if (n.tpdo1_match.end_collection(true)) {
-        n.missed_in_row = 0;
-        continue;
-      }
-      ++missing;
-      ++n.missed_cycles;
-      if (++n.missed_in_row > cfg_.feedback_tolerance_cycles)
-        raise(BusFault::kTpdoTimeout, n.id, n.missed_in_row);
+      const bool fed = n.tpdo1_match.end_collection(true);
+      if (n.missed.count(fed, cfg_.feedback_tolerance_cycles))
+        raise(BusFault::kTpdoTimeout, n.id, n.missed.in_row);
+      if (!fed) ++missing;
     }
     return missing;
   }
@@ -305,7 +317,7 @@ class Cia402Bus {
   // Cycles without a TPDO1, summed over the nodes.
   std::uint64_t missed_feedback_cycles() const {
     std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < size(); ++i) sum += node_[i].missed_cycles;
+    for (std::size_t i = 0; i < size(); ++i) sum += node_[i].missed.total;
     return sum;
   }
 

@@ -43,7 +43,8 @@ constexpr const char* to_string(BusFault f) {
     case BusFault::kErrorPassive: return "CAN error passive";
     case BusFault::kController: return "CAN controller problem";
     case BusFault::kDuplicateFeedback:
-      return "two feedback frames per cycle from one node (duplicate node id?)";
+      return "more TPDO1s than SYNCs from one node (a duplicate node id, or TPDO1s over a cycle "
+             "late)";
   }
   return "unknown";
 }

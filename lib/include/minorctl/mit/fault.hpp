@@ -24,7 +24,10 @@ constexpr const char* to_string(MitFault f) {
     case MitFault::kBadConfig: return "bad joint configuration";
     case MitFault::kNoAnswer: return "motor did not answer";
     case MitFault::kFeedbackLost: return "motor replies lost";
-    case MitFault::kDuplicateFeedback: return "more replies than commands (two motors on one id?)";
+    case MitFault::kDuplicateFeedback:
+      return "more replies than commands (two motors on one id, a motor answering twice, or "
+             "replies "
+             "over a cycle late)";
     case MitFault::kMotorError: return "motor reports an error code";
     case MitFault::kBusOff: return "CAN bus-off";
     case MitFault::kErrorPassive: return "CAN error passive";

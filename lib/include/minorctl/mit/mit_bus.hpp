@@ -33,6 +33,7 @@
 
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/bus/drive_fault.hpp"
+#include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/frame.hpp"
 #include "minorctl/can/transport.hpp"
@@ -84,7 +85,7 @@ class MitBus {
     bool seen = false;     // a state to report
     Reply reply{};
     bus::ReplyMatch match{};  // which frame each reply answers
-    std::uint32_t missed_in_row = 0, missed_cycles = 0;
+    bus::MissedCycles missed{};
     std::uint32_t torque_clamps = 0;
     std::uint32_t replies = 0;
   };
@@ -114,6 +115,12 @@ class MitBus {
 
   std::size_t size() const { return count_; }
   std::uint8_t node_of(std::size_t i) const { return joint_[i].cfg.motor_id; }
+  // The frames this bus reads, into a receive filter (add_masked(id, mask), e.g. the Linux
+  // platform's CanIdFilter): every reply comes to the master id, the motor id in byte 0.
+  template <typename Filter>
+  bool add_receive_ids(Filter& f) const {
+    return f.add_masked(cfg_.master_id, can::kMaxStandardId);
+  }
   const Joint& joint(std::size_t i) const { return joint_[i]; }
 
   // --- bring-up -----------------------------------------------------------------------------
@@ -226,22 +233,17 @@ class MitBus {
       Joint& j = joint_[i];
       // Not enabled yet: enabling's own timeout judges it, and a write-off would pass a stale reply
       // for the motor-mode acknowledgement.
-      if (j.match.end_collection(j.enabled)) {
-        j.missed_in_row = 0;
-        continue;
-      }
-      ++missing;
-      ++j.missed_cycles;
+      const bool fed = j.match.end_collection(j.enabled);
       // A motor not yet enabled is the enabling's answer timeout's (kNoAnswer), not lost.
-      if (++j.missed_in_row > cfg_.feedback_tolerance_cycles && j.enabled) {
-        set_fault(MitFault::kFeedbackLost, j.cfg.motor_id, j.missed_in_row);
-      }
+      if (j.missed.count(fed, cfg_.feedback_tolerance_cycles) && j.enabled)
+        set_fault(MitFault::kFeedbackLost, j.cfg.motor_id, j.missed.in_row);
+      if (!fed) ++missing;
     }
     return missing;
   }
   std::uint64_t missed_feedback_cycles() const {
     std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < count_; ++i) sum += joint_[i].missed_cycles;
+    for (std::size_t i = 0; i < count_; ++i) sum += joint_[i].missed.total;
     return sum;
   }
 

@@ -49,6 +49,7 @@
 #include <cstdint>
 
 #include "minorctl/bus/drive_bus.hpp"
+#include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/can/outbox.hpp"
 #include "minorctl/can/transport.hpp"
 #include "minorctl/odrive/fault.hpp"
@@ -111,8 +112,7 @@ class ODriveBus {
     std::array<std::uint32_t, kFeedbackWindow - 1>
         estimate_counts{};  // the finished cycles, a ring
     std::uint32_t counts_sum = 0;
-    std::uint32_t missed_in_row = 0;
-    std::uint32_t missed_cycles = 0;
+    bus::MissedCycles missed{};
     std::uint32_t torque_clamps = 0;
     std::uint32_t invalid_torques = 0;  // a joint torque that did not convert: zero was sent
   };
@@ -135,6 +135,16 @@ class ODriveBus {
   }
 
   std::size_t size() const { return count_; }
+  // The frames this bus reads, into a receive filter (add_masked(id, mask), e.g. the Linux
+  // platform's CanIdFilter): every message of each joint's node, whatever its command.
+  template <typename Filter>
+  bool add_receive_ids(Filter& f) const {
+    constexpr std::uint32_t kNodeMask = static_cast<std::uint32_t>(kMaxNodeId) << kCommandBits;
+    bool ok = true;
+    for (std::size_t i = 0; i < count_; ++i)
+      ok = f.add_masked(static_cast<std::uint32_t>(node_of(i)) << kCommandBits, kNodeMask) && ok;
+    return ok;
+  }
   std::uint8_t node_of(std::size_t i) const { return joint_[i].cfg.node; }
   const Joint& joint(std::size_t i) const { return joint_[i]; }
   const FaultInfo& fault() const { return fault_; }
@@ -144,7 +154,7 @@ class ODriveBus {
   std::uint32_t bus_warnings() const { return bus_warnings_; }
   std::uint64_t missed_feedback_cycles() const {
     std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < count_; ++i) sum += joint_[i].missed_cycles;
+    for (std::size_t i = 0; i < count_; ++i) sum += joint_[i].missed.total;
     return sum;
   }
 
@@ -254,15 +264,9 @@ class ODriveBus {
               ? j.estimate_fresh
               : j.estimate_seen && static_cast<std::uint32_t>(now_us - j.last_estimate_us) <=
                                        cfg_.max_feedback_age_us;
-      if (fresh) {
-        j.missed_in_row = 0;
-        continue;
-      }
-      ++missing;
-      ++j.missed_cycles;
-      if (++j.missed_in_row > cfg_.feedback_tolerance_cycles && !stopping_) {
-        raise(ODriveFault::kFeedbackLost, j.cfg.node, j.missed_in_row);
-      }
+      if (j.missed.count(fresh, cfg_.feedback_tolerance_cycles) && !stopping_)
+        raise(ODriveFault::kFeedbackLost, j.cfg.node, j.missed.in_row);
+      if (!fresh) ++missing;
     }
     return missing;
   }
