@@ -13,10 +13,8 @@
 // feedback is stale when its torque is due is an overrun (counted; a stale cycle's torque is not
 // sent), and --max-overruns in a row stop the run the same way. With --no-supervision the bounds
 // are measured, not enforced: the summary's status is `unsupervised` (never `ok`) and its
-// supervision line names each bound crossed. Exit status: 0 done with every bound held (also
-// unsupervised), 1 could not start (interface, a node that never boots, configuration), 2 bad
-// flags, 3 safe stop during the run, 4 done unsupervised with a bound crossed. The run itself is
-// run.hpp, one translation unit per arm type.
+// supervision line names each bound crossed. The exit statuses are the --help footer's (main()).
+// The run itself is run.hpp, one translation unit per arm type.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -99,10 +97,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("!--no-summary", o.summary, "do not print the summary");
   app.footer(
-      "Exit status: 0 done with every bound held, 1 could not start, 2 bad flags, 3 safe stop "
-      "during the run, "
-      "4 done with --no-supervision and a bound crossed (the summary's status reads "
-      "`unsupervised`, never `ok`).");
+      "Exit status: 0 done with every bound held (also with --no-supervision), 1 could not start "
+      "(an interface, a node that never boots or answers, the configuration), 2 bad flags, 3 safe "
+      "stop during the run, 4 done with --no-supervision and a bound crossed (the summary's status "
+      "reads `unsupervised`, never `ok`).");
   if (const auto status = tools::parse_command_line(app, argc, argv, "minorctl-ctrl"))
     return *status;
   if (!parse_method(method_name, o.method)) {
