@@ -33,6 +33,7 @@
 //
 // The clock is kept in 64 bits here and handed to the code under test as u32, so that the timeout
 // checks are independent of the wrap-safe u32 arithmetic they test.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -142,12 +143,20 @@ struct NodeShadow {
   std::uint64_t heartbeat_us =
       0;  // last heartbeat delivered, or the moment the node was configured
   bool tpdo_known = false;
-  std::uint64_t tpdo_us = 0;  // last TPDO1 delivered, or arm_tpdo_timeout()
-  // Duplicate-feedback bound: the largest sum of (TPDO1s - 1) over the finished cycles ending at the
-  // last SYNC (0 for none), and the TPDO1s of the open cycle. The master's 8-cycle window can never
-  // see more surplus than max_suffix + open - 1.
-  int max_suffix = 0;
+  std::uint64_t tpdo_us = 0;  // last TPDO1 used (not stale) delivered, or arm_tpdo_timeout()
+  // Duplicate-feedback bound (bus::ReplyMatch): after a SYNC, the first TPDO1 of a cycle answers a
+  // SYNC, so a cycle of k TPDO1s adds at most k - 1 surplus; before the first SYNC, every one is
+  // surplus. The master's window (this cycle and the 7 before) can never see more than the sum of
+  // these over the open cycle and the last 8 finished ones.
+  std::array<int, 8> extra{};
+  std::size_t extra_next = 0;
   int open = 0;
+  bool synced = false;
+  int bound() const {
+    int b = synced ? std::max(0, open - 1) : open;
+    for (int e : extra) b += e;
+    return b;
+  }
   std::uint32_t saturations = 0;
 };
 
@@ -346,7 +355,9 @@ class Harness {
     master_.begin_cycle();
     for (std::size_t i = 0; i < master_.size(); ++i) {
       NodeShadow& s = node_[i];
-      s.max_suffix = s.max_suffix + s.open - 1 > 0 ? s.max_suffix + s.open - 1 : 0;
+      s.extra[s.extra_next] = s.synced ? std::max(0, s.open - 1) : s.open;
+      s.extra_next = (s.extra_next + 1) % s.extra.size();
+      s.synced = true;
       s.open = 0;
     }
     after_master();
@@ -469,25 +480,35 @@ class Harness {
     canopen::Message m;
     const bool ok =
         canopen::decode(f, master_.nodes(), m) == canopen::Status::kOk && m.what.node_index >= 0;
+    const std::size_t ni = ok ? static_cast<std::size_t>(m.what.node_index) : 0;
+    const std::uint32_t stale_before =
+        ok && ni < master_.size() ? master_.node(ni).tpdo1_match.stale_replies() : 0;
     master_.on_frame(f, now(), master_out_);
     if (ok) {
-      check(static_cast<std::size_t>(m.what.node_index) < master_.size());
-      NodeShadow& s = node_[static_cast<std::size_t>(m.what.node_index)];
+      check(ni < master_.size());
+      NodeShadow& s = node_[ni];
       switch (m.what.type) {
         case canopen::MessageType::kHeartbeat:
           s.heartbeat_known = true;
           s.heartbeat_us = now_us_;
           break;
-        case canopen::MessageType::kTpdo1:
-          s.tpdo_known = true;
-          s.tpdo_us = now_us_;
+        case canopen::MessageType::kTpdo1: {
+          // One that answers an older SYNC than the awaited one is stale: its state and time are
+          // not taken (docs/protocol.md, "Which cycle a reply answers").
+          const std::uint32_t stale_after = master_.node(ni).tpdo1_match.stale_replies();
+          check(stale_after == stale_before || stale_after == stale_before + 1);
+          if (stale_after == stale_before) {
+            s.tpdo_known = true;
+            s.tpdo_us = now_us_;
+          }
           ++s.open;
           // The duplicate-feedback fault needs that much surplus over the SYNCs: no false alarm.
           if (master_.fault().fault == canopen::BusFault::kDuplicateFeedback &&
               master_.fault().node == m.what.node && !faulted_before_step_) {
-            check(s.max_suffix + s.open - 1 >= master_cfg_.duplicate_feedback_frames);
+            check(s.bound() >= master_cfg_.duplicate_feedback_frames);
           }
           break;
+        }
         case canopen::MessageType::kTpdo2: {
           DriveState ds{};
           if (canopen::decode_statusword(m.tpdo2.statusword, ds) == canopen::Status::kOk &&
