@@ -22,6 +22,7 @@
 #include "minorctl/core/experiment.hpp"
 #include "minorctl/core/hold_torque.hpp"
 #include "minorctl/core/minors.hpp"
+#include "minorctl/core/run_summary.hpp"
 #include "minorctl/plant/arm_plant.hpp"
 #include "stack_probe.hpp"
 
@@ -57,13 +58,8 @@ struct ExperimentResult {
   StepStatus worst_status = StepStatus::kOk;  // over the samples the law ran
   canopen::BusFaultInfo bus_fault{};
   int enable_cycles = 0;  // cycles of the CiA 402 enabling sequence before t = 0
-  int samples = 0;        // samples the law ran
-  Scalar peak_tau_norm_Nm = 0;
-  Scalar sum_tau_norm_Nm = 0;
-  Vec<Scalar, kMinorCount> smallest_abs_minor = Vec<Scalar, kMinorCount>::Constant(Scalar(1e30f));
-  bool minor_sign_changed = false;
-  Scalar final_task_err_m = 0;
-  Scalar max_task_err_m = 0;
+  // Over the samples the law ran (summary.samples of them), as minorctl-sim's and minorctl-ctrl's.
+  RunSummary<kJoints, 2, Scalar> summary{};
   std::uint32_t torque_digest = 0;
   std::uint32_t frames = 0;  // every frame on the bus, both directions
   // The same frames by kind (COB-ID function code): SYNC, TPDO1, TPDO2, RPDO1, SDO, heartbeat, NMT, EMCY.
@@ -104,7 +100,7 @@ class ClosedLoop {
     result_.bus_fault = master_.fault();
     result_.enable_cycles = seq_.enable_cycles();
     result_.completed = seq_.phase() == bus::Phase::kDone && !is_fault(result_.worst_status) &&
-                        result_.samples == sc_.sample_count();
+                        result_.summary.samples == sc_.sample_count();
     result_.torque_digest = digest_.value();
     result_.frames = bus_.counters(0).frames_sent + bus_.counters(1).frames_sent;
     result_.rx_overruns = bus_.counters(0).rx_overruns + bus_.counters(1).rx_overruns;
@@ -259,9 +255,8 @@ class ClosedLoop {
     }
     result_.worst_status = worst(result_.worst_status, st);
     if (is_fault(st)) return false;  // the safe stop stops the drives
-    record(q, out_.torque_Nm);
+    record(q, dq, out_.torque_Nm, st);
     tau = out_.torque_Nm;
-    ++result_.samples;
     return true;
   }
 
@@ -278,21 +273,11 @@ class ClosedLoop {
     }
   }
 
-  void record(const V& q, const V& tau) {
-    const Scalar n = tau.norm();
-    result_.peak_tau_norm_Nm = n > result_.peak_tau_norm_Nm ? n : result_.peak_tau_norm_Nm;
-    result_.sum_tau_norm_Nm += n;
+  // The sample's row into the run's summary (core/run_summary.hpp), its torque into the digest.
+  void record(const V& q, const V& dq, const V& tau, StepStatus st) {
     for (int j = 0; j < kJoints; ++j) digest_.add(tau[j]);
-    const Vec<Scalar, kMinorCount> d = minors(sc_.arm.jacobian(q));
-    if (result_.samples == 0) first_minor_ = d;
-    for (int c = 0; c < kMinorCount; ++c) {
-      const Scalar a = d[c] < Scalar(0) ? -d[c] : d[c];
-      if (a < result_.smallest_abs_minor[c]) result_.smallest_abs_minor[c] = a;
-      if (d[c] * first_minor_[c] <= Scalar(0)) result_.minor_sign_changed = true;
-    }
-    const Scalar err = (in_.target.position_m - sc_.arm.forward_kinematics(q)).norm();
-    result_.final_task_err_m = err;
-    result_.max_task_err_m = err > result_.max_task_err_m ? err : result_.max_task_err_m;
+    const Scalar t_s = static_cast<Scalar>(seq_.run_index()) * sc_.law.period_s;
+    result_.summary.add(make_row(sc_.arm, row_data_, t_s, q, dq, tau, in_.target.position_m, st));
   }
 
   const PlanarScenario<Scalar, kJoints>& sc_;
@@ -312,7 +297,7 @@ class ClosedLoop {
   StepOut out_{};
   bool measure_stack_ = false;
   TorqueDigest digest_;
-  Vec<Scalar, kMinorCount> first_minor_ = Vec<Scalar, kMinorCount>::Zero();
+  typename Arm::Data row_data_{};  // make_row's workspace
   ExperimentResult result_{};
 };
 

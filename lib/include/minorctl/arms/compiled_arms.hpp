@@ -39,7 +39,7 @@ using Serial7Pose = SerialArm<7, 6, double>;      // ... and its orientation
   EXTERN template ::minorctl::JointState<Arm> minorctl::rk4_step<Arm>(               \
       const Arm&, typename Arm::Data&, ::minorctl::JointState<Arm>,                  \
       const typename Arm::JointVector&, typename Arm::Scalar, unsigned)
-// A run's row (double arms: RunRow is in double).
+// A run's row (in the arm's scalar: double for these).
 #define MINORCTL_ARM_ROW(EXTERN, Arm)                                                      \
   EXTERN template ::minorctl::RunRow<Arm::kJoints, Arm::kTaskDim> minorctl::make_row<Arm>( \
       const Arm&, typename Arm::Data&, double, const typename Arm::JointVector&,           \

@@ -32,7 +32,7 @@ class CycleTorque {
   static constexpr int N = Arm::kJoints;
   static constexpr int M = Arm::kTaskDim;
   using JointVector = typename Arm::JointVector;
-  using Row = RunRow<N, M>;
+  using Row = RunRow<N, M, Scalar>;
 
   // supervise = false: the supervisor still counts and measures (for the summary) but a breach does
   // not stop the run.
