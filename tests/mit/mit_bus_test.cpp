@@ -158,6 +158,15 @@ struct Rig {
     now_us += kPeriodUs;
     return mask;
   }
+  // Zero-torque cycles until the bus faults; how many ran (at most limit).
+  int cycles_until_fault(int limit = 20) {
+    int cycles = 0;
+    while (!mit.faulted() && cycles < limit) {
+      cycle(Vec3::Zero());
+      ++cycles;
+    }
+    return cycles;
+  }
   void enable(int max_cycles = 20) {
     mit.start_enabling(now_us, out);
     out.flush(host);
@@ -294,11 +303,7 @@ TEST(MitBus, SilencedMotorIsLostWithinToleranceAndOneCycles) {
   r.motor[2].set_silent(true);
   // The reply to the last command before the silence is already out: the next cycle has it; then
   // tolerance + 1 cycles without one.
-  int cycles = 0;
-  while (!r.mit.faulted() && cycles < 20) {
-    r.cycle(Vec3::Zero());
-    ++cycles;
-  }
+  const int cycles = r.cycles_until_fault();
   EXPECT_EQ(cycles, 1 + 4);
   const bus::DriveFault f = r.mit.drive_fault();
   EXPECT_EQ(f.kind, bus::FaultKind::kFeedbackLost);
@@ -338,11 +343,7 @@ TEST(MitBus, TwoMotorsOnOneIdAreDuplicateFeedback) {
   Rig r(three_joints(), MitBusConfig{}, motors);
   ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);  // not counted before the cycles
   r.enable();
-  int cycles = 0;
-  while (!r.mit.faulted() && cycles < 20) {
-    r.cycle(Vec3::Zero());
-    ++cycles;
-  }
+  const int cycles = r.cycles_until_fault();
   EXPECT_LE(cycles, 4);
   EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kDuplicateFeedback);
   EXPECT_EQ(r.mit.drive_fault().node, 2);
@@ -515,11 +516,7 @@ TEST(MitBus, MotorThatAnswersEveryFrameTwiceIsNamed) {
   ASSERT_EQ(r.bring_up(), bus::BringUp::kReady);
   r.enable();
   r.twice_id = 2;
-  int cycles = 0;
-  while (!r.mit.faulted() && cycles < 20) {
-    r.cycle(Vec3::Zero());
-    ++cycles;
-  }
+  const int cycles = r.cycles_until_fault();
   EXPECT_LE(cycles, 5);
   EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kDuplicateFeedback);
   EXPECT_EQ(r.mit.drive_fault().node, 2);
@@ -562,11 +559,7 @@ TEST(MitBus, RepliesOneCycleLateInLockstepStopNamingTheMotor) {
   for (int k = 0; k < 10; ++k) r.cycle(Vec3::Zero());
   ASSERT_FALSE(r.mit.faulted());
   r.late_id = 3;
-  int cycles = 0;
-  while (!r.mit.faulted() && cycles < 20) {
-    r.cycle(Vec3::Zero());
-    ++cycles;
-  }
+  const int cycles = r.cycles_until_fault();
   EXPECT_EQ(cycles, 2);  // the first late reply is due in the cycle after
   EXPECT_EQ(r.mit.drive_fault().kind, bus::FaultKind::kFeedbackLost);
   EXPECT_EQ(r.mit.drive_fault().node, 3);
