@@ -110,6 +110,53 @@ TEST(ControllerSequence, HoldPositionIsTheFirstMeasuredState) {
   EXPECT_EQ(q, V(9, 9, 9));
 }
 
+// A CiA 402 drive's first TPDO1 can miss the first enabling cycle (a loaded host): its position
+// was then a default 0, held as the arm's, and the hold torque pulled the arm toward it (a
+// 2181 N m law torque at t = 0 under user-mode Linux). Until every joint has reported, the cycle
+// is the sequence's: zero torque whatever the caller passes, and the drives do not count as
+// enabled.
+TEST(ControllerSequence, NoJointStateYetMeansZeroTorqueAndNoHoldPosition) {
+  ScriptedBus b;
+  b.sends_until_enabled = 1;  // the drives would take torque at once
+  b.measured = false;
+  b.q = V(0, 0, 0);  // what an unmeasured bus holds
+  Sequence seq(b, config(5, 0));
+  std::uint32_t now = 0;
+  bring_up(seq, now);
+  V q = V::Constant(5), dq;
+  for (int i = 0; i < 3; ++i) {
+    seq.begin_cycle(now);
+    ASSERT_EQ(seq.end_collection(now, q, dq), bus::Duty::kSequence);
+    seq.command(V(7, 7, 7), now);
+    EXPECT_EQ(b.torques.back(), V::Zero());
+    EXPECT_EQ(seq.phase(), bus::Phase::kEnabling);
+  }
+  EXPECT_EQ(q, V::Constant(5));  // no state was handed out
+  b.measured = true;
+  b.q = V(0.4, 0.5, 0.6);
+  seq.begin_cycle(now);
+  ASSERT_EQ(seq.end_collection(now, q, dq), bus::Duty::kHold);
+  EXPECT_EQ(seq.hold_position_rad(), V(0.4, 0.5, 0.6));
+  seq.command(V(7, 7, 7), now);
+  EXPECT_EQ(b.torques.back(), V(7, 7, 7));
+  EXPECT_EQ(seq.phase(), bus::Phase::kRunning);
+  EXPECT_EQ(seq.enable_cycles(), 4);
+}
+
+TEST(ControllerSequence, NoJointStateWithinTheEnablingCyclesFailsSayingSo) {
+  ScriptedBus b;
+  b.measured = false;
+  Sequence seq(b, config(5, 0));
+  std::uint32_t now = 0;
+  bring_up(seq, now);
+  const std::vector<bus::Duty> duties = run_all(seq, now);
+  ASSERT_EQ(duties.size(), 11u);
+  EXPECT_EQ(duties.back(), bus::Duty::kStop);
+  EXPECT_EQ(seq.fault().kind, bus::FaultKind::kEnableFailed);
+  EXPECT_STREQ(seq.fault().what, "no joint state within the enabling cycles");
+  for (const V& t : b.torques) EXPECT_EQ(t, V::Zero());
+}
+
 TEST(ControllerSequence, ABusThatNeverAnswersFailsAtTheBootTimeoutNamingTheSilentNode) {
   ScriptedBus b;
   b.polls_until_ready = -1;
@@ -173,6 +220,30 @@ TEST(ControllerSequence, ABusFaultWhileRunningStopsBeforeTheTorqueIsSent) {
   while (!seq.safe_stop(now)) {
   }
   EXPECT_EQ(seq.phase(), bus::Phase::kStopped);
+}
+
+// A lockstep cycle waits for its feedback in one blocking receive: the frame that ends the wait
+// must not hide a timeout that ran out during it (an ODrive heartbeat 300 ms after the last one,
+// against a 250 ms timeout, was taken as fresh, and the run went on).
+TEST(ControllerSequence, AFrameAfterATimeoutRanOutDoesNotHideIt) {
+  ScriptedBus b;
+  b.sends_until_enabled = 1;
+  Sequence seq(b, config(100, 0));
+  std::uint32_t now = 0;
+  bring_up(seq, now);
+  ASSERT_TRUE(seq.cycling());
+  b.timeout_at_us = now + 250'000;
+  seq.begin_cycle(now);
+  seq.on_frame(can::Frame{}, now + 1000);  // within the timeout: taken
+  now += 300'000;
+  seq.on_frame(can::Frame{}, now);  // after it: the timeout is raised first
+  EXPECT_TRUE(seq.faulted());
+  EXPECT_EQ(seq.fault().kind, bus::FaultKind::kLinkLost);
+  ASSERT_GE(b.calls.size(), 2u);
+  EXPECT_EQ(b.calls[b.calls.size() - 2], "frame");
+  EXPECT_EQ(b.calls.back(), "frame (faulted)");
+  V q, dq;
+  EXPECT_EQ(seq.end_collection(now, q, dq), bus::Duty::kStop);
 }
 
 TEST(ControllerSequence, AJointStateThatCannotBeConvertedIsAControllerFault) {

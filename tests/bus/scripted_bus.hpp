@@ -41,15 +41,25 @@ struct ScriptedBus {
   std::uint8_t first_silent_node() const {
     return bring_up() == bus::BringUp::kReady ? 0 : silent_node;
   }
-  void on_frame(const can::Frame&, std::uint32_t, bus::BusOutbox&) { calls.push_back("frame"); }
+  // A timeout the bus keeps: a poll at or after timeout_at_us (0: none) raises kLinkLost.
+  std::uint32_t timeout_at_us = 0;
+  void on_frame(const can::Frame&, std::uint32_t, bus::BusOutbox&) {
+    calls.push_back(faulted() ? "frame (faulted)" : "frame");
+  }
   void on_bus_event(can::BusEvent) {}
-  void poll(std::uint32_t, bus::BusOutbox&) { ++polls; }
+  void poll(std::uint32_t now_us, bus::BusOutbox&) {
+    ++polls;
+    if (timeout_at_us != 0 && now_us >= timeout_at_us)
+      raise(bus::DriveFault{bus::FaultKind::kLinkLost, kProtocol, 2, 0, 0, now_us, "timed out"});
+  }
   void begin_cycle(std::uint32_t, bus::BusOutbox&) { calls.push_back("begin"); }
   bool feedback_complete() const { return true; }
   std::size_t end_collection(std::uint32_t) {
     calls.push_back("end");
     return 0;
   }
+  bool measured = true;  // state_measured()
+  bool state_measured() const { return measured; }
   bool joint_state(V& q_out, V& dq_out) const {
     if (!convertible) return false;
     q_out = q;

@@ -604,7 +604,7 @@ TEST(Cia402Bus, SeamFirstTpdosAfterTheNextSyncAreLateNotTheNextCyclesState) {
     b.now += 2000;
     b.seq.begin_cycle(b.now);
     b.deliver();
-    Eigen::Vector3d q, dq;
+    Eigen::Vector3d q = Eigen::Vector3d::Zero(), dq = Eigen::Vector3d::Zero();
     if (b.seq.end_collection(b.now, q, dq) == bus::Duty::kStop) break;
     q1.push_back(q[0] / (2 * M_PI / (1u << 20)));
     b.seq.command(Eigen::Vector3d::Zero(), b.now);
@@ -626,6 +626,43 @@ TEST(Cia402Bus, SeamFirstTpdosAfterTheNextSyncAreLateNotTheNextCyclesState) {
   ASSERT_TRUE(l.seq.faulted());
   EXPECT_EQ(l.seq.fault().kind, bus::FaultKind::kFeedbackLost);
   EXPECT_EQ(l.seq.fault().node, 1);
+}
+
+// The first cycle without a TPDO1 has no joint state: the master's position is then a default 0,
+// and holding it would pull the arm to a pose it was never in. The hold is the first measured
+// pose (the second SYNC's), and the torque before it is zero.
+TEST(Cia402Bus, SeamHoldsTheFirstMeasuredPoseNotTheDefaultOfAMissingTpdo1) {
+  canopen::Cia402BusConfig mc;
+  mc.feedback_tolerance_cycles = 2;
+  mc.tpdo_timeout_us = 1'000'000;
+  SequenceBench b(short_run(), mc);
+  b.hold_syncs = 1;
+  b.bring_up();
+  ASSERT_EQ(b.seq.phase(), bus::Phase::kEnabling) << b.seq.fault().what;
+  std::vector<bus::Duty> duties;
+  for (int i = 0; i < 2; ++i) {
+    b.now += 2000;
+    b.seq.begin_cycle(b.now);
+    b.deliver();
+    Eigen::Vector3d q = Eigen::Vector3d::Zero(), dq = Eigen::Vector3d::Zero();
+    duties.push_back(b.seq.end_collection(b.now, q, dq));
+    b.seq.command(Eigen::Vector3d::Constant(5.0), b.now);  // what a caller would hold with
+    b.deliver();
+  }
+  ASSERT_FALSE(b.seq.faulted()) << b.seq.fault().what;
+  EXPECT_EQ(duties, (std::vector<bus::Duty>{bus::Duty::kSequence, bus::Duty::kHold}));
+  const double inc_rad = 2 * M_PI / (1u << 20);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(b.seq.hold_position_rad()[j], 2 * inc_rad, 1e-12) << j;
+  // The RPDO1s: the first cycle's carry zero torque, the second's the caller's.
+  std::vector<std::int16_t> torques;
+  for (const auto& f : b.wire) {
+    canopen::Rpdo1 r;
+    if (f.id == 0x201 && canopen::decode_rpdo1(f, r) == canopen::Status::kOk)
+      torques.push_back(r.target_torque_permille);
+  }
+  ASSERT_GE(torques.size(), 2u);
+  EXPECT_EQ(torques[torques.size() - 2], 0);
+  EXPECT_NE(torques.back(), 0);
 }
 
 TEST(Cia402Bus, SeamBringUpConfiguresEveryDriveThenStartsThemAll) {

@@ -22,10 +22,12 @@ Cases (docs/hil.md explains each and what it checks):
   soak MODE=MINUTES  a long run, not in the test suite (tools/scripts/soak): MODE lockstep (MINUTES
                      of simulated time) or rt (MINUTES of wall clock, only on a kernel with vcan);
                      the line forth and back, resident memory sampled, no fault, counters consistent
-  late-first-reply P[:S]
+  late-first-reply P[:S[:H]]
                      the plant's first replies held 30 ms (P = cia402, odrive, mit): the lockstep run
                      passes every check of the lockstep case; held S seconds, past the protocol's
-                     answer timeout: the controller stops at bring-up naming the node, exit 1
+                     answer timeout: the controller stops at bring-up naming the node, exit 1;
+                     ODrive with heartbeats every H seconds (one comes before the hold): the
+                     silence after it stops the run naming the node, exit 3
   stall              SIGSTOP of the real-time controller for 50 ms: the drives' RPDO timeout fires,
                      no torque computed before the stall goes out after it, both report it, exit 3
   protocol P:WHAT    the same for ODrive (P = odrive) and MIT-mode (P = mit) drives: WHAT is
@@ -425,6 +427,12 @@ def case_realtime(h, rate):
     if uml and rc == 3 and m and int(m.group(2)) > 0.1 * int(m.group(1)):
         skip("user-mode Linux could not hold %s Hz on this machine (%s of %s deadlines missed, see the timing "
              "above): a real-time run means nothing here; run it on a kernel with vcan" % (rate, m.group(2), m.group(1)))
+    stale = re.search(r"stale cycles (\d+)", timing[0] if timing else "")
+    if uml and rc == 3 and m and stale and int(stale.group(1)) > 0.1 * int(m.group(1)):
+        stop = next((l for l in err.splitlines() if "SAFE STOP" in l), "")
+        skip("user-mode Linux starved the plant: %s of %s cycles without its feedback (the timing above); the "
+             "controller stopped (%s): a real-time run means nothing here; run it on a kernel with vcan"
+             % (stale.group(1), m.group(1), stop.strip()))
     check(rc == 0, "real time at %s Hz completes the trajectory: exit 0 (got %d)" % (rate, rc))
     check("SAFE STOP" not in err, "no safe stop")
     check(plant_counter(perr, "drive faults") == 0, "no drive fault")
@@ -1195,10 +1203,14 @@ def case_late_first_reply(h, spec):
     the lockstep run is the one without the delay (every check of the lockstep case, the
     bus-rounding model to 1e-6 among them), and the stale replies are counted, not used.
     PROTO:SECONDS: held longer than the protocol's answer timeout: the controller stops naming the
-    node, exit 1, and says how long it waited; it never runs."""
+    node, exit 1, and says how long it waited; it never runs. ODrive axes send heartbeats unasked,
+    so one sent just before the plant heard the controller can end the bring-up; the hold then
+    stops the heartbeats for longer than their timeout, and the run stops, exit 3, naming the node
+    whose heartbeats stopped, before any cycle of the law."""
     proto, _, delay = spec.partition(":")
+    delay, _, heartbeat = delay.partition(":")
     if delay:
-        case_late_first_reply_stops(h, proto, delay)
+        case_late_first_reply_stops(h, proto, delay, heartbeat)
         return
     if proto not in PROTOCOL_FLAGS:
         check(False, "late-first-reply: unknown protocol '%s' (%s)" % (proto, ", ".join(PROTOCOL_FLAGS)))
@@ -1211,11 +1223,28 @@ def case_late_first_reply(h, spec):
               "the replies to the retried zero commands are counted as stale (%s)" % (m.group(0) if m else "no count"))
 
 
-def case_late_first_reply_stops(h, proto, delay):
+def case_late_first_reply_stops(h, proto, delay, heartbeat=""):
+    """HEARTBEAT (ODrive, s): the axes' heartbeat period, short enough that one comes before the hold
+    begins; the run must then stop on the silence after it (exit 3), never run on."""
     flags = PROTOCOL_FLAGS[proto]
-    h.start_plant("--lockstep", *flags, "--first-reply-delay", delay)
+    h.start_plant("--lockstep", *flags, "--first-reply-delay", delay, *(("--heartbeat", heartbeat) if heartbeat else ()))
     rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", *flags)
     prc, perr, nodes = h.stop_plant()
+    lost = re.search(r"SAFE STOP: node (\d+): heartbeat lost \(detail 0x([0-9A-F]+)\)", err)
+    if heartbeat:
+        check(rc == 3, "a heartbeat before the hold ends the bring-up; the silence after it stops the run: exit 3 "
+              "(got %d)" % rc)
+    if proto == "odrive" and rc == 3:
+        print("a heartbeat came before the hold: the bring-up ended on it (%s)" % (lost.group(0) if lost else "?"))
+        check(lost is not None, "the stop names the node whose heartbeats stopped (%s)" % err.strip())
+        if lost:
+            silent_s = int(lost.group(2), 16) * 1e-6
+            check(0.25 < silent_s <= float(delay) + 0.1, "the silence it names, %.3f s, is past the heartbeat timeout "
+                  "(0.25 s) and no longer than the hold (%s s)" % (silent_s, delay))
+        check(not re.search(r"^proposed .* ok$", out, re.M), "no run reported ok")
+        ran = re.search(r"(\d+) cycles checked", out)
+        check(ran is None or int(ran.group(1)) == 0, "no cycle of the law ran (%s)" % (ran.group(0) if ran else ""))
+        return
     check(rc == 1, "minorctl-ctrl exits 1 at bring-up (got %d)" % rc)
     m = re.search(r"node (\d+) never (booted|answered) \(no .* within ([0-9.]+) s\)|node (\d+): SDO timeout", err)
     check(m is not None, "the error names the node that did not answer in time (%s)" % err.strip())

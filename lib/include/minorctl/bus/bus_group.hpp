@@ -123,6 +123,12 @@ class BusGroup {
     }
     return ok;
   }
+  bool state_measured() const {
+    for (std::size_t b = 0; b < buses(); ++b) {
+      if (!bus(b).state_measured()) return false;
+    }
+    return true;
+  }
   void start_enabling(std::uint32_t now_us, Outboxes& out) {
     for (std::size_t b = 0; b < buses(); ++b) bus(b).start_enabling(now_us, out[b]);
   }

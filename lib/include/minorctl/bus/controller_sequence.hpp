@@ -80,7 +80,8 @@ constexpr const char* to_string(Phase p) {
 enum class Duty : std::uint8_t {
   kHold,      // the torque that holds the arm at hold_position_rad() (enabling)
   kRun,       // the law's torque for run_index()
-  kSequence,  // nothing: the sequence makes this cycle's torque (ramp, disable)
+  kSequence,  // nothing: the sequence makes this cycle's torque (ramp, disable; zero while
+              // enabling until every joint has reported its state)
   kStop,      // a fault (fault()): safe_stop()
 };
 
@@ -107,7 +108,7 @@ class ControllerSequence {
   DriveFault fault() const { return bus_.drive_fault(); }
   int run_index() const { return run_index_; }  // the law's cycle, 0 at t = 0
   int enable_cycles() const { return enable_cycles_; }
-  const Vector& hold_position_rad() const { return q_hold_; }
+  const Vector& hold_position_rad() const { return q_hold_; }  // the first measured state
   // A cycle is due: bring-up is over and no end has been reached.
   bool cycling() const {
     return phase_ == Phase::kEnabling || phase_ == Phase::kRunning || phase_ == Phase::kRamp ||
@@ -120,8 +121,12 @@ class ControllerSequence {
     start_us_ = now_us;
     bus_.start(now_us, out_);
   }
-  void on_frame(const can::Frame& rx, std::uint32_t now_us) { bus_.on_frame(0, rx, now_us, out_); }
+  // A frame is taken only after the timeouts that could have run out before it came are checked
+  // at its arrival: an answer after its timeout does not undo it, however long the caller waited
+  // between polls (a lockstep cycle waits for its feedback in one blocking receive).
+  void on_frame(const can::Frame& rx, std::uint32_t now_us) { on_frame(0, rx, now_us); }
   void on_frame(std::size_t b, const can::Frame& rx, std::uint32_t now_us) {
+    if (phase_ == Phase::kBringUp || cycling()) bus_.poll(now_us, out_);
     bus_.on_frame(b, rx, now_us, out_);
   }
   void on_bus_event(can::BusEvent e) { bus_.on_bus_event(0, e); }
@@ -158,19 +163,27 @@ class ControllerSequence {
     if (!cycling()) return Duty::kStop;
     (void)bus_.end_collection(now_us);
     bus_.poll(now_us, out_);
-    if (!bus_.faulted() && !bus_.joint_state(q_rad, dq_radps)) {
+    // Until every joint has reported its state once there is nothing to hold: the drives go on
+    // enabling with zero torque, and a default state is never taken for the arm's.
+    const bool measured = bus_.state_measured();
+    if (!bus_.faulted() && measured && !bus_.joint_state(q_rad, dq_radps)) {
       bus_.raise(DriveFault{FaultKind::kController, Bus::kProtocol, 0, 0, 0, 0,
                             "joint state not convertible"});
     }
     if (bus_.faulted()) return fail();
     switch (phase_) {
       case Phase::kEnabling:
-        if (enable_cycles_ == 0) q_hold_ = q_rad;
         if (++enable_cycles_ > cfg_.max_enable_cycles) {
           bus_.raise(DriveFault{FaultKind::kEnableFailed, Bus::kProtocol, 0, 0, 0,
                                 static_cast<std::uint32_t>(enable_cycles_),
-                                "drives not enabled within the enabling cycles"});
+                                measured ? "drives not enabled within the enabling cycles"
+                                         : "no joint state within the enabling cycles"});
           return fail();
+        }
+        if (!measured) return Duty::kSequence;
+        if (!holding_) {
+          q_hold_ = q_rad;  // the first measured state
+          holding_ = true;
         }
         return Duty::kHold;
       case Phase::kRunning: return Duty::kRun;
@@ -183,11 +196,14 @@ class ControllerSequence {
   std::uint32_t command(const Vector& torque_Nm, std::uint32_t now_us) {
     std::uint32_t clamped = 0;
     switch (phase_) {
-      case Phase::kEnabling:
-        clamped = bus_.send_torques(torque_Nm, now_us, out_);
-        if (bus_.all_enabled())
+      case Phase::kEnabling: {
+        Vector zero = torque_Nm;
+        zero.setZero();
+        clamped = bus_.send_torques(holding_ ? torque_Nm : zero, now_us, out_);
+        if (holding_ && bus_.all_enabled())
           phase_ = cfg_.run_cycles > 0 ? Phase::kRunning : next_after_run();  // next cycle is t = 0
         break;
+      }
       case Phase::kRunning:
         clamped = bus_.send_torques(torque_Nm, now_us, out_);
         last_tau_ = torque_Nm;
@@ -247,6 +263,7 @@ class ControllerSequence {
   Phase phase_ = Phase::kIdle;
   std::uint32_t start_us_ = 0;
   int enable_cycles_ = 0, run_index_ = 0, ramp_index_ = 0, disable_index_ = 0;
+  bool holding_ = false;  // q_hold_ is a measured state
   Vector q_hold_ = Vector::Zero(), last_tau_ = Vector::Zero();
 };
 

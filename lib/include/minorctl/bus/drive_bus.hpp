@@ -63,6 +63,7 @@ concept DriveBus = requires(B& b, const B& cb, const can::Frame& rx, can::BusEve
     b.end_collection(now_us)
     } -> std::convertible_to<std::size_t>;          // joints without fresh feedback
   { cb.joint_state(q, dq) } -> std::same_as<bool>;  // rad, rad/s; false: not convertible
+  { cb.state_measured() } -> std::same_as<bool>;    // every joint has reported its state once
   { b.start_enabling(now_us, out) } -> std::same_as<void>;
   { cb.all_enabled() } -> std::same_as<bool>;
   {

@@ -82,7 +82,8 @@ class Cia402Bus {
     canopen::Tpdo1 tpdo1{};
     // Which SYNC each TPDO1 answers (one per SYNC, in order): a late one is not this cycle's.
     bus::ReplyMatch tpdo1_match{};
-    bool tpdo1_seen = false;
+    bool tpdo1_seen = false;      // a TPDO1 came, or its timeout clock started
+    bool tpdo1_received = false;  // a TPDO1 came: its position is a measurement
     std::uint32_t last_tpdo1_us = 0;
     std::uint16_t statusword = 0;
     bool statusword_seen = false;
@@ -162,6 +163,7 @@ class Cia402Bus {
         if (r == bus::ReplyMatch::Reply::kStale) break;  // the answer to an earlier SYNC
         n.tpdo1 = m.tpdo1;
         n.tpdo1_seen = true;
+        n.tpdo1_received = true;
         n.last_tpdo1_us = now_us;
         break;
       }
@@ -329,6 +331,13 @@ class Cia402Bus {
     }
   }
 
+  // Until a node's first TPDO1 its position is a default, not a measurement.
+  bool state_measured() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].tpdo1_received) return false;
+    }
+    return true;
+  }
   // The joint state from the latest TPDO1s, in rad and rad/s.
   template <typename Vector>
   bool joint_state(Vector& q_rad, Vector& dq_radps) const {

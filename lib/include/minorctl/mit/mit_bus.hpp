@@ -247,12 +247,17 @@ class MitBus {
     return sum;
   }
 
-  // Joint positions and velocities from the latest replies; false while a joint has none.
-  template <typename Vector>
-  bool joint_state(Vector& q_rad, Vector& dq_radps) const {
+  // Every joint has reported its state once.
+  bool state_measured() const {
     for (std::size_t i = 0; i < count_; ++i) {
       if (!joint_[i].seen) return false;
     }
+    return true;
+  }
+  // Joint positions and velocities from the latest replies; false while a joint has none.
+  template <typename Vector>
+  bool joint_state(Vector& q_rad, Vector& dq_radps) const {
+    if (!state_measured()) return false;
     for (std::size_t i = 0; i < count_; ++i) {
       const Joint& j = joint_[i];
       q_rad[static_cast<int>(i)] =

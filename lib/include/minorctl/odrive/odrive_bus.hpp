@@ -270,6 +270,13 @@ class ODriveBus {
     }
     return missing;
   }
+  // Every joint has reported its state once.
+  bool state_measured() const {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (!joint_[i].estimate_seen) return false;
+    }
+    return true;
+  }
   // The latest estimates in joint units; false while a joint has none or it does not convert.
   template <typename Vector>
   bool joint_state(Vector& q_rad, Vector& dq_radps) const {
