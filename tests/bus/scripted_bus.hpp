@@ -43,7 +43,10 @@ struct ScriptedBus {
   }
   // A timeout the bus keeps: a poll at or after timeout_at_us (0: none) raises kLinkLost.
   std::uint32_t timeout_at_us = 0;
+  int frames_until_complete = 0;  // feedback_complete() after this many frames in a cycle
+  int cycle_frames = 0;
   void on_frame(const can::Frame&, std::uint32_t, bus::BusOutbox&) {
+    ++cycle_frames;
     calls.push_back(faulted() ? "frame (faulted)" : "frame");
   }
   void on_bus_event(can::BusEvent) {}
@@ -52,8 +55,12 @@ struct ScriptedBus {
     if (timeout_at_us != 0 && now_us >= timeout_at_us)
       raise(bus::DriveFault{bus::FaultKind::kLinkLost, kProtocol, 2, 0, 0, now_us, "timed out"});
   }
-  void begin_cycle(std::uint32_t, bus::BusOutbox&) { calls.push_back("begin"); }
-  bool feedback_complete() const { return true; }
+  void begin_cycle(std::uint32_t, bus::BusOutbox& out) {
+    cycle_frames = 0;
+    (void)out.push(can::Frame{});  // a SYNC
+    calls.push_back("begin");
+  }
+  bool feedback_complete() const { return cycle_frames >= frames_until_complete; }
   std::size_t end_collection(std::uint32_t) {
     calls.push_back("end");
     return 0;

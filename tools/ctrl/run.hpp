@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "minorctl/arms/compiled_arms.hpp"
+#include "minorctl/bus/controller_loop.hpp"
 #include "minorctl/bus/controller_sequence.hpp"
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"
@@ -42,14 +43,16 @@ struct LoggedCycle {
   double compute_us = 0;
 };
 
-// The sequence on its SocketCAN interfaces (one per bus): receives from all of them, sends what it
-// queued for each on its own, and counts each bus's traffic once the cycles run.
+// The sequence on its SocketCAN interfaces (one per bus), the Io of bus::ControllerLoop: receives
+// from all of them, sends what it queued for each on its own, and counts each bus's traffic once
+// the cycles run.
 template <typename Sequence>
 class Controller {
  public:
   Controller(platform::SocketCanSet& can, Sequence& seq)
       : can_(can), seq_(seq), traffic_(can.size()) {}
 
+  std::uint32_t now_us() const { return ctrl::now_us(); }
   // Receives for at most timeout_us; feeds the sequence. False on an I/O error of an interface.
   bool pump(std::int32_t timeout_us) {
     can::Received rx;
@@ -83,26 +86,22 @@ class Controller {
       send_failures_ += static_cast<std::uint32_t>(seq_.out(b).flush(can_[b]));
     }
   }
-  // The cycle's collection of feedback, per bus.
-  void begin_collection(std::int64_t start_ns) {
+  // The cycle's collection of feedback, per bus, from the cycle's start (monotonic ns): the traffic
+  // of the run counts from the first cycle's SYNC on.
+  void start_cycle(std::int64_t start_ns) { cycle_start_ns_ = start_ns; }
+  void cycle_begun() {
     counting_ = true;
     collecting_ = true;
-    cycle_start_ns_ = start_ns;
     for (std::size_t b = 0; b < can_.size(); ++b) {
       complete_[b] = seq_.bus(b).feedback_complete();
       if (complete_[b]) traffic_[b].feedback_complete_after(0);
     }
   }
-  void end_collection() {
+  void collection_ended() {
     collecting_ = false;
     for (std::size_t b = 0; b < can_.size(); ++b) {
       if (!complete_[b]) traffic_[b].feedback_incomplete();
     }
-  }
-  // The sequence's safe stop, each step on the wire before the next.
-  void safe_stop() {
-    while (!seq_.safe_stop(now_us())) flush();
-    flush();
   }
   bool io_error() const { return io_error_; }
   std::size_t failed_bus() const { return failed_bus_; }
@@ -238,14 +237,10 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
       path_samples, period_s, hold_s, ramp_s, static_cast<std::uint32_t>(boot_timeout_s * 1e6));
   Sequence seq(group, seq_cfg);
   Controller<Sequence> ctl(can, seq);
+  bus::ControllerLoop<Sequence> loop(seq);
 
   // Bring-up: boot-up or heartbeat of every node, SDO configuration, NMT start.
-  seq.start(now_us());
-  ctl.flush();
-  while (seq.poll(now_us()) == bus::Phase::kBringUp) {
-    if (!ctl.pump(10'000)) break;
-  }
-  ctl.flush();
+  loop.bring_up(ctl);
   if (ctl.io_error()) {
     std::fprintf(stderr, "minorctl-ctrl: error: receive on %s failed: %s\n",
                  ifaces[ctl.failed_bus()].c_str(), can[ctl.failed_bus()].error_message());
@@ -321,31 +316,20 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     const double this_period_us = first ? 0.0 : static_cast<double>(start_ns - last_start_ns) / 1e3;
     last_start_ns = start_ns;
     first = false;
-    seq.begin_cycle(now_us());
     ++cycles;
-    ctl.begin_collection(
-        start_ns);  // first: the traffic of the run counts from this cycle's SYNC on
-    ctl.flush();
-    // Collect this cycle's feedback: lockstep waits (up to the timeout), real time until half the period.
-    const std::int64_t collect_until =
-        start_ns + (lockstep ? static_cast<std::int64_t>(tpdo_timeout_s * 1e9)
-                             : static_cast<std::int64_t>(period_s * 0.5e9));
-    while (!seq.feedback_complete() && !seq.faulted()) {
-      const std::int64_t left_us = (collect_until - tools::monotonic_ns()) / 1000;
-      if (left_us <= 0) break;
-      if (!ctl.pump(static_cast<std::int32_t>(std::min<std::int64_t>(left_us, 100'000)))) break;
-    }
-    ctl.end_collection();
+    ctl.start_cycle(start_ns);
+    // Collect this cycle's feedback: lockstep waits (up to the timeout), real time until half the
+    // period. A missing TPDO1: its last values stand in, up to --feedback-tolerance cycles in a row
+    // and, in real time, up to the TPDO1 timeout; beyond either the bus faults.
+    const std::uint64_t missed_before = seq.group().missed_feedback_cycles();
+    const bus::Duty duty = loop.collect(
+        ctl, static_cast<std::uint32_t>((lockstep ? tpdo_timeout_s : period_s * 0.5) * 1e6), q, dq);
     const std::int64_t compute_start_ns = tools::monotonic_ns();
     if (ctl.io_error()) {
       stop_reason = "bus " + std::to_string(ctl.failed_bus()) + " (" + ifaces[ctl.failed_bus()] +
                     "): receive failed: " + can[ctl.failed_bus()].error_message();
       break;
     }
-    // A missing TPDO1: its last values stand in, up to --feedback-tolerance cycles in a row and,
-    // in real time, up to the TPDO1 timeout; beyond either the bus faults.
-    const std::uint64_t missed_before = seq.group().missed_feedback_cycles();
-    const bus::Duty duty = seq.end_collection(now_us(), q, dq);
     if (seq.group().missed_feedback_cycles() > missed_before) ++stale_cycles;
     if (duty == bus::Duty::kStop) break;
 
@@ -386,9 +370,9 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
         stop_reason = buf;
         break;
       }
-      seq.withhold();
+      loop.withhold();
     } else {
-      const std::uint32_t clamped = seq.command(tau, now_us());
+      const std::uint32_t clamped = loop.command(ctl, tau);
       saturated_mask |= clamped;
       if (!supervised && duty == bus::Duty::kRun) unsupervised_bounds.note_clamped(clamped);
       if (duty == bus::Duty::kRun &&
@@ -398,7 +382,6 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
         break;
       }
     }
-    ctl.flush();
     if (!log.empty() && duty == bus::Duty::kRun)
       log.back().compute_us = static_cast<double>(tools::monotonic_ns() - compute_start_ns) / 1e3;
     if (seq.faulted()) break;
@@ -409,12 +392,11 @@ int run(const bus::BusGroup<Bus>& group, platform::SocketCanSet& can, const RunC
     overruns.on_stale_feedback();
   const bool faulted = seq.faulted() || !stop_reason.empty();
   if (faulted) {
-    ctl.safe_stop();
+    loop.safe_stop(ctl);
     if (stop_reason.empty()) stop_reason = describe(seq.fault(), ifaces);
     std::fprintf(stderr, "minorctl-ctrl: SAFE STOP: %s; zero torque, %s sent\n",
                  stop_reason.c_str(), safe_stop_words(Bus::kProtocol));
   }
-  ctl.flush();
 
   if (!csv_path.empty()) {
     std::FILE* f = std::fopen(csv_path.c_str(), "w");

@@ -6,8 +6,8 @@
 //   boot-up -> SDO configuration -> NMT start -> CiA 402 enabling (the controller holds the arm)
 //   -> one cycle per sample: SYNC -> TPDO1 (joint state at t_k) -> law -> RPDO1 -> drives latch
 //   -> the plant integrates one period with the torque the drives apply -> ... -> shutdown.
-// The order of it all is bus::ControllerSequence, the one minorctl-ctrl runs; a fault anywhere after
-// bring-up is its safe stop. Time is the cycle index: the bus layer's u32 microsecond clock is
+// The order of it all is bus::ControllerSequence and the loop around it bus::ControllerLoop, the
+// ones minorctl-ctrl runs; a fault anywhere after bring-up is its safe stop. Time is the cycle index: the bus layer's u32 microsecond clock is
 // cycle x period, and each bring-up exchange counts 1 ms (no clock needed).
 // Portable: the host reference build (tests/target/checks) compiles the same code.
 #include <array>
@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "control_step.hpp"
+#include "minorctl/bus/controller_loop.hpp"
 #include "minorctl/bus/controller_sequence.hpp"
 #include "minorctl/can/loopback.hpp"
 #include "minorctl/canopen/cia402_bus.hpp"
@@ -143,6 +144,30 @@ class ClosedLoop {
   }
 
   // --- the two sides of the bus --------------------------------------------------------------
+  // bus::ControllerLoop's Io: the bus time is the loop's clock. A bring-up exchange delivers what
+  // each side queued and costs kBringUpExchange_us; in a cycle one exchange delivers the SYNC's
+  // answers and nothing more can come until the next cycle (time stands at the cycle's).
+  struct Io {
+    ClosedLoop& l;
+    bool in_cycle = false;
+    std::uint32_t now_us() const { return l.now_us_; }
+    bool pump(std::int32_t) {
+      l.pump_plant();
+      l.pump_controller();
+      if (in_cycle) return false;
+      l.flush_controller();
+      l.now_us_ += kBringUpExchange_us;
+      return true;
+    }
+    void flush() { l.flush_controller(); }
+    void settle() {  // a step of the safe stop reaches the drives, and their answers come back
+      l.pump_plant();
+      l.drives_.latch(l.plant_out_);
+      l.flush_plant();
+      l.pump_controller();
+    }
+  };
+
   void flush_controller() { (void)seq_.out().flush(ctrl_); }
   void flush_plant() { (void)plant_out_.flush(plant_); }
 
@@ -202,34 +227,24 @@ class ClosedLoop {
   void bring_up() {
     drives_.boot(now_us_, plant_out_);
     flush_plant();
-    seq_.start(now_us_);
-    flush_controller();
-    while (seq_.poll(now_us_) == bus::Phase::kBringUp) {
-      pump_plant();
-      pump_controller();
-      flush_controller();
-      now_us_ += kBringUpExchange_us;
-    }
-    flush_controller();
+    Io io{*this};
+    loop_.bring_up(io);
     pump_plant();
     pump_controller();
   }
 
   // One lockstep cycle; false when the sequence must stop (a fault, or the law's).
   bool cycle() {
-    seq_.begin_cycle(now_us_);
-    flush_controller();
-    pump_plant();       // SYNC -> TPDO1s
-    pump_controller();  // TPDO1s (and TPDO2s, heartbeats) -> master
+    Io io{*this, true};
     V q = V::Zero(), dq = V::Zero(), tau = V::Zero();
-    const bus::Duty duty = seq_.end_collection(now_us_, q, dq);
+    // SYNC -> TPDO1s -> master (and TPDO2s, heartbeats)
+    const bus::Duty duty = loop_.collect(io, period_us_, q, dq);
     if (duty == bus::Duty::kStop) return false;
     // The drives enable while the controller holds the arm (minorctl-ctrl does the same).
     if (duty == bus::Duty::kHold)
       tau = hold_torque(sc_.arm, q, dq, seq_.hold_position_rad(), sc_.law.joint);
     if (duty == bus::Duty::kRun && !law_step(q, dq, tau)) return false;
-    (void)seq_.command(tau, now_us_);
-    flush_controller();
+    (void)loop_.command(io, tau);
     pump_plant();  // RPDO1s: latched on arrival in lockstep
     drives_.latch(plant_out_);
     integrate();
@@ -262,15 +277,8 @@ class ClosedLoop {
 
   // The sequence's safe stop (after a fault or the law's), each step delivered to the drives.
   void safe_stop() {
-    bool done = false;
-    while (!done) {
-      done = seq_.safe_stop(now_us_);
-      flush_controller();
-      pump_plant();
-      drives_.latch(plant_out_);
-      flush_plant();
-      pump_controller();
-    }
+    Io io{*this, true};
+    loop_.safe_stop(io);
   }
 
   // The sample's row into the run's summary (core/run_summary.hpp), its torque into the digest.
@@ -289,6 +297,7 @@ class ClosedLoop {
   can::Outbox<> plant_out_;
   Master master_;
   Sequence seq_{master_, sequence_config()};
+  bus::ControllerLoop<Sequence> loop_{seq_};
   canopen::SimulatedDrives<kJoints> drives_;
   plant::ArmPlant<Arm> arm_plant_;
   Law law_;

@@ -3,12 +3,14 @@
 // CAN controller, against drives on the wire (minorctl-plant --lockstep, or the drives themselves).
 //   bring-up (boot-up, SDO configuration, NMT start) -> enabling while the arm is held -> the law
 //   along the line, then the hold -> the ramp to zero -> disable; any fault: the safe stop.
-// bus::ControllerSequence keeps the order and bus::CycleTorque the arithmetic, as in minorctl-ctrl;
-// what is left here is the loop around them: the transport, the clock, the wait for each cycle's
-// feedback and the run's statistics. Portable (no OS, no heap): Transport is any can::Transport,
+// bus::ControllerSequence keeps the order, bus::ControllerLoop the loop around it (the bring-up
+// pump, the wait for each cycle's feedback, the flushes, the safe stop) and bus::CycleTorque the
+// arithmetic, as in minorctl-ctrl; what is left here is the transport, the clock and the run's
+// statistics. Portable (no OS, no heap): Transport is any can::Transport,
 // Clock anything with now_us().
 #include <cstdint>
 
+#include "minorctl/bus/controller_loop.hpp"
 #include "minorctl/bus/controller_sequence.hpp"
 #include "minorctl/bus/cycle_torque.hpp"
 #include "minorctl/can/transport.hpp"
@@ -85,11 +87,8 @@ class CanMaster {
   CanMasterResult run() {
     CanMasterResult r;
     drain_stale(r);
-    seq_.start(now_us());
-    flush(r);
-    while (seq_.poll(now_us()) == bus::Phase::kBringUp) pump(r, 10'000);
-    flush(r);
-    if (seq_.phase() == bus::Phase::kFailedToStart) {
+    Io io{*this, r};
+    if (loop_.bring_up(io) == bus::Phase::kFailedToStart) {
       r.outcome = CanMasterOutcome::kNotStarted;
       r.fault = seq_.fault();
       return r;
@@ -100,18 +99,10 @@ class CanMaster {
     V q = V::Zero(), dq = V::Zero(), tau = V::Zero();
     bool stopped = false;
     while (seq_.cycling()) {
-      seq_.begin_cycle(now_us());
       ++r.cycles;
-      flush(r);
       // Lockstep: the plant integrates once it holds every RPDO1 and answers the next SYNC with
       // the state at t_k; wait for every TPDO1 up to the timeout.
-      const std::uint64_t until_us = clock_.now_us() + cfg_.feedback_wait_us;
-      while (!seq_.feedback_complete() && !seq_.faulted()) {
-        const std::uint64_t t = clock_.now_us();
-        if (t >= until_us) break;
-        pump(r, static_cast<std::int32_t>(until_us - t < 100'000 ? until_us - t : 100'000));
-      }
-      const bus::Duty duty = seq_.end_collection(now_us(), q, dq);
+      const bus::Duty duty = loop_.collect(io, cfg_.feedback_wait_us, q, dq);
       if (duty == bus::Duty::kStop) break;
       const bus::CycleVerdict verdict =
           cycle_.compute(duty, seq_.run_index(), seq_.hold_position_rad(), q, dq, period_s, tau);
@@ -122,9 +113,8 @@ class CanMaster {
         break;  // before this cycle's torque goes out: the safe stop sends zero instead
       }
       if (duty == bus::Duty::kRun && seq_.run_index() < path_samples) r.summary.add(cycle_.row());
-      const std::uint32_t clamped = seq_.command(tau, now_us());
+      const std::uint32_t clamped = loop_.command(io, tau);
       r.torque_saturation_mask |= clamped;
-      flush(r);
       if (duty == bus::Duty::kRun &&
           cycle_.commanded(clamped) == bus::CycleVerdict::kBoundCrossed) {
         r.stop_verdict = bus::CycleVerdict::kBoundCrossed;
@@ -134,8 +124,7 @@ class CanMaster {
       if (seq_.faulted()) break;
     }
     if (seq_.faulted() || stopped) {
-      while (!seq_.safe_stop(now_us())) flush(r);
-      flush(r);
+      loop_.safe_stop(io);
       r.outcome = CanMasterOutcome::kSafeStopped;
       r.fault = seq_.fault();
       r.summary.stopped = true;
@@ -174,6 +163,19 @@ class CanMaster {
   }
 
   std::uint32_t now_us() { return static_cast<std::uint32_t>(clock_.now_us()); }
+
+  // bus::ControllerLoop's Io: this master's transport and clock, counted into the run's result. A
+  // failed receive is a bus event (the bus faults), so pumping always goes on.
+  struct Io {
+    CanMaster& m;
+    CanMasterResult& r;
+    std::uint32_t now_us() { return m.now_us(); }
+    bool pump(std::int32_t timeout_us) {
+      m.pump(r, timeout_us);
+      return true;
+    }
+    void flush() { m.flush(r); }
+  };
 
   // Discards what arrived before the run, until the bus has been quiet for kQuiet_us (the drives'
   // heartbeats, every 100 ms, leave such gaps), for at most kMaxDrain_us. Nothing is lost by it:
@@ -224,6 +226,7 @@ class CanMaster {
   CanMasterConfig cfg_;
   Master master_;
   Sequence seq_;
+  bus::ControllerLoop<Sequence> loop_{seq_};
   bus::CycleTorque<Arm, Path> cycle_;
 };
 
