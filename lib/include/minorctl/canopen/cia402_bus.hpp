@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "minorctl/bus/drive_bus.hpp"
+#include "minorctl/bus/fault_latch.hpp"
 #include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/outbox.hpp"
@@ -120,8 +121,8 @@ class Cia402Bus {
   }
   const Node& node(std::size_t i) const { return node_[i]; }
   const Nodes& nodes() const { return nodes_; }
-  const BusFaultInfo& fault() const { return fault_; }
-  bool faulted() const { return fault_.fault != BusFault::kNone; }
+  const BusFaultInfo& fault() const { return fault_.own(); }
+  bool faulted() const { return fault_.faulted(); }
   std::uint32_t malformed_frames() const { return malformed_; }
   std::uint32_t foreign_frames() const { return foreign_; }
 
@@ -411,7 +412,7 @@ class Cia402Bus {
 
   // A controller-side fault (a bad law status, a missing frame in a cycle): recorded like the others.
   void raise(BusFault f, std::uint8_t node, std::uint32_t detail) {
-    if (fault_.fault == BusFault::kNone) fault_ = BusFaultInfo{f, node, detail};
+    (void)fault_.latch(BusFaultInfo{f, node, detail});
   }
 
   // --- the drive bus seam (bus::DriveBus), in terms of the steps above -------------------------
@@ -477,18 +478,14 @@ class Cia402Bus {
     broadcast_nmt(canopen::NmtCommand::kEnterPreOperational, out);
   }
   // A fault raised through the seam is reported as it was raised; the master's own in its terms.
-  bus::DriveFault drive_fault() const {
-    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_
-                                                           : to_drive_fault(fault_);
-  }
+  bus::DriveFault drive_fault() const { return fault_.drive_fault(); }
   // A fault raised through the seam (the sequence's own: a boot or enabling timeout, a joint state
   // that does not convert) carries no CiA 402 code; it is kept as raised, and the master records
   // the nearest of its own faults so that it stops like for any other.
   void raise(const bus::DriveFault& f) {
-    if (fault_.fault != BusFault::kNone || f.kind == bus::FaultKind::kNone) return;
     const bool own = f.protocol == bus::Protocol::kCia402 && f.code != 0;
-    fault_ = BusFaultInfo{own ? static_cast<BusFault>(f.code) : nearest(f.kind), f.node, f.detail};
-    controller_fault_ = f;
+    (void)fault_.latch(
+        f, BusFaultInfo{own ? static_cast<BusFault>(f.code) : nearest(f.kind), f.node, f.detail});
   }
 
  private:
@@ -573,14 +570,13 @@ class Cia402Bus {
   Nodes nodes_;
   Cia402BusConfig cfg_;
   std::array<Node, MaxNodes> node_{};
-  BusFaultInfo fault_{};
+  bus::FaultLatch<BusFaultInfo> fault_;
   std::uint32_t malformed_ = 0;
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
   bool started_ = false, configuration_started_ = false, nodes_started_ = false,
        cycles_begun_ = false;
   std::uint8_t safe_stop_step_ = 0;
-  bus::DriveFault controller_fault_{};
 };
 
 }  // namespace minorctl::canopen

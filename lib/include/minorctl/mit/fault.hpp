@@ -51,4 +51,17 @@ constexpr bus::FaultKind kind_of(MitFault f) {
   return bus::FaultKind::kController;
 }
 
+struct FaultInfo {
+  MitFault fault = MitFault::kNone;
+  std::uint8_t node = 0;  // the motor id; 0: the bus itself
+  std::uint32_t detail = 0;
+  constexpr bool operator==(const FaultInfo&) const = default;
+};
+
+constexpr bus::DriveFault to_drive_fault(const FaultInfo& f) {
+  return bus::DriveFault{
+      kind_of(f.fault), bus::Protocol::kMit, f.node, 0, static_cast<std::uint32_t>(f.fault),
+      f.detail,         to_string(f.fault)};
+}
+
 }  // namespace minorctl::mit

@@ -33,6 +33,7 @@
 
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/bus/drive_fault.hpp"
+#include "minorctl/bus/fault_latch.hpp"
 #include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/bus/reply_match.hpp"
 #include "minorctl/can/frame.hpp"
@@ -333,20 +334,10 @@ class MitBus {
   }
 
   // --- faults and counters --------------------------------------------------------------------
-  MitFault fault() const { return fault_; }
-  bool faulted() const {
-    return fault_ != MitFault::kNone || controller_fault_.kind != bus::FaultKind::kNone;
-  }
-  bus::DriveFault drive_fault() const {
-    if (controller_fault_.kind != bus::FaultKind::kNone) return controller_fault_;
-    return bus::DriveFault{
-        kind_of(fault_), bus::Protocol::kMit, fault_node_, 0, static_cast<std::uint32_t>(fault_),
-        fault_detail_,   to_string(fault_)};
-  }
-  void raise(const bus::DriveFault& f) {
-    if (faulted()) return;
-    controller_fault_ = f;
-  }
+  MitFault fault() const { return fault_.own().fault; }  // kNone after a fault of the seam's
+  bool faulted() const { return fault_.faulted(); }
+  bus::DriveFault drive_fault() const { return fault_.drive_fault(); }
+  void raise(const bus::DriveFault& f) { (void)fault_.latch(f, FaultInfo{}); }
   // Over every joint: replies to a frame older than the awaited one (dropped), and replies that came
   // after their cycle had written them off.
   std::uint32_t stale_replies() const { return sum(&bus::ReplyMatch::stale_replies); }
@@ -356,10 +347,7 @@ class MitBus {
 
  private:
   void set_fault(MitFault f, std::uint8_t node, std::uint32_t detail) {
-    if (faulted()) return;
-    fault_ = f;
-    fault_node_ = node;
-    fault_detail_ = detail;
+    (void)fault_.latch(FaultInfo{f, node, detail});
   }
   std::uint32_t sum(std::uint32_t (bus::ReplyMatch::*counter)() const) const {
     std::uint32_t n = 0;
@@ -390,10 +378,7 @@ class MitBus {
   MitBusConfig cfg_;
   std::array<Joint, MaxJoints> joint_{};
   std::size_t count_ = 0;
-  MitFault fault_ = MitFault::kNone;
-  std::uint8_t fault_node_ = 0;
-  std::uint32_t fault_detail_ = 0;
-  bus::DriveFault controller_fault_{};
+  bus::FaultLatch<FaultInfo> fault_;
   std::uint32_t malformed_ = 0, foreign_ = 0, bus_warnings_ = 0;
   bool started_ = false, enabling_ = false, cycle_open_ = false;
   std::uint32_t start_us_ = 0, last_retry_us_ = 0, enable_us_ = 0;

@@ -49,6 +49,7 @@
 #include <cstdint>
 
 #include "minorctl/bus/drive_bus.hpp"
+#include "minorctl/bus/fault_latch.hpp"
 #include "minorctl/bus/missed_cycles.hpp"
 #include "minorctl/can/outbox.hpp"
 #include "minorctl/can/transport.hpp"
@@ -147,8 +148,8 @@ class ODriveBus {
   }
   std::uint8_t node_of(std::size_t i) const { return joint_[i].cfg.node; }
   const Joint& joint(std::size_t i) const { return joint_[i]; }
-  const FaultInfo& fault() const { return fault_; }
-  bool faulted() const { return fault_.fault != ODriveFault::kNone; }
+  const FaultInfo& fault() const { return fault_.own(); }
+  bool faulted() const { return fault_.faulted(); }
   std::uint32_t malformed_frames() const { return malformed_; }
   std::uint32_t foreign_frames() const { return foreign_; }
   std::uint32_t bus_warnings() const { return bus_warnings_; }
@@ -370,18 +371,13 @@ class ODriveBus {
   }
 
   // --- faults -------------------------------------------------------------------------------
-  bus::DriveFault drive_fault() const {
-    return controller_fault_.kind != bus::FaultKind::kNone ? controller_fault_
-                                                           : to_drive_fault(fault_);
-  }
+  bus::DriveFault drive_fault() const { return fault_.drive_fault(); }
   // A controller-side fault through the seam: reported as it was raised (the first one stays).
   void raise(const bus::DriveFault& f) {
-    if (faulted()) return;
-    fault_ = FaultInfo{ODriveFault::kController, f.node, f.detail};
-    controller_fault_ = f;
+    (void)fault_.latch(f, FaultInfo{ODriveFault::kController, f.node, f.detail});
   }
   void raise(ODriveFault f, std::uint8_t node, std::uint32_t detail) {
-    if (!faulted()) fault_ = FaultInfo{f, node, detail};
+    (void)fault_.latch(FaultInfo{f, node, detail});
   }
 
  private:
@@ -478,8 +474,7 @@ class ODriveBus {
   Config cfg_;
   std::size_t count_ = 0;
   std::array<Joint, MaxJoints> joint_{};
-  FaultInfo fault_{};
-  bus::DriveFault controller_fault_{};
+  bus::FaultLatch<FaultInfo> fault_;
   std::uint32_t malformed_ = 0;
   std::uint32_t foreign_ = 0;
   std::uint32_t bus_warnings_ = 0;
