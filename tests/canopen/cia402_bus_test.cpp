@@ -54,32 +54,36 @@ struct Bench {
       }
     }
   }
+  // Through the seam (bus::DriveBus): start() configures once every node has booted, the next
+  // poll() starts them once every node is configured.
   void boot_and_configure() {
     for (auto& d : drives) d.boot(now, from_drives);
     deliver();
-    ASSERT_TRUE(master.all_booted());
-    master.start_configuration(now, from_master);
+    ASSERT_EQ(master.first_silent_node(), 0);
+    master.start(now, from_master);
     deliver();
-    ASSERT_TRUE(master.all_configured()) << canopen::to_string(master.fault().fault);
-    master.start_nodes(from_master);
+    ASSERT_EQ(master.bring_up(), bus::BringUp::kConfiguring)
+        << canopen::to_string(master.fault().fault);
+    master.poll(now, from_master);
     deliver();
+    ASSERT_EQ(master.bring_up(), bus::BringUp::kReady) << canopen::to_string(master.fault().fault);
   }
   // One cycle: SYNC (drives latch and answer TPDO1), then the master's RPDO1s.
   void cycle(const Eigen::Vector3d& tau, std::int32_t pos_inc = 0, std::int32_t vel_inc = 0) {
     now += 2000;
-    master.begin_cycle();
+    master.begin_cycle(now, from_master);
     for (std::size_t i = 0; i < drives.size(); ++i) {
       drives[i].latch(from_drives);
       const int frames = i < tpdo1_frames.size() ? tpdo1_frames[i] : 1;
       for (int k = 0; k < frames; ++k) drives[i].send_tpdo1(pos_inc, vel_inc, from_drives);
     }
     deliver();
-    missing_last_cycle = master.end_collection();
+    missing_last_cycle = master.end_collection(now);
     master.send_torques(tau, now, from_master);
     deliver();
     for (auto& d : drives) d.tick(now, from_drives);
     deliver();
-    master.poll(now, true, from_master);
+    master.poll(now, from_master);
   }
   int count_id(std::uint32_t id) const {
     int n = 0;
@@ -156,7 +160,7 @@ TEST(Cia402Bus, StartUpSendsTheDocumentedSdoSequenceToEachDrive) {
 TEST(Cia402Bus, EnablesWithShutdownSwitchOnEnableAndAppliesTorqueAtTheNextSync) {
   Bench b({1, 2, 3}, {drive(1, 150'000), drive(2), drive(3)});
   b.boot_and_configure();
-  b.master.start_enabling(b.now);
+  b.master.start_enabling(b.now, b.from_master);
   const Eigen::Vector3d tau(12.34, -5.0, 0.0);
   int cycles = 0;
   while (!b.master.all_enabled() && cycles < 10) {
@@ -187,7 +191,7 @@ TEST(Cia402Bus, BrakeHoldsAndTorqueIsZeroUntilOperationEnabled) {
 TEST(Cia402Bus, JointStateFromTpdo1UsesTheDrivesScaling) {
   Bench b({1, 2, 3}, {drive(1, 200'000, 4096, 3), drive(2), drive(3)});
   b.boot_and_configure();
-  b.master.start_enabling(b.now);
+  b.master.start_enabling(b.now, b.from_master);
   b.cycle(Eigen::Vector3d::Zero(), 1000, -500);
   Eigen::Vector3d q, dq;
   ASSERT_TRUE(b.master.joint_state(q, dq));
@@ -202,7 +206,7 @@ TEST(Cia402Bus, DriveFaultsOnRpdoTimeoutWithEmcy8250AndTheMasterStops) {
   c.rpdo_timeout_us = 10'000;
   Bench b({1, 2, 3}, {drive(1), c, drive(3)});
   b.boot_and_configure();
-  b.master.start_enabling(b.now);
+  b.master.start_enabling(b.now, b.from_master);
   for (int i = 0; i < 5; ++i) b.cycle(Eigen::Vector3d(1, 1, 1));
   ASSERT_EQ(b.drives[1].state(), canopen::DriveState::kOperationEnabled);
   EXPECT_EQ(b.drives[1].last_fault_code(), 0);
@@ -236,10 +240,10 @@ TEST(Cia402Bus, HeartbeatLossIsDetected) {
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
   b.boot_and_configure();
   b.now += 50'000;
-  b.master.poll(b.now, false, b.from_master);
+  b.master.poll(b.now, b.from_master);
   EXPECT_FALSE(b.master.faulted());
   b.now += 100'000;  // 150 ms without a heartbeat
-  b.master.poll(b.now, false, b.from_master);
+  b.master.poll(b.now, b.from_master);
   ASSERT_TRUE(b.master.faulted());
   EXPECT_EQ(b.master.fault().fault, canopen::BusFault::kHeartbeatLost);
   EXPECT_EQ(b.master.fault().node, 1);
@@ -251,12 +255,12 @@ TEST(Cia402Bus, TpdoTimeoutIsDetected) {
   mc.heartbeat_timeout_us = 10'000'000;
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
   b.boot_and_configure();
-  b.master.arm_tpdo_timeout(b.now);
+  b.master.begin_cycle(b.now, b.from_master);  // the first SYNC starts the TPDO1 timeout clock
   b.now += 19'000;
-  b.master.poll(b.now, true, b.from_master);
+  b.master.poll(b.now, b.from_master);
   EXPECT_FALSE(b.master.faulted());
   b.now += 2'000;
-  b.master.poll(b.now, true, b.from_master);
+  b.master.poll(b.now, b.from_master);
   ASSERT_TRUE(b.master.faulted());
   EXPECT_EQ(b.master.fault().fault, canopen::BusFault::kTpdoTimeout);
 }
@@ -271,7 +275,7 @@ TEST(Cia402Bus, MissingFeedbackIsToleratedForTheConfiguredCyclesInARowAndNoMore)
   mc.tpdo_timeout_us = 1'000'000;  // the time-based timeout out of the way
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
   b.boot_and_configure();
-  b.master.start_enabling(b.now);
+  b.master.start_enabling(b.now, b.from_master);
   for (int i = 0; i < 5; ++i) b.cycle(Eigen::Vector3d::Zero(), 1000);
   ASSERT_FALSE(b.master.faulted());
   EXPECT_EQ(b.missing_last_cycle, 0u);
@@ -348,7 +352,7 @@ TEST(Cia402Bus, SdoAbortDuringConfigurationNamesTheNodeAndCode) {
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
   for (auto& d : b.drives) d.boot(b.now, b.from_drives);
   b.deliver();
-  b.master.start_configuration(b.now, b.from_master);
+  b.master.start(b.now, b.from_master);  // every node booted: the configuration starts
   // Node 3 answers its first request with an abort (object does not exist) before the drive does.
   can::Frame abort{0x583, 8, {0x80, 0x17, 0x10, 0x00, 0x00, 0x00, 0x02, 0x06}};
   b.master.on_frame(abort, b.now, b.from_master);
@@ -361,7 +365,7 @@ TEST(Cia402Bus, SdoAbortDuringConfigurationNamesTheNodeAndCode) {
 TEST(Cia402Bus, TorqueBeyondTheFrameRangeIsReportedAsSaturated) {
   Bench b({1, 2, 3}, {drive(1, 100), drive(2), drive(3)});  // 0.1 N m rated: 3.2767 N m at most
   b.boot_and_configure();
-  b.master.start_enabling(b.now);
+  b.master.start_enabling(b.now, b.from_master);
   const std::uint32_t mask =
       b.master.send_torques(Eigen::Vector3d(10.0, 1.0, 0.0), b.now, b.from_master);
   EXPECT_EQ(mask, 1u);
@@ -387,7 +391,6 @@ TEST(Cia402Bus, MoreFeedbackFramesThanSyncsFromOneNodeAreADuplicateNodeId) {
   for (const auto& p : tolerated) {
     Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
     b.boot_and_configure();
-    b.master.arm_tpdo_timeout(b.now);
     for (int k = 0; k < 40; ++k) {
       b.tpdo1_frames = {1, p.frames_of_node_2(k), 1};
       b.cycle(zero);
@@ -397,7 +400,6 @@ TEST(Cia402Bus, MoreFeedbackFramesThanSyncsFromOneNodeAreADuplicateNodeId) {
   }
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)});
   b.boot_and_configure();
-  b.master.arm_tpdo_timeout(b.now);
   b.cycle(zero);
   b.tpdo1_frames = {1, 2, 1};
   for (int k = 0; k < 2; ++k) {
@@ -420,13 +422,12 @@ TEST(Cia402Bus, Tpdo1AfterItsCycleIsNotTheNextCyclesFeedback) {
   mc.tpdo_timeout_us = 1'000'000;
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
   b.boot_and_configure();
-  b.master.arm_tpdo_timeout(b.now);
   for (int k = 1; k <= 5; ++k) b.cycle(Eigen::Vector3d::Zero(), 1000 * k);
   ASSERT_FALSE(b.master.faulted());
   // The drives answer a SYNC with the position it latched; node 2's answer is held back.
   auto sync_held = [&](std::int32_t pos_inc, std::vector<can::Frame>& node2) {
     b.now += 2000;
-    b.master.begin_cycle();
+    b.master.begin_cycle(b.now, b.from_master);
     for (auto& d : b.drives) {
       d.latch(b.from_drives);
       d.send_tpdo1(pos_inc, 0, b.from_drives);
@@ -443,7 +444,7 @@ TEST(Cia402Bus, Tpdo1AfterItsCycleIsNotTheNextCyclesFeedback) {
   };
   std::vector<can::Frame> late, current;
   sync_held(6000, late);
-  EXPECT_EQ(b.master.end_collection(), 1u);  // node 2's TPDO1 missed its cycle
+  EXPECT_EQ(b.master.end_collection(b.now), 1u);  // node 2's TPDO1 missed its cycle
   b.master.send_torques(Eigen::Vector3d::Zero(), b.now, b.from_master);
   b.deliver();
   sync_held(7000, current);
@@ -453,7 +454,7 @@ TEST(Cia402Bus, Tpdo1AfterItsCycleIsNotTheNextCyclesFeedback) {
   EXPECT_FALSE(b.master.feedback_complete());  // it may be the late one: it is
   b.master.on_frame(current[0], b.now, b.from_master);
   EXPECT_TRUE(b.master.feedback_complete());
-  EXPECT_EQ(b.master.end_collection(), 0u);
+  EXPECT_EQ(b.master.end_collection(b.now), 0u);
   Eigen::Vector3d q, dq;
   ASSERT_TRUE(b.master.joint_state(q, dq));
   EXPECT_DOUBLE_EQ(q[1], 7000 * 2 * M_PI / (1u << 20));  // this cycle's SYNC, not the last one's
@@ -469,7 +470,6 @@ TEST(Cia402Bus, Tpdo1LateByACycleInLockstepStopsNamingTheNode) {
   mc.tpdo_timeout_us = 1'000'000;
   Bench b({1, 2, 3}, {drive(1), drive(2), drive(3)}, mc);
   b.boot_and_configure();
-  b.master.arm_tpdo_timeout(b.now);
   for (int k = 0; k < 3; ++k) b.cycle(Eigen::Vector3d::Zero());
   ASSERT_FALSE(b.master.faulted());
   b.tpdo1_frames = {1, 1, 0};  // node 3's answer to this SYNC comes in the next cycle
@@ -754,7 +754,11 @@ TEST(Cia402Bus, SeamFaultKeepsTheProtocolsOwnCodeAndWords) {
   SequenceBench b(short_run());
   b.bring_up();
   b.cycle_while(bus::Phase::kEnabling);
-  b.master.raise(canopen::BusFault::kEmergency, 2, 0x8250);
+  // Node 2 sends an EMCY (RPDO timeout): the master's own fault, seen through the seam.
+  can::Frame emcy;
+  ASSERT_EQ(canopen::encode_emcy(canopen::Emcy{2, 0x8250, canopen::error_register::kGeneric}, emcy),
+            canopen::Status::kOk);
+  b.seq.on_frame(emcy, b.now);
   const bus::DriveFault f = b.seq.fault();
   EXPECT_EQ(f.kind, bus::FaultKind::kDriveFault);
   EXPECT_EQ(f.protocol, bus::Protocol::kCia402);
@@ -776,7 +780,7 @@ TEST(Cia402Bus, SeamFaultsRaisedByTheSequenceStopTheBusAndKeepTheirWords) {
     EXPECT_STREQ(m.drive_fault().what, "raised by the sequence");
     EXPECT_EQ(m.drive_fault().detail, 7u);
     // The first fault stays.
-    m.raise(canopen::BusFault::kBusOff, 0, 0);
+    m.on_bus_event(can::BusEvent::kBusOff);
     EXPECT_EQ(m.drive_fault().kind, k);
   }
 }

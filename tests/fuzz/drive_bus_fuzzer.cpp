@@ -1,5 +1,6 @@
 // Stateful libFuzzer target: one canopen::Cia402Bus and up to three canopen::SimulatedDrives on a shared
-// in-memory CAN bus, driven by an arbitrary sequence of operations and times. After every single
+// in-memory CAN bus, driven by an arbitrary sequence of operations and times. The master is driven
+// through its public interface only, the drive seam (bus::DriveBus), as the programs drive it. After every single
 // step (one call into the master or a drive, or one frame delivered to one participant) the
 // invariants below are checked; a broken one calls __builtin_trap(), which libFuzzer reports as a
 // crash. ASan, UBSan and _GLIBCXX_ASSERTIONS (std::array bounds) catch out-of-range indices.
@@ -71,21 +72,21 @@ enum Op : std::uint8_t {
   kAdvance,        // u16 us
   kAdvanceLarge,   // u32 us
   kBeginCycle,
-  kPoll,  // arg bit 0: cyclic
-  kStartConfiguration,
+  kPoll,                // the master's time-driven checks (and bring-up steps)
+  kStartConfiguration,  // start(): the configuration of every booted node begins
   kStartEnabling,
-  kSendTorques,  // one torque code per node; arg bit 0: then an override controlword u16
-  kStartNodes,
-  kBroadcastNmt,  // arg: command
-  kBusEvent,      // u8: event
-  kArmTpdoTimeout,
-  kDriveBoot,   // arg: drive
-  kDriveLatch,  // arg: drive
-  kDriveTick,   // arg: drive
-  kDriveTpdo1,  // arg: drive; position i16, velocity i16
-  kDriveFault,  // arg: drive; EMCY code u16
-  kRoute,       // every queued frame to every other participant, until the bus is quiet
-  kRouteOne,    // arg: what happens to the oldest queued frame: deliver, drop, twice, to the back
+  kSendTorques,     // one torque code per node; arg bit 0: disable() instead (zero, shutdown)
+  kStartNodes,      // a poll (which starts the nodes once every one is configured)
+  kBroadcastNmt,    // arg: command, from another master on the bus (to every drive)
+  kBusEvent,        // u8: event
+  kArmTpdoTimeout,  // a begin_cycle() (the first SYNC arms the TPDO1 timeout)
+  kDriveBoot,       // arg: drive
+  kDriveLatch,      // arg: drive
+  kDriveTick,       // arg: drive
+  kDriveTpdo1,      // arg: drive; position i16, velocity i16
+  kDriveFault,      // arg: drive; EMCY code u16
+  kRoute,           // every queued frame to every other participant, until the bus is quiet
+  kRouteOne,  // arg: what happens to the oldest queued frame: deliver, drop, twice, to the back
   kCycle,  // one lockstep cycle (SYNC, latch, TPDO1, RPDO1, ticks, poll); one torque code per node
   kOpCount,
 };
@@ -258,45 +259,37 @@ class Harness {
       case kAdvanceSmall: now_us_ += static_cast<std::uint64_t>(r.u8()) * 16u; break;
       case kAdvance: now_us_ += r.u16(); break;
       case kAdvanceLarge: now_us_ += r.u32(); break;
-      case kBeginCycle: begin_cycle(); break;
-      case kPoll: poll((arg & 1u) != 0); break;
+      case kBeginCycle:
+      case kArmTpdoTimeout: begin_cycle(); break;
+      case kPoll:
+      case kStartNodes: poll(); break;
       case kStartConfiguration:
-        master_.start_configuration(now(), master_out_);
+        master_.start(now(), master_out_);
         after_master();
         break;
       case kStartEnabling:
-        master_.start_enabling(now());
+        master_.start_enabling(now(), master_out_);
         after_master();
         break;
       case kSendTorques: {
         read_torques(r);
-        const int override_cw = (arg & 1u) ? static_cast<int>(r.u16()) : -1;
-        send_torques(override_cw);
+        send_torques((arg & 1u) != 0);
         break;
       }
-      case kStartNodes:
-        master_.start_nodes(master_out_);
-        after_master();
-        break;
       case kBroadcastNmt: {
         constexpr std::array<canopen::NmtCommand, 5> cmds{
             canopen::NmtCommand::kStart, canopen::NmtCommand::kStop,
             canopen::NmtCommand::kEnterPreOperational, canopen::NmtCommand::kResetNode,
             canopen::NmtCommand::kResetCommunication};
-        master_.broadcast_nmt(cmds[arg % cmds.size()], master_out_);
-        after_master();
+        Frame f;
+        check(canopen::encode_nmt(
+                  canopen::NmtMessage{cmds[arg % cmds.size()], canopen::kNmtAllNodes}, f) ==
+              canopen::Status::kOk);
+        enqueue(f, -1);
         break;
       }
       case kBusEvent:
         master_.on_bus_event(static_cast<can::BusEvent>(r.u8() % 11u));
-        after_master();
-        break;
-      case kArmTpdoTimeout:
-        master_.arm_tpdo_timeout(now());
-        for (std::size_t i = 0; i < master_.size(); ++i) {
-          node_[i].tpdo_known = true;
-          node_[i].tpdo_us = now_us_;
-        }
         after_master();
         break;
       case kDriveBoot: {
@@ -338,13 +331,13 @@ class Harness {
           after_drive(d, kNoAct);
         }
         route_all();
-        send_torques(-1);
+        send_torques(false);
         route_all();
         for (std::size_t d = 0; d < drive_count_; ++d) {
           if (powered_[d]) tick(d);
         }
         route_all();
-        poll(true);
+        poll();
         break;
       }
       case kOpCount: break;
@@ -352,7 +345,14 @@ class Harness {
   }
 
   void begin_cycle() {
-    master_.begin_cycle();
+    master_.begin_cycle(now(), master_out_);
+    if (!cycles_begun_) {  // the first SYNC starts every node's TPDO1 timeout clock
+      cycles_begun_ = true;
+      for (std::size_t i = 0; i < master_.size(); ++i) {
+        node_[i].tpdo_known = true;
+        node_[i].tpdo_us = now_us_;
+      }
+    }
     for (std::size_t i = 0; i < master_.size(); ++i) {
       NodeShadow& s = node_[i];
       s.extra[s.extra_next] = s.synced ? std::max(0, s.open - 1) : s.open;
@@ -363,9 +363,10 @@ class Harness {
     after_master();
   }
 
-  void poll(bool cyclic) {
+  void poll() {
+    const bool cyclic = cycles_begun_;  // TPDO1 timeouts are judged from the first SYNC on
     const bool faulted_before = master_.faulted();
-    master_.poll(now(), cyclic, master_out_);
+    master_.poll(now(), master_out_);
     // Independently of the u32 arithmetic: a lost heartbeat or TPDO1 is reported (if nothing was
     // before), and a reported one has really been lost. Intervals of 2^32 us and more alias in a
     // u32 clock by design and are not judged.
@@ -398,10 +399,16 @@ class Harness {
     after_master();
   }
 
-  void send_torques(int override_cw) {
+  // disable: the seam's disable() (zero torque, shutdown) instead of the torques.
+  void send_torques(bool disable) {
     const std::size_t first = master_out_.size();
-    const std::uint32_t saturated =
-        master_.send_torques(torque_Nm_, now(), master_out_, override_cw);
+    std::uint32_t saturated = 0;
+    if (disable) {
+      torque_Nm_ = JointVector{};
+      master_.disable(now(), master_out_);
+    } else {
+      saturated = master_.send_torques(torque_Nm_, now(), master_out_);
+    }
     check(saturated < (1u << master_.size()));
     check(master_out_.size() - first == master_.size() || master_out_.dropped() > 0);
     bool enabler_failed = false;
@@ -421,8 +428,8 @@ class Harness {
       if (sat) check(p.target_torque_permille == 32767 || p.target_torque_permille == -32768);
       node_[i].saturations += sat ? 1u : 0u;
       check(n.torque_saturations == node_[i].saturations);
-      if (override_cw >= 0) {
-        check(p.controlword == static_cast<std::uint16_t>(override_cw));
+      if (disable) {
+        check(p.controlword == canopen::controlword::kShutdown && p.target_torque_permille == 0);
       } else {
         const std::uint16_t cw = p.controlword;
         check(cw == 0x0000 || cw == 0x0006 || cw == 0x0007 || cw == 0x000F || cw == 0x0080);
@@ -578,6 +585,7 @@ class Harness {
       check(canopen::decode(f, master_.nodes(), m) == canopen::Status::kOk);
       switch (m.what.type) {
         case canopen::MessageType::kNmt: break;
+        case canopen::MessageType::kSync: break;
         case canopen::MessageType::kRpdo1: break;
         case canopen::MessageType::kSdoRequest: {
           // Only a drive being configured is asked (or told of an abort).
@@ -725,7 +733,10 @@ class Harness {
       for (std::size_t i = 0; i < master_.size(); ++i)
         check(std::isfinite(q_rad.v[i]) && std::isfinite(dq_radps.v[i]));
     }
-    if (master_.all_configured()) check(master_.first_silent_node() == 0);
+    bool all_configured = master_.size() > 0;
+    for (std::size_t i = 0; i < master_.size(); ++i)
+      all_configured = all_configured && master_.node(i).phase == canopen::NodePhase::kConfigured;
+    if (all_configured) check(master_.first_silent_node() == 0);
   }
 
   void enqueue(const Frame& f, int sender) {
@@ -778,6 +789,7 @@ class Harness {
   std::size_t head_ = 0;
   std::size_t queued_ = 0;
   std::uint64_t now_us_ = 0;
+  bool cycles_begun_ = false;  // a begin_cycle() was made (the master's TPDO1 clock runs)
   JointVector torque_Nm_{};
   canopen::BusFaultInfo first_fault_{};
   bool faulted_before_step_ = false;

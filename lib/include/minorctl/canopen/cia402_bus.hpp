@@ -201,18 +201,6 @@ class Cia402Bus {
   }
   std::uint32_t bus_warnings() const { return bus_warnings_; }
 
-  bool all_booted() const {
-    for (std::size_t i = 0; i < size(); ++i) {
-      if (node_[i].phase == NodePhase::kSilent) return false;
-    }
-    return true;
-  }
-  bool all_configured() const {
-    for (std::size_t i = 0; i < size(); ++i) {
-      if (node_[i].phase != NodePhase::kConfigured) return false;
-    }
-    return true;
-  }
   // The first node that has not booted, or 0.
   std::uint8_t first_silent_node() const {
     for (std::size_t i = 0; i < size(); ++i) {
@@ -221,90 +209,6 @@ class Cia402Bus {
     return 0;
   }
 
-  // Starts the SDO configuration of every booted drive.
-  void start_configuration(std::uint32_t now_us, bus::BusOutbox& out) {
-    for (std::size_t i = 0; i < size(); ++i) {
-      Node& n = node_[i];
-      if (n.phase != NodePhase::kBooted) continue;
-      n.phase = NodePhase::kConfiguring;
-      n.config_step = 0;
-      issue_config_step(n, now_us, out);
-    }
-  }
-
-  // NMT start of every configured node.
-  void start_nodes(bus::BusOutbox& out) {
-    for (std::size_t i = 0; i < size(); ++i) {
-      can::Frame f;
-      (void)canopen::encode_nmt(canopen::NmtMessage{canopen::NmtCommand::kStart, node_[i].id}, f);
-      out.push(f);
-    }
-  }
-
-  // NMT command to all nodes (e.g. enter pre-operational at the end).
-  void broadcast_nmt(canopen::NmtCommand cmd, bus::BusOutbox& out) {
-    can::Frame f;
-    (void)canopen::encode_nmt(canopen::NmtMessage{cmd, canopen::kNmtAllNodes}, f);
-    out.push(f);
-  }
-
-  // Time-driven checks: SDO timeouts; heartbeats once configured; TPDO1 timeouts once cyclic.
-  void poll(std::uint32_t now_us, bool cyclic, bus::BusOutbox& out) {
-    for (std::size_t i = 0; i < size(); ++i) {
-      Node& n = node_[i];
-      can::Frame tx;
-      const canopen::SdoClientStep st = n.sdo.poll(now_us, tx);
-      if (st.send) {
-        out.push(tx);
-        n.phase = NodePhase::kFailed;
-        raise(BusFault::kSdoTimeout, n.id, n.sdo.index());
-      }
-      if (n.phase == NodePhase::kConfigured &&
-          static_cast<std::uint32_t>(now_us - n.last_heartbeat_us) > cfg_.heartbeat_timeout_us) {
-        raise(BusFault::kHeartbeatLost, n.id,
-              static_cast<std::uint32_t>(now_us - n.last_heartbeat_us));
-      }
-      if (cyclic && n.tpdo1_seen &&
-          static_cast<std::uint32_t>(now_us - n.last_tpdo1_us) > cfg_.tpdo_timeout_us) {
-        raise(BusFault::kTpdoTimeout, n.id, static_cast<std::uint32_t>(now_us - n.last_tpdo1_us));
-      }
-    }
-  }
-
-  // Marks the start of a cycle (call when sending SYNC).
-  void begin_cycle() {
-    for (std::size_t i = 0; i < size(); ++i) {
-      node_[i].tpdo1_match.on_request();  // this SYNC, which every started node answers
-      node_[i].tpdo1_match.begin_cycle();
-    }
-  }
-  bool all_tpdo1_fresh() const {
-    for (std::size_t i = 0; i < size(); ++i) {
-      if (!node_[i].tpdo1_match.fresh()) return false;
-    }
-    return true;
-  }
-  // The first node whose TPDO1 of this cycle is missing, or 0.
-  std::uint8_t first_stale_node() const {
-    for (std::size_t i = 0; i < size(); ++i) {
-      if (!node_[i].tpdo1_match.fresh()) return node_[i].id;
-    }
-    return 0;
-  }
-  // Call once per cycle when its collection of TPDO1s ends (before the joint state is used): a
-  // node without one since begin_cycle() has missed one more cycle in a row, and beyond the
-  // configured tolerance it is lost. Returns how many nodes missed this cycle.
-  std::size_t end_collection() {
-    std::size_t missing = 0;
-    for (std::size_t i = 0; i < size(); ++i) {
-      Node& n = node_[i];
-      const bool fed = n.tpdo1_match.end_collection(true);
-      if (n.missed.count(fed, cfg_.feedback_tolerance_cycles))
-        raise(BusFault::kTpdoTimeout, n.id, n.missed.in_row);
-      if (!fed) ++missing;
-    }
-    return missing;
-  }
   // TPDO1s that answered an earlier SYNC than the awaited one (dropped), and those that came after
   // their cycle had written them off; summed over the nodes.
   std::uint32_t stale_replies() const {
@@ -322,14 +226,6 @@ class Cia402Bus {
     std::uint64_t sum = 0;
     for (std::size_t i = 0; i < size(); ++i) sum += node_[i].missed.total;
     return sum;
-  }
-
-  // Starts the timeout clock of TPDO1 for every node (call at the first cyclic SYNC).
-  void arm_tpdo_timeout(std::uint32_t now_us) {
-    for (std::size_t i = 0; i < size(); ++i) {
-      node_[i].tpdo1_seen = true;
-      node_[i].last_tpdo1_us = now_us;
-    }
   }
 
   // Until a node's first TPDO1 its position is a default, not a measurement.
@@ -359,10 +255,6 @@ class Cia402Bus {
     return true;
   }
 
-  // Starts the CiA 402 enabling sequence of every drive.
-  void start_enabling(std::uint32_t now_us) {
-    for (std::size_t i = 0; i < size(); ++i) node_[i].enabler.start(now_us);
-  }
   bool all_enabled() const {
     for (std::size_t i = 0; i < size(); ++i) {
       if (!node_[i].enabler.enabled()) return false;
@@ -370,52 +262,7 @@ class Cia402Bus {
     return true;
   }
 
-  // One RPDO1 per drive: the enabler's controlword (or `override_controlword` when non-negative)
-  // and the torque in N m, converted with the drive's rated torque. Saturation at +-32767
-  // per-mille is counted per node and reported through the return value (a bit per node).
-  template <typename Vector>
-  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t now_us, bus::BusOutbox& out,
-                             int override_controlword) {
-    std::uint32_t saturated = 0;
-    for (std::size_t i = 0; i < size(); ++i) {
-      Node& n = node_[i];
-      std::uint16_t cw = 0;
-      if (override_controlword >= 0) {
-        cw = static_cast<std::uint16_t>(override_controlword);
-      } else {
-        cw = n.enabler.step(n.statusword, now_us);
-        if (n.enabler.phase() == canopen::EnablePhase::kFailed) {
-          raise(n.enabler.failure() == canopen::EnableFailure::kDroppedOut
-                    ? BusFault::kDroppedOut
-                    : BusFault::kEnableFailed,
-                n.id,
-                n.enabler.failure() == canopen::EnableFailure::kDroppedOut
-                    ? n.statusword
-                    : static_cast<std::uint32_t>(n.enabler.failure()));
-        }
-      }
-      canopen::Saturating<std::int16_t> permille{};
-      if (canopen::torque_Nm_to_permille<Scalar>(torque_Nm[static_cast<int>(i)], n.scaling,
-                                                 permille) != canopen::Status::kOk) {
-        permille = {};  // NaN or no scaling: zero torque
-      }
-      if (permille.saturated) {
-        saturated |= 1u << i;
-        ++n.torque_saturations;
-      }
-      can::Frame f;
-      (void)canopen::encode_rpdo1(canopen::Rpdo1{n.id, cw, permille.value}, f);
-      out.push(f);
-    }
-    return saturated;
-  }
-
-  // A controller-side fault (a bad law status, a missing frame in a cycle): recorded like the others.
-  void raise(BusFault f, std::uint8_t node, std::uint32_t detail) {
-    (void)fault_.latch(BusFaultInfo{f, node, detail});
-  }
-
-  // --- the drive bus seam (bus::DriveBus), in terms of the steps above -------------------------
+  // --- the drive bus seam (bus::DriveBus), in terms of the steps below -------------------------
   static constexpr bus::Protocol kProtocol = bus::Protocol::kCia402;
   std::uint8_t node_of(std::size_t i) const { return node_[i].id; }
 
@@ -489,6 +336,154 @@ class Cia402Bus {
   }
 
  private:
+  // --- the steps the seam is made of (bring-up, the cycle, faults) ----------------------------
+  bool all_booted() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (node_[i].phase == NodePhase::kSilent) return false;
+    }
+    return true;
+  }
+  bool all_configured() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (node_[i].phase != NodePhase::kConfigured) return false;
+    }
+    return true;
+  }
+  // Starts the SDO configuration of every booted drive.
+  void start_configuration(std::uint32_t now_us, bus::BusOutbox& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      if (n.phase != NodePhase::kBooted) continue;
+      n.phase = NodePhase::kConfiguring;
+      n.config_step = 0;
+      issue_config_step(n, now_us, out);
+    }
+  }
+  // NMT start of every configured node.
+  void start_nodes(bus::BusOutbox& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      can::Frame f;
+      (void)canopen::encode_nmt(canopen::NmtMessage{canopen::NmtCommand::kStart, node_[i].id}, f);
+      out.push(f);
+    }
+  }
+  // NMT command to all nodes (e.g. enter pre-operational at the end).
+  void broadcast_nmt(canopen::NmtCommand cmd, bus::BusOutbox& out) {
+    can::Frame f;
+    (void)canopen::encode_nmt(canopen::NmtMessage{cmd, canopen::kNmtAllNodes}, f);
+    out.push(f);
+  }
+  // Time-driven checks: SDO timeouts; heartbeats once configured; TPDO1 timeouts once cyclic.
+  void poll(std::uint32_t now_us, bool cyclic, bus::BusOutbox& out) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      can::Frame tx;
+      const canopen::SdoClientStep st = n.sdo.poll(now_us, tx);
+      if (st.send) {
+        out.push(tx);
+        n.phase = NodePhase::kFailed;
+        raise(BusFault::kSdoTimeout, n.id, n.sdo.index());
+      }
+      if (n.phase == NodePhase::kConfigured &&
+          static_cast<std::uint32_t>(now_us - n.last_heartbeat_us) > cfg_.heartbeat_timeout_us) {
+        raise(BusFault::kHeartbeatLost, n.id,
+              static_cast<std::uint32_t>(now_us - n.last_heartbeat_us));
+      }
+      if (cyclic && n.tpdo1_seen &&
+          static_cast<std::uint32_t>(now_us - n.last_tpdo1_us) > cfg_.tpdo_timeout_us) {
+        raise(BusFault::kTpdoTimeout, n.id, static_cast<std::uint32_t>(now_us - n.last_tpdo1_us));
+      }
+    }
+  }
+  // Marks the start of a cycle (call when sending SYNC).
+  void begin_cycle() {
+    for (std::size_t i = 0; i < size(); ++i) {
+      node_[i].tpdo1_match.on_request();  // this SYNC, which every started node answers
+      node_[i].tpdo1_match.begin_cycle();
+    }
+  }
+  bool all_tpdo1_fresh() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].tpdo1_match.fresh()) return false;
+    }
+    return true;
+  }
+  // The first node whose TPDO1 of this cycle is missing, or 0.
+  std::uint8_t first_stale_node() const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!node_[i].tpdo1_match.fresh()) return node_[i].id;
+    }
+    return 0;
+  }
+  // Call once per cycle when its collection of TPDO1s ends (before the joint state is used): a
+  // node without one since begin_cycle() has missed one more cycle in a row, and beyond the
+  // configured tolerance it is lost. Returns how many nodes missed this cycle.
+  std::size_t end_collection() {
+    std::size_t missing = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      const bool fed = n.tpdo1_match.end_collection(true);
+      if (n.missed.count(fed, cfg_.feedback_tolerance_cycles))
+        raise(BusFault::kTpdoTimeout, n.id, n.missed.in_row);
+      if (!fed) ++missing;
+    }
+    return missing;
+  }
+  // Starts the timeout clock of TPDO1 for every node (call at the first cyclic SYNC).
+  void arm_tpdo_timeout(std::uint32_t now_us) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      node_[i].tpdo1_seen = true;
+      node_[i].last_tpdo1_us = now_us;
+    }
+  }
+  // Starts the CiA 402 enabling sequence of every drive.
+  void start_enabling(std::uint32_t now_us) {
+    for (std::size_t i = 0; i < size(); ++i) node_[i].enabler.start(now_us);
+  }
+  // One RPDO1 per drive: the enabler's controlword (or `override_controlword` when non-negative)
+  // and the torque in N m, converted with the drive's rated torque. Saturation at +-32767
+  // per-mille is counted per node and reported through the return value (a bit per node).
+  template <typename Vector>
+  std::uint32_t send_torques(const Vector& torque_Nm, std::uint32_t now_us, bus::BusOutbox& out,
+                             int override_controlword) {
+    std::uint32_t saturated = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      Node& n = node_[i];
+      std::uint16_t cw = 0;
+      if (override_controlword >= 0) {
+        cw = static_cast<std::uint16_t>(override_controlword);
+      } else {
+        cw = n.enabler.step(n.statusword, now_us);
+        if (n.enabler.phase() == canopen::EnablePhase::kFailed) {
+          raise(n.enabler.failure() == canopen::EnableFailure::kDroppedOut
+                    ? BusFault::kDroppedOut
+                    : BusFault::kEnableFailed,
+                n.id,
+                n.enabler.failure() == canopen::EnableFailure::kDroppedOut
+                    ? n.statusword
+                    : static_cast<std::uint32_t>(n.enabler.failure()));
+        }
+      }
+      canopen::Saturating<std::int16_t> permille{};
+      if (canopen::torque_Nm_to_permille<Scalar>(torque_Nm[static_cast<int>(i)], n.scaling,
+                                                 permille) != canopen::Status::kOk) {
+        permille = {};  // NaN or no scaling: zero torque
+      }
+      if (permille.saturated) {
+        saturated |= 1u << i;
+        ++n.torque_saturations;
+      }
+      can::Frame f;
+      (void)canopen::encode_rpdo1(canopen::Rpdo1{n.id, cw, permille.value}, f);
+      out.push(f);
+    }
+    return saturated;
+  }
+  // A controller-side fault (a bad law status, a missing frame in a cycle): recorded like the others.
+  void raise(BusFault f, std::uint8_t node, std::uint32_t detail) {
+    (void)fault_.latch(BusFaultInfo{f, node, detail});
+  }
+
   static constexpr BusFault nearest(bus::FaultKind k) {
     switch (k) {
       case bus::FaultKind::kNoAnswer:
