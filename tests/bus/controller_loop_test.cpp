@@ -64,12 +64,18 @@ bus::SequenceConfig config() {
   return c;
 }
 
-TEST(ControllerLoop, BringUpPumpsAtMostTheBringUpPeriodAndFlushesFirstAndLast) {
+// The scripted bus, the sequence over it, the scripted Io and the loop; a test sets the bus's
+// script (read at run time) before it starts the loop.
+class ControllerLoop : public ::testing::Test {
+ protected:
   ScriptedBus b;
+  Sequence seq{b, config()};
+  ScriptedIo io{seq};
+  Loop loop{seq};
+};
+
+TEST_F(ControllerLoop, BringUpPumpsAtMostTheBringUpPeriodAndFlushesFirstAndLast) {
   b.polls_until_ready = 3;
-  Sequence seq(b, config());
-  ScriptedIo io(seq);
-  Loop loop(seq);
   EXPECT_EQ(loop.bring_up(io), bus::Phase::kEnabling);
   ASSERT_FALSE(io.log.empty());
   EXPECT_EQ(io.log.front().rfind("flush", 0), 0u);
@@ -79,24 +85,16 @@ TEST(ControllerLoop, BringUpPumpsAtMostTheBringUpPeriodAndFlushesFirstAndLast) {
   EXPECT_EQ(seq.out().size(), 0u);
 }
 
-TEST(ControllerLoop, BringUpEndsWhenTheTransportFails) {
-  ScriptedBus b;
+TEST_F(ControllerLoop, BringUpEndsWhenTheTransportFails) {
   b.polls_until_ready = -1;
-  Sequence seq(b, config());
-  ScriptedIo io(seq);
   io.fail = true;
-  Loop loop(seq);
   EXPECT_EQ(loop.bring_up(io), bus::Phase::kBringUp);
   EXPECT_EQ(io.pump_timeouts.size(), 1u);
 }
 
-TEST(ControllerLoop, CollectSendsTheSyncBeforeWaitingAndStopsAtCompleteFeedback) {
-  ScriptedBus b;
+TEST_F(ControllerLoop, CollectSendsTheSyncBeforeWaitingAndStopsAtCompleteFeedback) {
   b.polls_until_ready = 0;
   b.frames_until_complete = 3;
-  Sequence seq(b, config());
-  ScriptedIo io(seq);
-  Loop loop(seq);
   ASSERT_EQ(loop.bring_up(io), bus::Phase::kEnabling);
   io.log.clear();
   io.pump_timeouts.clear();
@@ -109,13 +107,9 @@ TEST(ControllerLoop, CollectSendsTheSyncBeforeWaitingAndStopsAtCompleteFeedback)
   EXPECT_EQ(io.frames_to_deliver, 2);  // complete after 3 frames: the loop stops waiting
 }
 
-TEST(ControllerLoop, CollectWaitsNoLongerThanItsDeadlineInCappedPumps) {
-  ScriptedBus b;
+TEST_F(ControllerLoop, CollectWaitsNoLongerThanItsDeadlineInCappedPumps) {
   b.polls_until_ready = 0;
   b.frames_until_complete = 1;  // never comes: nothing is delivered
-  Sequence seq(b, config());
-  ScriptedIo io(seq);
-  Loop loop(seq);
   ASSERT_EQ(loop.bring_up(io), bus::Phase::kEnabling);
   io.pump_timeouts.clear();
   const std::uint32_t start = io.now;
@@ -126,14 +120,10 @@ TEST(ControllerLoop, CollectWaitsNoLongerThanItsDeadlineInCappedPumps) {
   EXPECT_EQ(io.now - start, 250'000u);
 }
 
-TEST(ControllerLoop, CommandFlushesTheTorqueAndTheSafeStopSettlesEveryStep) {
-  ScriptedBus b;
+TEST_F(ControllerLoop, CommandFlushesTheTorqueAndTheSafeStopSettlesEveryStep) {
   b.polls_until_ready = 0;
   b.sends_until_enabled = 1;
   b.safe_stop_steps = 3;
-  Sequence seq(b, config());
-  ScriptedIo io(seq);
-  Loop loop(seq);
   ASSERT_EQ(loop.bring_up(io), bus::Phase::kEnabling);
   V q, dq;
   ASSERT_EQ(loop.collect(io, 1000, q, dq), bus::Duty::kHold);
