@@ -21,6 +21,11 @@ minorctl_core_test(core_minors_test LABEL unit SOURCES
 # The core's heap-free eigenvalue solver, bit for bit Eigen's SelfAdjointEigenSolver.
 minorctl_core_test(core_symmetric_eigen_test LABEL unit SOURCES symmetric_eigen_test.cpp)
 
+# The limit stage: its QP against an exhaustive active-set search, its task scale against an LP.
+minorctl_add_test(core_limits_test LABEL unit SOURCES limit_stage_test.cpp)
+# The stage inside the four laws, in closed loop on the paper's arm.
+minorctl_core_test(core_limits_law_test LABEL unit SOURCES limits_in_the_law_test.cpp)
+
 # The portable random generator of the samplings (no Eigen: a small binary).
 minorctl_add_test(core_splitmix64_test LABEL unit SOURCES splitmix64_test.cpp)
 

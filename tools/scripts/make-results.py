@@ -72,11 +72,16 @@ def blocks(binary):
                    + "| 10 | %s | %s | %s |\n" % (line[1], line[7], line[9]))
     for arm, task in SPATIAL:
         key = "%s-%s" % (arm, task)
-        out["summary-" + key] = "```\n" + sim(binary, "--arm", arm, "--task", task, "--method", "all", "--summary") + "```\n"
+        # The paper's task as the paper has it (no limits in the law), then with the model's limits.
+        out["summary-" + key] = "```\n" + sim(binary, "--arm", arm, "--task", task, "--method", "all", "--summary",
+                                              "--limits", "off") + "```\n"
+        out["summary-" + key + "-limits"] = "```\n" + sim(binary, "--arm", arm, "--task", task, "--method", "all",
+                                                         "--summary", "--limits", "model") + "```\n"
         rows = ["| kappa | peak \\|tau\\| [N m] | smallest kept minor | which | sign change | final error [m] | max error [m] |",
                 "|---|---|---|---|---|---|---|"]
         for k in ("0", "0.001", "0.01", "0.1", "1"):
-            run_args = ("--arm", arm, "--task", task, "--method", "proposed", "--summary", "--kappa", k)
+            run_args = ("--arm", arm, "--task", task, "--method", "proposed", "--summary", "--kappa", k,
+                        "--limits", "off")
             printed = sim(binary, *run_args)
             head = row(printed, "method ", run_args)
             line = row(printed, "proposed ", run_args)
@@ -127,7 +132,7 @@ def main():
                                        os.path.join(ROOT, "docs", "figures", d), "--title", "gravity %s m/s^2" % g]).returncode == 0
     for arm, task in SPATIAL:
         with tempfile.TemporaryDirectory() as tmp:
-            sim(args.sim, "--arm", arm, "--task", task, "--method", "all", "--csv", tmp)
+            sim(args.sim, "--arm", arm, "--task", task, "--method", "all", "--csv", tmp, "--limits", "off")
             plotted &= subprocess.run([sys.executable, os.path.join(ROOT, "tools", "scripts", "plot_spatial.py"), tmp,
                                        os.path.join(ROOT, "docs", "figures", "%s-%s" % (arm, task)),
                                        "--title", "%s, %s" % (arm, task)]).returncode == 0

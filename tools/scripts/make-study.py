@@ -30,10 +30,15 @@ DOC = os.path.join(ROOT, "docs", "results.md")
 FIG_DIR = os.path.join(ROOT, "docs", "figures", "study")
 
 # The studies of the section: (arm, task, extra flags, block key).
+# The spatial arms' studies without limits in the law (as the paper), then with the model's
+# limits (--limits model, their default; tables only, no figures).
 ARMS = (("planar3", "position", [], "planar3-position"),
         ("planar3", "position", ["--minor-epsilon", "0.01"], "planar3-position-eps0.01"),
-        ("panda", "pose", [], "panda-pose"),
-        ("iiwa14", "position", [], "iiwa14-position"))
+        ("panda", "pose", ["--limits", "off"], "panda-pose"),
+        ("panda", "pose", ["--limits", "model"], "panda-pose-limits"),
+        ("iiwa14", "position", ["--limits", "off"], "iiwa14-position"),
+        ("iiwa14", "position", ["--limits", "model"], "iiwa14-position-limits"))
+NO_FIGURES = {"panda-pose-limits", "iiwa14-position-limits"}
 
 
 def run(binary, *args):
@@ -71,11 +76,17 @@ def variant_flags(name):
 
 
 def plots(binary, arm, task, extra, key, out, csv_path):
-    """Draws the study's figures; False when a CSV had no or partial data (named on stderr)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
+    """Draws the study's figures; False when a CSV had no or partial data or the plotting packages
+    are missing (named on stderr)."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+    except ImportError as e:
+        print("make-study: %s: figures not drawn: %s (apt-get install python3-matplotlib python3-numpy)"
+              % (key, e), file=sys.stderr)
+        return False
 
     best = re.search(r"^best: (\S+)", out, re.M)
     if not best or best.group(1) == "none":
@@ -187,7 +198,8 @@ def main():
                 out = study(args.sim, arm, task, extra, tmp)
                 csv_path = os.path.join(args.csv_dir, key + ".csv")
                 shutil.move(os.path.join(tmp, "study.csv"), csv_path)
-            drawn &= plots(args.sim, arm, task, extra, key, out, csv_path)
+            if key not in NO_FIGURES:
+                drawn &= plots(args.sim, arm, task, extra, key, out, csv_path)
         new = replace_block(new, "study-" + key, "```\n" + out + "```\n")
     if args.check:
         if new != text:

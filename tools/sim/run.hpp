@@ -2,6 +2,7 @@
 // One arm's runs of minorctl-sim: every method over the arm's scenario, the CSVs and the summary.
 // A template, instantiated once per arm type in its own translation unit (run_planar3.cpp,
 // run_serial7_m3.cpp, run_serial7_m6.cpp), so that they compile in parallel and in bounded memory.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -25,6 +26,8 @@ struct RunResult {
   // The joint range the run covered.
   Vec<double, Arm::kJoints> min_q_rad = Vec<double, Arm::kJoints>::Constant(INFINITY);
   Vec<double, Arm::kJoints> max_q_rad = Vec<double, Arm::kJoints>::Constant(-INFINITY);
+  Vec<double, Arm::kJoints> max_abs_dq_radps = Vec<double, Arm::kJoints>::Zero();
+  double min_task_scale = 1;  // the limit stage's smallest s (1: the task was always met whole)
 };
 
 template <ArmModel Arm>
@@ -42,6 +45,8 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
     res.summary.add(row);
     res.min_q_rad = res.min_q_rad.cwiseMin(row.q_rad);
     res.max_q_rad = res.max_q_rad.cwiseMax(row.q_rad);
+    res.max_abs_dq_radps = res.max_abs_dq_radps.cwiseMax(row.dq_radps.cwiseAbs());
+    res.min_task_scale = std::min(res.min_task_scale, static_cast<double>(s.output.task_scale));
     if (csv) std::fprintf(csv, "%s\n", tools::csv_row(row).c_str());
     if (is_fault(s.output.status)) {
       res.faulted = true;

@@ -190,7 +190,9 @@ StudyOutcome run_variant(const Scenario<Arm>& sc, const Variant& v) {
       const auto& l = sc.arm.chain.joints[j].limits;
       if (r.min_q_rad[j] < l.q_min_rad || r.max_q_rad[j] > l.q_max_rad) o.left_joint_range = true;
       if (r.summary.peak_abs_tau_Nm[j] > l.torque_max_Nm) o.over_torque_limit = true;
+      if (r.max_abs_dq_radps[j] > l.dq_max_radps) o.over_speed_limit = true;
     }
+    o.smallest_task_scale = r.min_task_scale;
   }
   return o;
 }

@@ -38,7 +38,7 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
     std::fprintf(
         f,
         ",length_m,accel_mps2,fault,flip,left_range,over_torque,peak_tau,rms_tau,final_err,max_err,"
-        "max_orient_err,smallest_minor,which\n");
+        "max_orient_err,smallest_minor,which,over_speed,smallest_task_scale\n");
     for (int k = 0; k < cfg.tasks; ++k) {
       const auto& t = tasks[k];
       for (int v = 0; v < V; ++v) {
@@ -46,13 +46,14 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
         std::fprintf(f, "%d,%s", k, variants[v].name.c_str());
         for (int j = 0; j < N; ++j) std::fprintf(f, ",%.9g", t.q0_rad[j]);
         for (int a = 0; a < kLine; ++a) std::fprintf(f, ",%.9g", t.direction[a]);
-        std::fprintf(f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", t.length_m,
+        std::fprintf(f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%.6g\n", t.length_m,
                      t.accel_mps2, o.fault, o.flip, o.left_joint_range, o.over_torque_limit,
                      o.peak_tau_Nm, o.rms_tau_Nm, o.final_err_m, o.max_err_m, o.max_orient_err_rad,
                      o.smallest_minor,
                      o.smallest_minor_index < 0
                          ? "-"
-                         : r.minor_names[static_cast<std::size_t>(o.smallest_minor_index)].c_str());
+                         : r.minor_names[static_cast<std::size_t>(o.smallest_minor_index)].c_str(),
+                     o.over_speed_limit, o.smallest_task_scale);
       }
     }
     std::fclose(f);
@@ -68,9 +69,13 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
       arm_name, cfg.tasks, static_cast<unsigned long long>(cfg.seed), cfg.min_length_m,
       cfg.max_length_m, r.duration_s, r.period_s, rejected);
   std::printf("%-16s %6s %6s", "variant", "fault%", "flip%");
-  if (M != 2) std::printf(" %6s %6s", "range%", "torq%");
-  std::printf(" %10s %10s %10s %10s %10s %10s %10s\n", "p50|tau|", "p90|tau|", "p50final",
+  if (M != 2) std::printf(" %6s %6s %6s", "range%", "vel%", "torq%");
+  std::printf(" %10s %10s %10s %10s %10s %10s %10s", "p50|tau|", "p90|tau|", "p50final",
               "p90final", "p50maxerr", "p90maxerr", "p10minor");
+  // The limit stage's task scale s (spatial arms): p10 of each task's smallest s, and the share of
+  // tasks on which s fell below 1.
+  if (M != 2) std::printf(" %8s %7s", "p10scale", "scaled%");
+  std::printf("\n");
   // A run that stopped on a fault counts as infinite torque and error and a zero minor.
   auto column = [&](int v, auto get, double if_fault) {
     std::vector<double> c;
@@ -82,16 +87,19 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
   };
   const double percent = 100.0 / std::max(1, cfg.tasks);
   for (int v = 0; v < V; ++v) {
-    int faults = 0, flips = 0, range = 0, torque = 0;
+    int faults = 0, flips = 0, range = 0, speed = 0, torque = 0, scaled = 0;
     for (int k = 0; k < cfg.tasks; ++k) {
       const StudyOutcome& o = out[k * V + v];
       faults += o.fault;
       flips += o.flip;
       range += o.left_joint_range;
+      speed += o.over_speed_limit;
       torque += o.over_torque_limit;
+      scaled += o.smallest_task_scale < 1;
     }
     std::printf("%-16s %6.1f %6.1f", variants[v].name.c_str(), faults * percent, flips * percent);
-    if (M != 2) std::printf(" %6.1f %6.1f", range * percent, torque * percent);
+    if (M != 2)
+      std::printf(" %6.1f %6.1f %6.1f", range * percent, speed * percent, torque * percent);
     const auto tau = column(
         v, [](const StudyOutcome& o) { return o.peak_tau_Nm; }, INFINITY);
     const auto fin = column(
@@ -109,6 +117,11 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
       } else {
         std::printf(std::fabs(x) < 1e5 && std::fabs(x) >= 1e-3 ? " %10.4f" : " %10.3e", x);
       }
+    }
+    if (M != 2) {
+      const auto sc = column(
+          v, [](const StudyOutcome& o) { return o.smallest_task_scale; }, 0.0);
+      std::printf(" %8.3f %7.1f", quantile(sc, 0.1), scaled * percent);
     }
     std::printf("\n");
   }

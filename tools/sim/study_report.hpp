@@ -37,6 +37,8 @@ struct StudyOutcome {
   bool flip = false;               // a kept minor changed sign (an aspect change)
   bool left_joint_range = false;   // spatial arms: some joint left [q_min, q_max]
   bool over_torque_limit = false;  // spatial arms: some |tau_j| above its limit
+  bool over_speed_limit = false;   // spatial arms: some |dq_j| above its limit
+  double smallest_task_scale = 1;  // the limit stage's smallest s over the run
   double peak_tau_Nm = 0, rms_tau_Nm = 0;
   double final_err_m = 0, max_err_m = 0, max_orient_err_rad = 0;
   double smallest_minor = 0;

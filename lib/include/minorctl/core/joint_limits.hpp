@@ -1,6 +1,6 @@
 #pragma once
-// The limits of one joint: position range, speed and torque. Infinite means not limited (and not
-// watched by the supervisor).
+// The limits of one joint: position range, speed, acceleration and torque. Infinite means not
+// limited (and not watched by the supervisor, which does not watch acceleration at all).
 #include <limits>
 
 namespace minorctl {
@@ -11,6 +11,7 @@ struct JointLimits {
   Scalar q_max_rad = std::numeric_limits<Scalar>::infinity();
   Scalar dq_max_radps = std::numeric_limits<Scalar>::infinity();
   Scalar torque_max_Nm = std::numeric_limits<Scalar>::infinity();
+  Scalar ddq_max_radps2 = std::numeric_limits<Scalar>::infinity();  // the limit stage's only
 };
 
 }  // namespace minorctl

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "minorctl/core/limits/limit_stage.hpp"
 #include "minorctl/core/pseudoinverse.hpp"
 #include "minorctl/core/types.hpp"
 
@@ -58,6 +59,10 @@ struct StepOutput {
                          // the threshold possibly a lower bound, pseudoinverse.hpp)
   std::uint32_t saturated_mask = 0;  // bit j set: joint j was clamped
   int rdc_subset = -1;               // RDC only: index of the winning joint subset
+  // The limit stage (LawConfig::limits; core/limits/limit_stage.hpp).
+  LimitStatus limit_status = LimitStatus::kOff;
+  Scalar task_scale = Scalar(1);   // s: the share of the task's acceleration met
+  std::uint32_t limited_mask = 0;  // bit j set: joint j at a bound of the stage
 };
 
 // Diagonal PD gains, the same for every coordinate.
@@ -97,6 +102,9 @@ struct LawConfig {
   bool limit_torque = false;
   Vec<Scalar, N> torque_limit_Nm =
       Vec<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
+  // Joint range, speed, acceleration and torque as hard bounds inside the law, between its joint
+  // acceleration and Eq. (10); off by default so the paper's experiment is unchanged.
+  LimitConfig<Scalar, N> limits{};
 };
 
 }  // namespace minorctl

@@ -49,9 +49,13 @@ StepStatus HollerbachSuhStep<Arm>::step(const Arm& model, const LawConfig<Scalar
   const Mat<Scalar, N, R> B = mass * Z;
   const Eigen::LDLT<Mat<Scalar, R, R>> btb(B.transpose() * B);
   const Vec<Scalar, R> coeff = btb.solve(Vec<Scalar, R>(B.transpose() * tau_hat));
-  const Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
+  Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
   // The acceleration this torque produces: ddq_hat minus the removed self-motion Z coeff.
   out.ddq_command_radps2 = ddq_hat - Z * coeff;
+  bool limited = false;
+  if (!limit_step(cfg, in.q_rad, in.dq_radps, J, mass, data.bias_Nm, out, limited))
+    return out.status;
+  if (limited) tau = mass * out.ddq_command_radps2 + data.bias_Nm;
   finish_step(cfg, tau, out);
   return out.status;
 }

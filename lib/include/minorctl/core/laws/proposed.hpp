@@ -78,7 +78,7 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
     dq_null =
         n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
   }
-  const Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
+  Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
   const Vec<Scalar, N> ddq_d = first
                                    ? Vec<Scalar, N>::Zero()
                                    : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
@@ -86,7 +86,24 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
   const Vec<Scalar, N> servo =
       ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) + cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
   model.compute_dynamics(data, in.dq_radps);
-  const Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
+  Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
+  if (cfg.limits.enabled) {
+    // The bounds hold the reference (theta_d, dtheta_d), which the servo makes the arm follow:
+    // its position after this period is fixed by Eq. (8), its speed is dtheta_d + ddtheta_d dt.
+    // On the first step the stage sees the jump of Eq. (6)'s velocity over dt (which Eq. (9)'s
+    // ddtheta_d^0 = 0 leaves out), so that a limited reference starts within its bounds.
+    const Vec<Scalar, N> q_next = q_d_ + dq_d_ * cfg.period_s;
+    const Vec<Scalar, N> tau_0 = data.mass * Vec<Scalar, N>(servo - ddq_d) + data.bias_Nm;
+    if (first) out.ddq_command_radps2 = (dq_d_next - dq_d_) / cfg.period_s;
+    bool limited = false;
+    if (!limit_step(cfg, q_next, dq_d_, J, data.mass, tau_0, out, limited)) return out.status;
+    if (limited) {
+      tau = data.mass * out.ddq_command_radps2 + tau_0;
+      dq_d_next = dq_d_ + out.ddq_command_radps2 * cfg.period_s;
+    } else {
+      out.ddq_command_radps2 = ddq_d;
+    }
+  }
   finish_step(cfg, tau, out);
   if (is_fault(out.status)) return out.status;  // keep the reference where it was
 

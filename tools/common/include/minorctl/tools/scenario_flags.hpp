@@ -24,6 +24,17 @@ struct ScenarioFlags {
   double clik_per_s = 0;
   double torque_limit_Nm = 0;   // 0: no limit
   double minor_epsilon = 1e-6;  // the guard of grad H, in the minors' unit (m^M)
+  // The limit stage (docs/theory.md, "Limits inside the law"): model (the arm's own joint range,
+  // speed, acceleration and torque limits as hard bounds in the law; the planar arm has none, so
+  // the paper's experiment is unchanged) | off.
+  std::string limits = "model";
+  // The acceleration limit of the stage for a joint whose model gives none, in rad/s^2: the
+  // deceleration at which a joint must still stop inside its range. A choice of this project (the
+  // iiwa 14's maker publishes none), not a datasheet figure.
+  double accel_limit_radps2 = 10;
+  // The law keeps this far inside each joint's range, so that the arm's tracking of the bounded
+  // reference (and a measurement's rounding) does not cross the range the supervisor watches.
+  double limit_margin_rad = 0.01;
   std::string null_space =
       "measure";  // the null-space form of Eq. (6): measure | log-measure | speed-scaled
   CLI::Option* q0_option = nullptr;
@@ -84,6 +95,21 @@ struct ScenarioFlags {
                    "per-joint torque limit in N m (0: none, as the paper)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--limits", limits,
+                   "joint limits inside the law: model (the arm's range, speed, acceleration and "
+                   "torque limits as hard bounds; the planar arm has none) | off")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"model", "off"}));
+    app.add_option("--accel-limit", accel_limit_radps2,
+                   "with --limits model: the acceleration limit in rad/s^2 of a joint whose model "
+                   "gives none")
+        ->capture_default_str()
+        ->check(CLI::Range(1e-3, 1e6));
+    app.add_option("--limit-margin", limit_margin_rad,
+                   "with --limits model: how far inside each joint's range the law keeps, in rad "
+                   "(the supervisor watches the range itself)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
   }
 
   // The scenario; false (with a message) on values the flags' own checks cannot catch. sc holds
@@ -101,7 +127,9 @@ struct ScenarioFlags {
                                                       {"--duration", duration_s},
                                                       {"--clik", clik_per_s},
                                                       {"--torque-limit", torque_limit_Nm},
-                                                      {"--minor-epsilon", minor_epsilon}};
+                                                      {"--minor-epsilon", minor_epsilon},
+                                                      {"--accel-limit", accel_limit_radps2},
+                                                      {"--limit-margin", limit_margin_rad}};
     for (const auto& [name, v] : scalars) {
       if (!std::isfinite(v)) {
         error = std::string(name) + ": value must be finite";
@@ -158,6 +186,25 @@ struct ScenarioFlags {
     if (torque_limit_Nm > 0) {
       sc.law.limit_torque = true;
       sc.law.torque_limit_Nm.setConstant(torque_limit_Nm);
+    }
+    sc.law.limits = {};
+    if constexpr (!kPlanar) {
+      if (limits == "model") {
+        sc.law.limits.enabled = true;
+        for (int j = 0; j < N; ++j) {
+          JointLimits<double> l = sc.arm.chain.joints[j].limits;
+          if (!(l.ddq_max_radps2 < INFINITY)) l.ddq_max_radps2 = accel_limit_radps2;
+          // 1 % under each speed limit: the plant's speed at the end of a period differs from
+          // dq + ddq dt by the change of M and N within it (up to 2e-4 of the limit, measured on
+          // the Panda's study; docs/results.md).
+          l.dq_max_radps *= 0.99;
+          if (l.q_max_rad - l.q_min_rad > 2 * limit_margin_rad) {
+            l.q_min_rad += limit_margin_rad;
+            l.q_max_rad -= limit_margin_rad;
+          }
+          sc.law.limits.joints[static_cast<std::size_t>(j)] = l;
+        }
+      }
     }
     return true;
   }
