@@ -46,10 +46,10 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
         std::fprintf(f, "%d,%s", k, variants[v].name.c_str());
         for (int j = 0; j < N; ++j) std::fprintf(f, ",%.9g", t.q0_rad[j]);
         for (int a = 0; a < kLine; ++a) std::fprintf(f, ",%.9g", t.direction[a]);
-        std::fprintf(f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%.6g\n", t.length_m,
-                     t.accel_mps2, o.fault, o.flip, o.left_joint_range, o.over_torque_limit,
-                     o.peak_tau_Nm, o.rms_tau_Nm, o.final_err_m, o.max_err_m, o.max_orient_err_rad,
-                     o.smallest_minor,
+        std::fprintf(f, ",%.9g,%.9g,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%.6g\n",
+                     t.length_m, t.accel_mps2, o.fault, o.flip, o.left_joint_range,
+                     o.over_torque_limit, o.peak_tau_Nm, o.rms_tau_Nm, o.final_err_m, o.max_err_m,
+                     o.max_orient_err_rad, o.smallest_minor,
                      o.smallest_minor_index < 0
                          ? "-"
                          : r.minor_names[static_cast<std::size_t>(o.smallest_minor_index)].c_str(),
@@ -70,8 +70,8 @@ int report_study(const StudyResults& r, const std::string& csv_path) {
       cfg.max_length_m, r.duration_s, r.period_s, rejected);
   std::printf("%-16s %6s %6s", "variant", "fault%", "flip%");
   if (M != 2) std::printf(" %6s %6s %6s", "range%", "vel%", "torq%");
-  std::printf(" %10s %10s %10s %10s %10s %10s %10s", "p50|tau|", "p90|tau|", "p50final",
-              "p90final", "p50maxerr", "p90maxerr", "p10minor");
+  std::printf(" %10s %10s %10s %10s %10s %10s %10s", "p50|tau|", "p90|tau|", "p50final", "p90final",
+              "p50maxerr", "p90maxerr", "p10minor");
   // The limit stage's task scale s (spatial arms): p10 of each task's smallest s, and the share of
   // tasks on which s fell below 1.
   if (M != 2) std::printf(" %8s %7s", "p10scale", "scaled%");
