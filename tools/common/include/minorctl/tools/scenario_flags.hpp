@@ -195,8 +195,8 @@ struct ScenarioFlags {
           JointLimits<double> l = sc.arm.chain.joints[j].limits;
           if (!(l.ddq_max_radps2 < INFINITY)) l.ddq_max_radps2 = accel_limit_radps2;
           // 1 % under each speed limit: the plant's speed at the end of a period differs from
-          // dq + ddq dt by the change of M and N within it (up to 2e-4 of the limit, measured on
-          // the Panda's study; docs/results.md).
+          // dq + ddq dt by the change of M and N within it (a few 1e-4 of the limit on the
+          // Panda's study without this headroom).
           l.dq_max_radps *= 0.99;
           if (l.q_max_rad - l.q_min_rad > 2 * limit_margin_rad) {
             l.q_min_rad += limit_margin_rad;
