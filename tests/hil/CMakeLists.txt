@@ -80,6 +80,9 @@ hil_case(HilProtocol_mit_ClampedTorqueIsABoundCrossed protocol mit:clamped)
 if(MINORCTL_CTRL_SPATIAL)
   hil_case(HilSpatial_panda_cia402_2Buses500Hz_MatchesSimulator spatial panda:cia402:2:500)
   hil_case(HilSpatial_panda_mit_4Buses1kHz_MatchesSimulator spatial panda:mit:4:1000)
+  # A task that leaves joint 6's range without the limit stage: with it, exit 0 and every bound
+  # held; with --limits off the supervisor stops it (exit 3) on the joint position.
+  hil_case(HilSpatial_panda_cia402_LimitsKeepTheRangeTheTaskLeaves spatial-limits panda:cia402:2:500)
 endif()
 # The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a
 # build with toolchains/cortex-r5f.cmake under QEMU's ZCU102, its CAN0 bridged to the bus, against

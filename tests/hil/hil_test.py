@@ -1449,6 +1449,60 @@ def case_spatial(h, spec):
           % (arm, proto, buses, rate, err_c, err_s, wall))
 
 
+# The Panda's position task 16 of minorctl-sim's study (seed 1): without the limit stage the proposed
+# law drives joint 6 out of its range from t = 1.2 s (by up to 0.36 rad offline); with it the run
+# keeps every joint inside and tracks the line to 2 mm (docs/results.md, "Limits inside the law").
+LIMITS_TASK = ["--q0", "95.857587,0.886330,88.957917,-156.768887,26.561380,52.925707,126.324038",
+               "--accel", "-0.068321,0.076294,0.249563"]
+
+
+def case_spatial_limits(h, spec):
+    """spec arm:protocol:buses:rate. The same task over CAN with --limits model (the default): exit 0,
+    every bound held; and with --limits off: the supervisor stops on a joint position, exit 3."""
+    try:
+        arm, proto, buses, rate = spec.split(":")
+        buses, rate = int(buses), float(rate)
+    except ValueError:
+        check(False, "spatial-limits case: 'arm:protocol:buses:rate' expected, got '%s'" % spec)
+        return
+    ifaces = [h.iface] + MORE_IFACES[:buses - 1]
+    for i in ifaces[1:]:
+        if not os.path.exists("/sys/class/net/" + i):
+            check(False, "no %s for bus %d; run through tools/scripts/hil-tests" % (i, ifaces.index(i)))
+            return
+    dt = 1.0 / rate
+    arm_flags = ["--arm", arm, "--task", "position"] + LIMITS_TASK
+    flags = SPATIAL_PROTOCOL[proto] + ["--iface", ",".join(ifaces)]
+    rated = ["--rated-torque", SPATIAL_RATED_TORQUE[arm]] if proto == "cia402" else []
+    runs = {}
+    for limits in ("model", "off"):
+        h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), "--q0", LIMITS_TASK[1], *rated, *flags,
+                      log="plant-%s.csv" % limits)
+        runs[limits] = h.run_ctrl("--lockstep", *arm_flags, "--method", "proposed", "--rate", repr(rate), "--limits", limits,
+                                  "--csv", h.path("ctrl-%s.csv" % limits), *flags, timeout_s=600)
+        prc, _, _ = h.stop_plant()
+        check(prc == 0, "minorctl-plant exits 0 on SIGTERM (--limits %s)" % limits)
+    rc, out, err, _ = runs["model"]
+    check(rc == 0, "with --limits model the run exits 0 (got %d; %s)" % (rc, err.strip().splitlines()[-1:] or ""))
+    check("SAFE STOP" not in err, "with --limits model: no safe stop")
+    check("supervision: every bound held" in out, "with --limits model every bound held")
+    rows = load_csv(h.path("ctrl-model.csv"))
+    lo = [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
+    hi = [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]
+    inside = rows and all(lo[j] <= float(r["q%d" % (j + 1)]) <= hi[j] for r in rows for j in range(7))
+    check(inside, "with --limits model every logged joint position is inside the Panda's range")
+    if rows:
+        print("info: --limits model: largest task error %.6f m over %d rows"
+              % (max(float(r["task_err"]) for r in rows), len(rows)))
+    rc, out, err, _ = runs["off"]
+    check(rc == 3, "with --limits off the supervisor stops the run, exit 3 (got %d)" % rc)
+    m = re.search(r"SAFE STOP: supervision: (.*?): joint (\d), (\S+) against the bound (\S+), at t = (\S+) s", err)
+    check(m is not None and "position" in m.group(1),
+          "with --limits off the safe stop names a joint position outside its limits (%s)" % (m.group(0) if m else err.strip()[-200:]))
+    if m:
+        print("info: --limits off: %s: joint %s, %s against %s at t = %s s" % m.groups())
+
+
 # ---------------------------------------------------------------------------------------------
 # The firmware as the CAN master: the Cortex-R5F image under QEMU, CAN0 bridged to the bus.
 def firmware_cmd(h):
@@ -1634,6 +1688,7 @@ def main():
              "impaired": lambda: case_impaired(h, a.arg), "soak": lambda: case_soak(h, a.arg),
              "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg),
              "spatial": lambda: case_spatial(h, a.arg),
+             "spatial-limits": lambda: case_spatial_limits(h, a.arg),
              "firmware": lambda: case_firmware(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)
