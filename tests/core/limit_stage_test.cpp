@@ -28,13 +28,25 @@ struct DenseProblem {
   Eigen::VectorXd lo, hi;
 };
 
+// A problem of the solver: its matrices (passed by reference to it) and its bounds.
 template <typename Scalar, int N, int M>
-DenseProblem dense(const LeastChangeQp<Scalar, N, M>& qp) {
+struct Problem {
+  Mat<Scalar, M, N> J = Mat<Scalar, M, N>::Zero();
+  Mat<Scalar, N, N> T = Mat<Scalar, N, N>::Zero();
+  LeastChangeQp<Scalar, N, M> bounds;
+  QpResult<Scalar, N> solve(const Vec<Scalar, N>& pref) const {
+    return solve_least_change(J, T, bounds, pref);
+  }
+};
+
+template <typename Scalar, int N, int M>
+DenseProblem dense(const Problem<Scalar, N, M>& p) {
+  const LeastChangeQp<Scalar, N, M>& qp = p.bounds;
   DenseProblem d;
-  d.J = qp.J.template cast<double>();
+  d.J = p.J.template cast<double>();
   d.b = qp.b.template cast<double>();
   d.C.resize(2 * N, N);
-  d.C << Eigen::MatrixXd::Identity(N, N), qp.T.template cast<double>();
+  d.C << Eigen::MatrixXd::Identity(N, N), p.T.template cast<double>();
   d.lo.resize(2 * N);
   d.hi.resize(2 * N);
   d.lo << qp.lo.template cast<double>(), qp.t_lo.template cast<double>();
@@ -156,11 +168,12 @@ Eigen::Matrix<double, N, N> random_spd(std::mt19937& rng) {
 // A random problem: J with entries in [-1, 1], a preferred x of size ~3, box and torque bounds
 // around zero that cut it often, and the task J x_pref (what the stage asks).
 template <typename Scalar, int N, int M>
-LeastChangeQp<Scalar, N, M> random_problem(std::mt19937& rng, Vec<Scalar, N>& pref) {
+Problem<Scalar, N, M> random_problem(std::mt19937& rng, Vec<Scalar, N>& pref) {
   std::uniform_real_distribution<double> u(-1, 1);
-  LeastChangeQp<Scalar, N, M> qp;
-  for (int i = 0; i < M * N; ++i) qp.J.data()[i] = static_cast<Scalar>(u(rng));
-  qp.T = random_spd<N>(rng).template cast<Scalar>();
+  Problem<Scalar, N, M> p;
+  LeastChangeQp<Scalar, N, M>& qp = p.bounds;
+  for (int i = 0; i < M * N; ++i) p.J.data()[i] = static_cast<Scalar>(u(rng));
+  p.T = random_spd<N>(rng).template cast<Scalar>();
   for (int j = 0; j < N; ++j) {
     pref[j] = static_cast<Scalar>(3 * u(rng));
     const double c = 0.5 * u(rng);
@@ -172,8 +185,8 @@ LeastChangeQp<Scalar, N, M> random_problem(std::mt19937& rng, Vec<Scalar, N>& pr
     qp.t_lo[j] = static_cast<Scalar>(tc - tw);
     qp.t_hi[j] = static_cast<Scalar>(tc + tw);
   }
-  qp.b = qp.J * pref;
-  return qp;
+  qp.b = p.J * pref;
+  return p;
 }
 
 template <typename Scalar, int N, int M>
@@ -181,11 +194,11 @@ void check_against_exhaustive(unsigned seed, int trials, double tol, int& solved
   std::mt19937 rng(seed);
   for (int t = 0; t < trials; ++t) {
     Vec<Scalar, N> pref;
-    const auto qp = random_problem<Scalar, N, M>(rng, pref);
-    const DenseProblem d = dense(qp);
+    const auto problem = random_problem<Scalar, N, M>(rng, pref);
+    const DenseProblem d = dense(problem);
     Eigen::VectorXd ref;
     const bool feasible = exhaustive_optimum(d, pref.template cast<double>(), ref);
-    const QpResult<Scalar, N> got = solve_least_change(qp, pref);
+    const QpResult<Scalar, N> got = problem.solve(pref);
     if (!feasible) {
       EXPECT_EQ(got.status, QpStatus::kInfeasible) << "trial " << t;
       ++infeasible;
@@ -216,20 +229,21 @@ TEST(LeastChangeQp, MatchesTheExhaustiveActiveSetSearchInFloat) {
 }
 
 TEST(LeastChangeQp, AFeasiblePreferenceIsReturnedUnchanged) {
-  LeastChangeQp<double, 3, 2> qp;
-  qp.J << 1, 2, 3, -1, 0, 1;
+  Problem<double, 3, 2> p;
+  p.J << 1, 2, 3, -1, 0, 1;
   const Vec<double, 3> pref(0.1, -0.2, 0.3);
-  qp.b = qp.J * pref;
-  qp.lo.setConstant(-1);
-  qp.hi.setConstant(1);
-  const auto got = solve_least_change(qp, pref);
+  p.bounds.b = p.J * pref;
+  p.bounds.lo.setConstant(-1);
+  p.bounds.hi.setConstant(1);
+  const auto got = p.solve(pref);
   ASSERT_EQ(got.status, QpStatus::kSolved);
   EXPECT_EQ(got.box_active, 0u);
   EXPECT_EQ((got.x - pref).cwiseAbs().maxCoeff(), 0.0);
 }
 
 template <typename Scalar, int N, int M>
-LimitConfig<Scalar, N> limits_of(const LeastChangeQp<Scalar, N, M>& qp) {
+LimitConfig<Scalar, N> limits_of(const Problem<Scalar, N, M>& p) {
+  const LeastChangeQp<Scalar, N, M>& qp = p.bounds;
   LimitConfig<Scalar, N> cfg;
   cfg.enabled = true;
   for (int j = 0; j < N; ++j) {
@@ -249,20 +263,21 @@ TEST(LimitStage, TaskScaleIsTheLargestFeasibleAndOneWhenTheTaskFits) {
   int scaled = 0, whole = 0, untouched = 0;
   for (int t = 0; t < 300; ++t) {
     Vec<double, 4> pref;
-    auto qp = random_problem<double, 4, 2>(rng, pref);
+    auto problem = random_problem<double, 4, 2>(rng, pref);
+    auto& qp = problem.bounds;
     for (int j = 0; j < 4; ++j) {
       qp.lo[j] = -qp.hi[j] * 0.5 - 0.3;
       qp.hi[j] = -qp.lo[j];
       qp.t_lo[j] = -qp.t_hi[j] * 0.5 - 0.5;
       qp.t_hi[j] = -qp.t_lo[j];
     }
-    const LimitConfig<double, 4> cfg = limits_of(qp);
+    const LimitConfig<double, 4> cfg = limits_of(problem);
     const Vec<double, 4> zero = Vec<double, 4>::Zero();
     Vec<double, 4> ddq = pref;
     const auto res =
-        limit_acceleration<double, 4, 2>(cfg, 0.002, zero, zero, qp.J, qp.T, zero, ddq);
-    const DenseProblem d = dense(qp);
-    const Eigen::VectorXd a = qp.J * pref;
+        limit_acceleration<double, 4, 2>(cfg, 0.002, zero, zero, problem.J, problem.T, zero, ddq);
+    const DenseProblem d = dense(problem);
+    const Eigen::VectorXd a = problem.J * pref;
     const double s_ref = lp_largest_scale(d, a);
     ASSERT_GE(s_ref, 0.0) << "zero-centred bounds always hold ddq = 0";
     EXPECT_NEAR(res.task_scale, s_ref, 1e-9) << "trial " << t;
@@ -286,7 +301,7 @@ TEST(LimitStage, TaskScaleIsTheLargestFeasibleAndOneWhenTheTaskFits) {
     EXPECT_LE((ddq - ref).cwiseAbs().maxCoeff(), 1e-8 * (1 + ref.cwiseAbs().maxCoeff()))
         << "trial " << t;
     // The direction is kept: J ddq = s J ddq_law.
-    EXPECT_LE((qp.J * ddq - res.task_scale * a).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.norm()));
+    EXPECT_LE((problem.J * ddq - res.task_scale * a).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.norm()));
   }
   EXPECT_GT(scaled, 20);
   EXPECT_GT(whole, 20);
@@ -366,11 +381,11 @@ TEST(LimitStage, FarBoundsLeaveTheAccelerationUnchangedToTheBit) {
   }
   for (int t = 0; t < 100; ++t) {
     Vec<float, 4> pref;
-    const auto qp = random_problem<float, 4, 2>(rng, pref);
+    const auto problem = random_problem<float, 4, 2>(rng, pref);
     Vec<float, 4> ddq = pref;
     const Vec<float, 4> q = pref * 0.1f;
-    const auto res =
-        limit_acceleration<float, 4, 2>(cfg, 0.002f, q, q, qp.J, qp.T, Vec<float, 4>::Ones(), ddq);
+    const auto res = limit_acceleration<float, 4, 2>(cfg, 0.002f, q, q, problem.J, problem.T,
+                                                     Vec<float, 4>::Ones(), ddq);
     EXPECT_EQ(res.status, LimitStatus::kInactive);
     EXPECT_FALSE(res.changed);
     EXPECT_EQ(std::memcmp(ddq.data(), pref.data(), sizeof(ddq)), 0);

@@ -38,7 +38,10 @@ class StepCounter {
 
   // Prints "stepcount_law = <law>", then the counted intervals run; prints the torque of the last
   // counted step and, with measure_stack, "<law>.step_stack_peak_bytes".
-  void count(const Scenario<Arm>& sc, Method m, int first, bool measure_stack) {
+  // label names the pass instead of the law (the Panda image's "proposed+limits").
+  void count(const Scenario<Arm>& sc, Method m, int first, bool measure_stack,
+             const char* label = nullptr) {
+    const char* name_of_pass = label != nullptr ? label : to_string(m);
     LawT law(m, sc.arm, sc.law);
     JointState<Arm> state;
     state.q_rad = sc.q0_rad;
@@ -58,7 +61,7 @@ class StepCounter {
       state = rk4_step(sc.arm, plant, state, out.torque_Nm, sc.law.period_s);
     }
     board::print("stepcount_law = ");
-    board::print(to_string(m));
+    board::print(name_of_pass);
     board::print("\n");
     LawT counted = at_first;
     run_interval(counted, step_);
@@ -78,7 +81,7 @@ class StepCounter {
         peak = used > peak ? used : peak;
       }
       board::TextBuffer<64> name;
-      name.put(to_string(m)).put(".step_stack_peak_bytes");
+      name.put(name_of_pass).put(".step_stack_peak_bytes");
       board::print_line(name.c_str(), static_cast<std::int64_t>(peak));
     }
   }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "minorctl/board/board.hpp"
+#include "minorctl/core/limits/model_limits.hpp"
 #include "minorctl/models/scenarios.hpp"
 #include "panda_step.hpp"
 #include "stepcount.hpp"
@@ -18,6 +19,9 @@
 #ifndef MINORCTL_STEPCOUNT_FIRST
 #define MINORCTL_STEPCOUNT_FIRST 25
 #endif
+#ifndef MINORCTL_STEPCOUNT_LIMITED_FIRST
+#define MINORCTL_STEPCOUNT_LIMITED_FIRST 120
+#endif
 
 extern "C" [[gnu::noinline]] void minorctl_mark() { asm volatile("" ::: "memory"); }
 
@@ -28,6 +32,7 @@ namespace panda = firmware::panda;
 
 constexpr int kSteps = MINORCTL_STEPCOUNT_STEPS;
 constexpr int kFirst = MINORCTL_STEPCOUNT_FIRST;
+constexpr int kLimitedFirst = MINORCTL_STEPCOUNT_LIMITED_FIRST;
 static_assert(kFirst >= 1, "count after the first step");
 
 firmware::StepCounter<panda::Arm, kSteps> g_counter(panda::control_step, panda::null_step);
@@ -41,6 +46,14 @@ int main() {
   print_line("stepcount_steps", static_cast<std::int64_t>(kSteps));
   print_line("stepcount_first_sample", static_cast<std::int64_t>(kFirst));
   for (Method m : kAllMethods) g_counter.count(sc, m, kFirst, true);
+  // The proposed law with the limit stage on the model's limits (issue 25): at kFirst no bound is
+  // near (the stage only checks), and from sample kLimitedFirst on the speed limits bind (the
+  // stage solves; sample 115 is the first active one of this scenario, 105 of its 142 active
+  // samples scale the task).
+  Scenario<panda::Arm> limited = sc;
+  limited.law.limits = model_limits(sc.arm.chain, ModelLimitOptions<panda::Scalar>{});
+  g_counter.count(limited, Method::kProposed, kFirst, true, "proposed+limits-inactive");
+  g_counter.count(limited, Method::kProposed, kLimitedFirst, true, "proposed+limits-active");
   board::print("STEPCOUNT DONE\n");
   return 0;
 }

@@ -36,6 +36,15 @@ class ProposedStep {
   const Vec<Scalar, N>& desired_velocity_radps() const { return dq_d_; }
 
  private:
+  // The limit stage on the reference (docs/theory.md, "Limits inside the law"), out of line so that
+  // a step without it does not carry its frame. False when the bounds are invalid (step failed).
+  [[gnu::noinline]] bool limit_reference(const LawConfig<Scalar, N>& cfg,
+                                         const typename Arm::Data& data, bool first,
+                                         const Vec<Scalar, N>& servo_pd,
+                                         const Vec<Scalar, N>& ddq_d, Vec<Scalar, N>& tau,
+                                         Vec<Scalar, N>& dq_d_next,
+                                         StepOutput<Scalar, N>& out) const;
+
   bool started_ = false;
   Vec<Scalar, N> q_d_ = Vec<Scalar, N>::Zero();   // theta_d^i
   Vec<Scalar, N> dq_d_ = Vec<Scalar, N>::Zero();  // dtheta_d^i
@@ -87,23 +96,9 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
       ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) + cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
   model.compute_dynamics(data, in.dq_radps);
   Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
-  if (cfg.limits.enabled) {
-    // The bounds hold the reference (theta_d, dtheta_d), which the servo makes the arm follow:
-    // its position after this period is fixed by Eq. (8), its speed is dtheta_d + ddtheta_d dt.
-    // On the first step the stage sees the jump of Eq. (6)'s velocity over dt (which Eq. (9)'s
-    // ddtheta_d^0 = 0 leaves out), so that a limited reference starts within its bounds.
-    const Vec<Scalar, N> q_next = q_d_ + dq_d_ * cfg.period_s;
-    const Vec<Scalar, N> tau_0 = data.mass * Vec<Scalar, N>(servo - ddq_d) + data.bias_Nm;
-    if (first) out.ddq_command_radps2 = (dq_d_next - dq_d_) / cfg.period_s;
-    bool limited = false;
-    if (!limit_step(cfg, q_next, dq_d_, J, data.mass, tau_0, out, limited)) return out.status;
-    if (limited) {
-      tau = data.mass * out.ddq_command_radps2 + tau_0;
-      dq_d_next = dq_d_ + out.ddq_command_radps2 * cfg.period_s;
-    } else {
-      out.ddq_command_radps2 = ddq_d;
-    }
-  }
+  if (cfg.limits.enabled &&
+      !limit_reference(cfg, data, first, servo - ddq_d, ddq_d, tau, dq_d_next, out))
+    return out.status;
   finish_step(cfg, tau, out);
   if (is_fault(out.status)) return out.status;  // keep the reference where it was
 
@@ -111,6 +106,30 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
   dq_d_ = dq_d_next;
   started_ = true;
   return out.status;
+}
+
+template <ArmModel Arm>
+bool ProposedStep<Arm>::limit_reference(const LawConfig<Scalar, N>& cfg,
+                                        const typename Arm::Data& data, bool first,
+                                        const Vec<Scalar, N>& servo_pd, const Vec<Scalar, N>& ddq_d,
+                                        Vec<Scalar, N>& tau, Vec<Scalar, N>& dq_d_next,
+                                        StepOutput<Scalar, N>& out) const {
+  // The bounds hold the reference (theta_d, dtheta_d), which the servo makes the arm follow: its
+  // position after this period is fixed by Eq. (8), its speed is dtheta_d + ddtheta_d dt. On the
+  // first step the stage sees the jump of Eq. (6)'s velocity over dt (which Eq. (9)'s
+  // ddtheta_d^0 = 0 leaves out), so that a limited reference starts within its bounds.
+  const Vec<Scalar, N> q_next = q_d_ + dq_d_ * cfg.period_s;
+  const Vec<Scalar, N> tau_0 = data.mass * servo_pd + data.bias_Nm;
+  if (first) out.ddq_command_radps2 = (dq_d_next - dq_d_) / cfg.period_s;
+  bool limited = false;
+  if (!limit_step(cfg, q_next, dq_d_, data.J, data.mass, tau_0, out, limited)) return false;
+  if (limited) {
+    tau = data.mass * out.ddq_command_radps2 + tau_0;
+    dq_d_next = dq_d_ + out.ddq_command_radps2 * cfg.period_s;
+  } else {
+    out.ddq_command_radps2 = ddq_d;
+  }
+  return true;
 }
 
 template <ArmModel Arm>

@@ -29,13 +29,13 @@ enum class QpStatus : std::uint8_t {
   kIterationLimit = 2,  // not converged within the cap (never seen; the caller must not use x)
 };
 
+// The right-hand sides and bounds; J and T are passed by reference (a step's own, not copied: the
+// stage's stack on the board).
 template <typename Scalar, int N, int M>
 struct LeastChangeQp {
-  Mat<Scalar, M, N> J = Mat<Scalar, M, N>::Zero();
   Vec<Scalar, M> b = Vec<Scalar, M>::Zero();
   Vec<Scalar, N> lo = Vec<Scalar, N>::Constant(-std::numeric_limits<Scalar>::infinity());
   Vec<Scalar, N> hi = Vec<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
-  Mat<Scalar, N, N> T = Mat<Scalar, N, N>::Zero();
   Vec<Scalar, N> t_lo = Vec<Scalar, N>::Constant(-std::numeric_limits<Scalar>::infinity());
   Vec<Scalar, N> t_hi = Vec<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
 };
@@ -56,13 +56,15 @@ namespace detail {
 template <typename Scalar, int N, int M>
 class LeastChangeSolver {
  public:
-  explicit LeastChangeSolver(const LeastChangeQp<Scalar, N, M>& qp) : qp_(qp) {
+  LeastChangeSolver(const Mat<Scalar, M, N>& J, const Mat<Scalar, N, N>& T,
+                    const LeastChangeQp<Scalar, N, M>& qp)
+      : J_(J), T_(T), qp_(qp) {
     for (int r = 0; r < N; ++r) {
-      const Scalar n = qp.T.row(r).norm();
+      const Scalar n = T.row(r).norm();
       general_scale_[r] = n > Scalar(0) ? Scalar(1) / n : Scalar(0);
     }
     for (int i = 0; i < M; ++i) {
-      const Scalar n = qp.J.row(i).norm();
+      const Scalar n = J.row(i).norm();
       task_scale_[i] = n > Scalar(0) ? Scalar(1) / n : Scalar(0);
     }
   }
@@ -162,7 +164,7 @@ class LeastChangeSolver {
   void normal(int id, Vec<Scalar, N>& n, Scalar& bound) const {
     if (id < 0) {
       const int i = -1 - id;
-      n = qp_.J.row(i).transpose() * task_scale_[i];
+      n = J_.row(i).transpose() * task_scale_[i];
       bound = qp_.b[i] * task_scale_[i];
       return;
     }
@@ -170,7 +172,7 @@ class LeastChangeSolver {
     const bool general = (id / 2) % 2 == 1;
     const bool upper = id % 2 == 1;
     if (general) {
-      n = qp_.T.row(r).transpose() * general_scale_[r];
+      n = T_.row(r).transpose() * general_scale_[r];
       bound = (upper ? qp_.t_hi[r] : qp_.t_lo[r]) * general_scale_[r];
     } else {
       n = Vec<Scalar, N>::Unit(r);
@@ -269,6 +271,8 @@ class LeastChangeSolver {
     return res;
   }
 
+  const Mat<Scalar, M, N>& J_;
+  const Mat<Scalar, N, N>& T_;
   const LeastChangeQp<Scalar, N, M>& qp_;
   Vec<Scalar, N> general_scale_;
   Vec<Scalar, M> task_scale_;
@@ -286,9 +290,10 @@ class LeastChangeSolver {
 // The exact minimiser, or kInfeasible. x_pref must be finite; rows with an infinite bound are
 // never active.
 template <typename Scalar, int N, int M>
-QpResult<Scalar, N> solve_least_change(const LeastChangeQp<Scalar, N, M>& qp,
+QpResult<Scalar, N> solve_least_change(const Mat<Scalar, M, N>& J, const Mat<Scalar, N, N>& T,
+                                       const LeastChangeQp<Scalar, N, M>& qp,
                                        const Vec<Scalar, N>& x_pref) {
-  return detail::LeastChangeSolver<Scalar, N, M>(qp).solve(x_pref);
+  return detail::LeastChangeSolver<Scalar, N, M>(J, T, qp).solve(x_pref);
 }
 
 }  // namespace minorctl

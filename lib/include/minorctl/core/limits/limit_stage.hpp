@@ -122,6 +122,60 @@ bool acceleration_box(const JointLimits<Scalar>& l, Scalar q, Scalar dq, Scalar 
   return true;
 }
 
+namespace detail {
+
+// The solve of limit_acceleration, out of line: a step whose bounds all hold (and a law without
+// the stage) never reserves its frame, the QP's and the solver's storage (docs/embedded.md).
+template <typename Scalar, int N, int M>
+// qp: the bounds, whose right-hand side b this sets (the caller's own, not a copy: stack).
+[[gnu::noinline]] void solve_limits(LeastChangeQp<Scalar, N, M>& qp, const Mat<Scalar, M, N>& J,
+                                    const Mat<Scalar, N, N>& mass, Vec<Scalar, N>& ddq,
+                                    LimitResult<Scalar, N>& res) {
+  const Vec<Scalar, M> task = J * ddq;
+  const Vec<Scalar, N> preferred = ddq;
+  res.changed = true;
+  qp.b = task;
+  QpResult<Scalar, N> sol = solve_least_change(J, mass, qp, preferred);
+  if (sol.status == QpStatus::kSolved) {
+    res.status = LimitStatus::kActive;
+  } else {
+    qp.b.setZero();
+    sol = solve_least_change(J, mass, qp, preferred);
+    if (sol.status != QpStatus::kSolved) {
+      // Not even a stopped task meets the bounds: the box alone, joint by joint.
+      for (int j = 0; j < N; ++j) ddq[j] = std::fmin(qp.hi[j], std::fmax(qp.lo[j], ddq[j]));
+      res.status = LimitStatus::kInfeasible;
+      res.task_scale = Scalar(0);
+      res.limited_mask = (1u << N) - 1u;
+      return;
+    }
+    // Feasibility is monotone in s (the feasible set is convex and holds s = 0), so bisection
+    // finds the largest feasible s to 2^-kSteps (2^-24 in float, 2^-40 in double).
+    constexpr int kSteps =
+        std::numeric_limits<Scalar>::digits < 40 ? std::numeric_limits<Scalar>::digits : 40;
+    Scalar s_lo = 0, s_hi = 1;
+    for (int k = 0; k < kSteps; ++k) {
+      const Scalar s = Scalar(0.5) * (s_lo + s_hi);
+      qp.b = s * task;
+      const QpResult<Scalar, N> trial = solve_least_change(J, mass, qp, preferred);
+      if (trial.status == QpStatus::kSolved) {
+        s_lo = s;
+        sol.x = trial.x;
+        sol.box_active = trial.box_active;
+        sol.general_active = trial.general_active;
+      } else {
+        s_hi = s;
+      }
+    }
+    res.status = LimitStatus::kTaskScaled;
+    res.task_scale = s_lo;
+  }
+  ddq = sol.x;
+  res.limited_mask = sol.box_active | sol.general_active;
+}
+
+}  // namespace detail
+
 // Applies the stage to ddq in place. q, dq: the state the bounds are for (the measured one, or
 // the proposed law's reference); tau_0: the torque at ddq = 0, so that tau = M ddq + tau_0.
 template <typename Scalar, int N, int M>
@@ -135,62 +189,19 @@ LimitResult<Scalar, N> limit_acceleration(const LimitConfig<Scalar, N>& cfg, Sca
     res.status = LimitStatus::kInvalidBounds;
     return res;
   }
-  LeastChangeQp<Scalar, N, M> qp;
-  qp.J = J;
-  qp.T = mass;
+  LeastChangeQp<Scalar, N, M> bounds;
   bool inside = true;
   for (int j = 0; j < N; ++j) {
     const JointLimits<Scalar>& l = cfg.joints[static_cast<std::size_t>(j)];
-    acceleration_box(l, q[j], dq[j], period_s, qp.lo[j], qp.hi[j]);
-    qp.t_lo[j] = -l.torque_max_Nm - tau_0[j];
-    qp.t_hi[j] = l.torque_max_Nm - tau_0[j];
+    acceleration_box(l, q[j], dq[j], period_s, bounds.lo[j], bounds.hi[j]);
+    bounds.t_lo[j] = -l.torque_max_Nm - tau_0[j];
+    bounds.t_hi[j] = l.torque_max_Nm - tau_0[j];
     const Scalar tau = mass.row(j).dot(ddq);
-    inside = inside && ddq[j] >= qp.lo[j] && ddq[j] <= qp.hi[j] && tau >= qp.t_lo[j] &&
-             tau <= qp.t_hi[j];
+    inside = inside && ddq[j] >= bounds.lo[j] && ddq[j] <= bounds.hi[j] && tau >= bounds.t_lo[j] &&
+             tau <= bounds.t_hi[j];
   }
-  if (inside) {
-    res.status = LimitStatus::kInactive;
-    return res;
-  }
-  const Vec<Scalar, M> task = J * ddq;
-  const Vec<Scalar, N> preferred = ddq;
-  res.changed = true;
-  qp.b = task;
-  QpResult<Scalar, N> sol = solve_least_change(qp, preferred);
-  if (sol.status == QpStatus::kSolved) {
-    res.status = LimitStatus::kActive;
-  } else {
-    qp.b.setZero();
-    sol = solve_least_change(qp, preferred);
-    if (sol.status != QpStatus::kSolved) {
-      // Not even a stopped task meets the bounds: the box alone, joint by joint.
-      for (int j = 0; j < N; ++j) ddq[j] = std::fmin(qp.hi[j], std::fmax(qp.lo[j], ddq[j]));
-      res.status = LimitStatus::kInfeasible;
-      res.task_scale = Scalar(0);
-      res.limited_mask = (1u << N) - 1u;
-      return res;
-    }
-    // Feasibility is monotone in s (the feasible set is convex and holds s = 0), so bisection
-    // finds the largest feasible s to 2^-kSteps (2^-24 in float, 2^-40 in double).
-    constexpr int kSteps =
-        std::numeric_limits<Scalar>::digits < 40 ? std::numeric_limits<Scalar>::digits : 40;
-    Scalar s_lo = 0, s_hi = 1;
-    for (int k = 0; k < kSteps; ++k) {
-      const Scalar s = Scalar(0.5) * (s_lo + s_hi);
-      qp.b = s * task;
-      const QpResult<Scalar, N> trial = solve_least_change(qp, preferred);
-      if (trial.status == QpStatus::kSolved) {
-        s_lo = s;
-        sol = trial;
-      } else {
-        s_hi = s;
-      }
-    }
-    res.status = LimitStatus::kTaskScaled;
-    res.task_scale = s_lo;
-  }
-  ddq = sol.x;
-  res.limited_mask = sol.box_active | sol.general_active;
+  res.status = LimitStatus::kInactive;
+  if (!inside) detail::solve_limits(bounds, J, mass, ddq, res);
   return res;
 }
 

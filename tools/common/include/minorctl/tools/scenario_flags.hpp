@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "minorctl/core/experiment.hpp"
+#include "minorctl/core/limits/model_limits.hpp"
 
 namespace minorctl::tools {
 
@@ -28,13 +29,10 @@ struct ScenarioFlags {
   // speed, acceleration and torque limits as hard bounds in the law; the planar arm has none, so
   // the paper's experiment is unchanged) | off.
   std::string limits = "model";
-  // The acceleration limit of the stage for a joint whose model gives none, in rad/s^2: the
-  // deceleration at which a joint must still stop inside its range. A choice of this project (the
-  // iiwa 14's maker publishes none), not a datasheet figure.
-  double accel_limit_radps2 = 10;
-  // The law keeps this far inside each joint's range, so that the arm's tracking of the bounded
-  // reference (and a measurement's rounding) does not cross the range the supervisor watches.
-  double limit_margin_rad = 0.01;
+  // ModelLimitOptions (core/limits/model_limits.hpp): the acceleration limit of a joint whose model
+  // gives none, and how far inside each range the law keeps.
+  double accel_limit_radps2 = ModelLimitOptions<double>{}.default_accel_radps2;
+  double limit_margin_rad = ModelLimitOptions<double>{}.range_margin_rad;
   std::string null_space =
       "measure";  // the null-space form of Eq. (6): measure | log-measure | speed-scaled
   CLI::Option* q0_option = nullptr;
@@ -189,22 +187,10 @@ struct ScenarioFlags {
     }
     sc.law.limits = {};
     if constexpr (!kPlanar) {
-      if (limits == "model") {
-        sc.law.limits.enabled = true;
-        for (int j = 0; j < N; ++j) {
-          JointLimits<double> l = sc.arm.chain.joints[j].limits;
-          if (!(l.ddq_max_radps2 < INFINITY)) l.ddq_max_radps2 = accel_limit_radps2;
-          // 1 % under each speed limit: the plant's speed at the end of a period differs from
-          // dq + ddq dt by the change of M and N within it (a few 1e-4 of the limit on the
-          // Panda's study without this headroom).
-          l.dq_max_radps *= 0.99;
-          if (l.q_max_rad - l.q_min_rad > 2 * limit_margin_rad) {
-            l.q_min_rad += limit_margin_rad;
-            l.q_max_rad -= limit_margin_rad;
-          }
-          sc.law.limits.joints[static_cast<std::size_t>(j)] = l;
-        }
-      }
+      if (limits == "model")
+        sc.law.limits = model_limits(
+            sc.arm.chain, ModelLimitOptions<double>{accel_limit_radps2, limit_margin_rad,
+                                                    ModelLimitOptions<double>{}.speed_share});
     }
     return true;
   }
