@@ -11,8 +11,9 @@
 // constraint at a time, drops one whose multiplier would change sign, and ends at the exact
 // optimum or proves the constraints infeasible. The dual method needs no feasible start, which a
 // primal one (and so SNS's greedy saturation) would. Each active normal is independent of the
-// others by construction, so the active set never holds more than N rows and its QR (rebuilt by
-// modified Gram-Schmidt at each change, N <= 8 here) always has a nonzero diagonal.
+// others by construction, so the active set never holds more than N rows and its QR (a column
+// appended per add, re-orthogonalised once; rebuilt by modified Gram-Schmidt after a drop) always
+// has a nonzero diagonal.
 //
 // Fixed size, no heap: the active set is an array of N indices.
 #include <cmath>
@@ -83,7 +84,6 @@ class LeastChangeSolver {
         if (abs_(bound) > tolerance(bound)) return infeasible(res);
         continue;  // a zero row with a zero target: nothing to meet
       }
-      factorise();
       const Vec<Scalar, N> z = null_part(n);
       const Scalar slack = n.dot(x_) - bound;
       if (q_ >= N || !(z.norm() > kDependent)) {
@@ -95,9 +95,7 @@ class LeastChangeSolver {
       const Scalar t = abs_(slack) <= tolerance(bound) ? Scalar(0) : -slack / z.dot(n);
       x_ += t * z;
       for (int k = 0; k < q_; ++k) u_[k] -= t * r[k];
-      active_[q_] = id;
-      u_[q_] = t;
-      ++q_;
+      append(id, n, z, t);
     }
     for (int it = 0; it < kMaxIterations; ++it) {
       res.iterations = it;
@@ -109,7 +107,7 @@ class LeastChangeSolver {
       normal(p, np, bp);
       Scalar up = 0;  // the multiplier of p while it is being added
       for (;;) {
-        factorise();
+        if (stale_) factorise();
         const Vec<Scalar, N> z = null_part(np);
         const Vec<Scalar, N> r = multiplier_direction(np);
         // Dual step: the first active inequality whose multiplier reaches zero.
@@ -133,9 +131,7 @@ class LeastChangeSolver {
         for (int k = 0; k < q_; ++k) u_[k] -= t * r[k];
         up += t;
         if (primal && t2 <= t1) {
-          active_[q_] = p;
-          u_[q_] = up;
-          ++q_;
+          append(p, np, z, up);
           break;
         }
         remove(drop);
@@ -191,16 +187,27 @@ class LeastChangeSolver {
   }
 
   // The inequality violated the most (by distance, the normals being unit); false when none is.
+  // The slacks of normal(id) . x - bound, without forming the normals: the box rows' are +-e_j,
+  // the general rows' the rows of T x, scaled.
   bool most_violated(int& p, Scalar& worst) const {
     bool found = false;
     worst = Scalar(0);
+    const Vec<Scalar, N> Tx = T_ * x_;
     for (int id = 0; id < 4 * N; ++id) {
-      Vec<Scalar, N> n;
-      Scalar bound;
-      normal(id, n, bound);
-      if (!(n.squaredNorm() > Scalar(0)) || !std::isfinite(bound) || is_active(id)) continue;
-      const Scalar slack = n.dot(x_) - bound;
-      const Scalar violation = -slack - tolerance(bound);
+      const int r = id / 4;
+      const bool general = (id / 2) % 2 == 1;
+      const bool upper = id % 2 == 1;
+      Scalar bound, value;
+      if (general) {
+        if (!(general_scale_[r] > Scalar(0))) continue;
+        bound = (upper ? -qp_.t_hi[r] : qp_.t_lo[r]) * general_scale_[r];
+        value = (upper ? -Tx[r] : Tx[r]) * general_scale_[r];
+      } else {
+        bound = upper ? -qp_.hi[r] : qp_.lo[r];
+        value = upper ? -x_[r] : x_[r];
+      }
+      if (!std::isfinite(bound) || is_active(id)) continue;
+      const Scalar violation = bound - value - tolerance(bound);
       if (violation > worst) {
         worst = violation;
         p = id;
@@ -208,6 +215,25 @@ class LeastChangeSolver {
       }
     }
     return found;
+  }
+
+  // Adds constraint id, normal n, with z = (I - Q Q^T) n (nonzero) and multiplier u, to the active
+  // set, and its column to the QR (one Gram-Schmidt step, re-orthogonalised once), instead of
+  // rebuilding the factorisation.
+  void append(int id, const Vec<Scalar, N>& n, const Vec<Scalar, N>& z, Scalar u) {
+    if (stale_) factorise();
+    Vec<Scalar, N> v = z;
+    for (int j = 0; j < q_; ++j) {
+      R_(j, q_) = Q_.col(j).dot(n);
+      const Scalar again = Q_.col(j).dot(v);
+      R_(j, q_) += again;
+      v -= again * Q_.col(j);
+    }
+    R_(q_, q_) = v.norm();
+    Q_.col(q_) = v / R_(q_, q_);
+    active_[q_] = id;
+    u_[q_] = u;
+    ++q_;
   }
 
   // QR of the active normals by modified Gram-Schmidt: columns 0..q-1 of Q_, upper R_.
@@ -223,6 +249,7 @@ class LeastChangeSolver {
       R_(k, k) = v.norm();
       Q_.col(k) = v / R_(k, k);
     }
+    stale_ = false;
   }
 
   // z = (I - Q Q^T) n: the part of n outside the span of the active normals.
@@ -249,6 +276,7 @@ class LeastChangeSolver {
       u_[j] = u_[j + 1];
     }
     --q_;
+    stale_ = true;  // rebuilt before its next use (a drop is rarer than an add)
   }
 
   QpResult<Scalar, N>& finish(QpResult<Scalar, N>& res) const {
@@ -283,6 +311,7 @@ class LeastChangeSolver {
   Scalar u_[N + M] = {};
   int q_ = 0;
   int inner_ = 0;
+  bool stale_ = false;  // the QR no longer matches the active set (after a drop)
 };
 
 }  // namespace detail
