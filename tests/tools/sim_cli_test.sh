@@ -63,4 +63,17 @@ check "panda study exits 0" "[ $rc -eq 0 ]"
 check "panda study: 2 tasks x 6 variants" "[ \$(( \$(wc -l < $tmp/sp/study.csv) - 1 )) -eq 12 ]"
 check "panda lines within 0.2..0.8 m" "awk -F, 'NR>1 && (\$13 < 0.2 || \$13 > 0.8) {bad=1} END {exit bad}' $tmp/sp/study.csv"
 check "panda start poses within the joint ranges' margins" "awk -F, 'NR>1 && (\$6 < -2.7716 || \$6 > -0.3700) {bad=1} END {exit bad}' $tmp/sp/study.csv"
+# The limit stage (issue 25): the Panda's position task 16 of the study (also the HIL case's) leaves
+# joint 6's range with --limits off and keeps every joint inside it with --limits model (the default).
+lim_task="--arm panda --task position --method proposed --q0 95.857587,0.886330,88.957917,-156.768887,26.561380,52.925707,126.324038 --accel -0.068321,0.076294,0.249563"
+$sim $lim_task --limits off --csv "$tmp/loff" > /dev/null
+$sim $lim_task --csv "$tmp/lon" > /dev/null
+outside() {
+  awk -F, 'NR == FNR { if (FNR > 1) { lo[$1] = $2; hi[$1] = $3 }; next }
+           FNR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /^q[1-7]$/) col[substr($i, 2)] = i; next }
+           { for (j in col) if ($col[j] + 0 < lo[j] + 0 || $col[j] + 0 > hi[j] + 0) bad = 1 }
+           END { exit !bad }' "$1/limits.csv" "$1/proposed.csv"
+}
+check "--limits off: the task leaves a joint range" "outside $tmp/loff"
+check "--limits model: every joint stays inside its range" "! outside $tmp/lon"
 exit $fail
