@@ -387,7 +387,7 @@ TEST(LimitStage, FarBoundsLeaveTheAccelerationUnchangedToTheBit) {
     const auto res = limit_acceleration<float, 4, 2>(cfg, 0.002f, q, q, problem.J, problem.T,
                                                      Vec<float, 4>::Ones(), ddq);
     EXPECT_EQ(res.status, LimitStatus::kInactive);
-    EXPECT_FALSE(res.changed);
+    EXPECT_FALSE(changes_acceleration(res.status));
     EXPECT_EQ(std::memcmp(ddq.data(), pref.data(), sizeof(ddq)), 0);
   }
 }

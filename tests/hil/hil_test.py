@@ -1377,27 +1377,37 @@ SPATIAL_PROTOCOL = {**PROTOCOL_FLAGS, "mit": ["--protocol", "mit", "--mit-preset
 AK80_9_RANGES = "12.5,50,18"
 
 
-def case_spatial(h, spec):
-    """spec arm:protocol:buses:rate, e.g. panda:cia402:2:500 or panda:mit:4:1000."""
+def spatial_setup(h, spec, case):
+    """spec arm:protocol:buses:rate: (arm, proto, buses, rate, ifaces, flags, rated), or None after a
+    failed check."""
     try:
         arm, proto, buses, rate = spec.split(":")
         buses, rate = int(buses), float(rate)
     except ValueError:
-        check(False, "spatial case: 'arm:protocol:buses:rate' expected, got '%s'" % spec)
-        return
+        check(False, "%s case: 'arm:protocol:buses:rate' expected, got '%s'" % (case, spec))
+        return None
     if proto not in SPATIAL_PROTOCOL or not 1 <= buses <= 1 + len(MORE_IFACES):
-        check(False, "spatial case: unknown protocol or too many buses in '%s'" % spec)
-        return
+        check(False, "%s case: unknown protocol or too many buses in '%s'" % (case, spec))
+        return None
     ifaces = [h.iface] + MORE_IFACES[:buses - 1]
     for i in ifaces[1:]:
         if not os.path.exists("/sys/class/net/" + i):
             check(False, "no %s for bus %d; run through tools/scripts/hil-tests" % (i, ifaces.index(i)))
-            return
+            return None
+    flags = SPATIAL_PROTOCOL[proto] + ["--iface", ",".join(ifaces)]
+    rated = ["--rated-torque", SPATIAL_RATED_TORQUE[arm]] if proto == "cia402" else []
+    return arm, proto, buses, rate, ifaces, flags, rated
+
+
+def case_spatial(h, spec):
+    """spec arm:protocol:buses:rate, e.g. panda:cia402:2:500 or panda:mit:4:1000."""
+    setup = spatial_setup(h, spec, "spatial")
+    if setup is None:
+        return
+    arm, proto, buses, rate, ifaces, flags, rated = setup
     a = h.a
     dt = 1.0 / rate
     arm_flags = ["--arm", arm, "--task", "position"]
-    flags = SPATIAL_PROTOCOL[proto] + ["--iface", ",".join(ifaces)]
-    rated = ["--rated-torque", SPATIAL_RATED_TORQUE[arm]] if proto == "cia402" else []
     sim_dir = h.path("sim")
     subprocess.run([a.sim] + arm_flags + ["--method", "proposed", "--dt", repr(dt), "--csv", sim_dir], check=True,
                    stdout=subprocess.DEVNULL)
@@ -1459,21 +1469,12 @@ LIMITS_TASK = ["--q0", "95.857587,0.886330,88.957917,-156.768887,26.561380,52.92
 def case_spatial_limits(h, spec):
     """spec arm:protocol:buses:rate. The same task over CAN with --limits model (the default): exit 0,
     every bound held; and with --limits off: the supervisor stops on a joint position, exit 3."""
-    try:
-        arm, proto, buses, rate = spec.split(":")
-        buses, rate = int(buses), float(rate)
-    except ValueError:
-        check(False, "spatial-limits case: 'arm:protocol:buses:rate' expected, got '%s'" % spec)
+    setup = spatial_setup(h, spec, "spatial-limits")
+    if setup is None:
         return
-    ifaces = [h.iface] + MORE_IFACES[:buses - 1]
-    for i in ifaces[1:]:
-        if not os.path.exists("/sys/class/net/" + i):
-            check(False, "no %s for bus %d; run through tools/scripts/hil-tests" % (i, ifaces.index(i)))
-            return
+    arm, proto, buses, rate, ifaces, flags, rated = setup
     dt = 1.0 / rate
     arm_flags = ["--arm", arm, "--task", "position"] + LIMITS_TASK
-    flags = SPATIAL_PROTOCOL[proto] + ["--iface", ",".join(ifaces)]
-    rated = ["--rated-torque", SPATIAL_RATED_TORQUE[arm]] if proto == "cia402" else []
     runs = {}
     for limits in ("model", "off"):
         h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), "--q0", LIMITS_TASK[1], *rated, *flags,

@@ -31,18 +31,17 @@ bool begin_step(const StepInput<Scalar, N, M>& in, StepOutput<Scalar, N>& out) {
 
 // The limit stage on out.ddq_command_radps2 (limit_stage.hpp), its diagnostics in out. q, dq: the
 // state the bounds are for; tau_0: the torque at zero acceleration. Returns false, with the step
-// failed (zero torque, kInvalidInput), on bounds that are NaN, negative or inverted; `changed`
-// says whether the law must recompute its torque from the new acceleration.
+// failed (zero torque, kInvalidInput), on bounds that are NaN, negative or inverted. Whether the
+// law must recompute its torque from the new acceleration: changes_acceleration(out.limit_status).
 template <typename Scalar, int N, int M>
 bool limit_step(const LawConfig<Scalar, N>& cfg, const Vec<Scalar, N>& q, const Vec<Scalar, N>& dq,
                 const Mat<Scalar, M, N>& J, const Mat<Scalar, N, N>& mass,
-                const Vec<Scalar, N>& tau_0, StepOutput<Scalar, N>& out, bool& changed) {
+                const Vec<Scalar, N>& tau_0, StepOutput<Scalar, N>& out) {
   const LimitResult<Scalar, N> res = limit_acceleration<Scalar, N, M>(
       cfg.limits, cfg.period_s, q, dq, J, mass, tau_0, out.ddq_command_radps2);
   out.limit_status = res.status;
   out.task_scale = res.task_scale;
   out.limited_mask = res.limited_mask;
-  changed = res.changed;
   if (res.status != LimitStatus::kInvalidBounds) return true;
   fail_step(out, StepStatus::kInvalidInput);
   return false;

@@ -52,10 +52,8 @@ StepStatus HollerbachSuhStep<Arm>::step(const Arm& model, const LawConfig<Scalar
   Vec<Scalar, N> tau = tau_hat - B * coeff;  // Eq. (4)
   // The acceleration this torque produces: ddq_hat minus the removed self-motion Z coeff.
   out.ddq_command_radps2 = ddq_hat - Z * coeff;
-  bool limited = false;
-  if (!limit_step(cfg, in.q_rad, in.dq_radps, J, mass, data.bias_Nm, out, limited))
-    return out.status;
-  if (limited) tau = mass * out.ddq_command_radps2 + data.bias_Nm;
+  if (!limit_step(cfg, in.q_rad, in.dq_radps, J, mass, data.bias_Nm, out)) return out.status;
+  if (changes_acceleration(out.limit_status)) tau = mass * out.ddq_command_radps2 + data.bias_Nm;
   finish_step(cfg, tau, out);
   return out.status;
 }

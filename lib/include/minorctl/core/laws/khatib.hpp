@@ -32,8 +32,7 @@ StepStatus KhatibStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& c
   out.sigma_min = pinv.sigma_min;
   out.status = pinv.damped ? StepStatus::kNearSingular : StepStatus::kOk;
   out.ddq_command_radps2 = pinv.matrix * ddx;  // Eq. (3)
-  bool limited = false;
-  if (!limit_step(cfg, in.q_rad, in.dq_radps, data.J, data.mass, data.bias_Nm, out, limited))
+  if (!limit_step(cfg, in.q_rad, in.dq_radps, data.J, data.mass, data.bias_Nm, out))
     return out.status;
   finish_step(cfg, Vec<Scalar, N>(data.mass * out.ddq_command_radps2 + data.bias_Nm), out);
   return out.status;

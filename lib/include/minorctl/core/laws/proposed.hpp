@@ -121,9 +121,8 @@ bool ProposedStep<Arm>::limit_reference(const LawConfig<Scalar, N>& cfg,
   const Vec<Scalar, N> q_next = q_d_ + dq_d_ * cfg.period_s;
   const Vec<Scalar, N> tau_0 = data.mass * servo_pd + data.bias_Nm;
   if (first) out.ddq_command_radps2 = (dq_d_next - dq_d_) / cfg.period_s;
-  bool limited = false;
-  if (!limit_step(cfg, q_next, dq_d_, data.J, data.mass, tau_0, out, limited)) return false;
-  if (limited) {
+  if (!limit_step(cfg, q_next, dq_d_, data.J, data.mass, tau_0, out)) return false;
+  if (changes_acceleration(out.limit_status)) {
     tau = data.mass * out.ddq_command_radps2 + tau_0;
     dq_d_next = dq_d_ + out.ddq_command_radps2 * cfg.period_s;
   } else {

@@ -84,9 +84,8 @@ StepStatus RdcStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>& cfg,
   } else if (out.sigma_min < s0) {
     out.status = StepStatus::kNearSingular;
   }
-  bool limited = false;
-  if (!limit_step(cfg, in.q_rad, in.dq_radps, J, mass, bias, out, limited)) return out.status;
-  if (limited) best_tau = mass * out.ddq_command_radps2 + bias;
+  if (!limit_step(cfg, in.q_rad, in.dq_radps, J, mass, bias, out)) return out.status;
+  if (changes_acceleration(out.limit_status)) best_tau = mass * out.ddq_command_radps2 + bias;
   finish_step(cfg, best_tau, out);
   return out.status;
 }

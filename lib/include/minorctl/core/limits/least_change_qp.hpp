@@ -47,7 +47,6 @@ struct QpResult {
   QpStatus status = QpStatus::kSolved;
   std::uint32_t box_active = 0;      // bit j: x_j at lo_j or hi_j
   std::uint32_t general_active = 0;  // bit j: T_j x at t_lo_j or t_hi_j
-  int iterations = 0;
 };
 
 namespace detail {
@@ -98,7 +97,6 @@ class LeastChangeSolver {
       append(id, n, z, t);
     }
     for (int it = 0; it < kMaxIterations; ++it) {
-      res.iterations = it;
       int p = 0;
       Scalar worst = 0;
       if (!most_violated(p, worst)) return finish(res);

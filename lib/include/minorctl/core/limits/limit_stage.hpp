@@ -34,6 +34,12 @@ enum class LimitStatus : std::uint8_t {
   kInvalidBounds = 5,  // a NaN, negative or inverted bound: the step must fail
 };
 
+// The statuses whose acceleration is not the law's: the law recomputes its torque from it.
+constexpr bool changes_acceleration(LimitStatus s) {
+  return s == LimitStatus::kActive || s == LimitStatus::kTaskScaled ||
+         s == LimitStatus::kInfeasible;
+}
+
 constexpr const char* to_string(LimitStatus s) {
   switch (s) {
     case LimitStatus::kOff: return "off";
@@ -57,7 +63,6 @@ struct LimitResult {
   LimitStatus status = LimitStatus::kOff;
   Scalar task_scale = Scalar(1);   // s
   std::uint32_t limited_mask = 0;  // bit j: joint j at a bound of its box or of its torque
-  bool changed = false;            // ddq differs from the law's
 };
 
 // False for a NaN, a negative speed/acceleration/torque limit or q_min > q_max.
@@ -133,7 +138,6 @@ template <typename Scalar, int N, int M>
                                     LimitResult<Scalar, N>& res) {
   const Vec<Scalar, M> task = J * ddq;
   const Vec<Scalar, N> preferred = ddq;
-  res.changed = true;
   qp.b = task;
   QpResult<Scalar, N> sol = solve_least_change(J, mass, qp, preferred);
   if (sol.status == QpStatus::kSolved) {

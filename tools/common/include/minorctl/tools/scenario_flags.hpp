@@ -187,10 +187,12 @@ struct ScenarioFlags {
     }
     sc.law.limits = {};
     if constexpr (!kPlanar) {
-      if (limits == "model")
-        sc.law.limits = model_limits(
-            sc.arm.chain, ModelLimitOptions<double>{accel_limit_radps2, limit_margin_rad,
-                                                    ModelLimitOptions<double>{}.speed_share});
+      if (limits == "model") {
+        ModelLimitOptions<double> opt;
+        opt.default_accel_radps2 = accel_limit_radps2;
+        opt.range_margin_rad = limit_margin_rad;
+        sc.law.limits = model_limits(sc.arm.chain, opt);
+      }
     }
     return true;
   }
