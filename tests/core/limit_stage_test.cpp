@@ -241,6 +241,43 @@ TEST(LeastChangeQp, AFeasiblePreferenceIsReturnedUnchanged) {
   EXPECT_EQ((got.x - pref).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// Task rows the others imply (a sum of two rows, a zero row): the solver keeps them when their
+// targets agree, against the same exhaustive search, and reports the problem infeasible when they
+// do not; a zero row is met only by a zero target.
+TEST(LeastChangeQp, DependentAndZeroTaskRowsAreKeptOrReportedInfeasible) {
+  std::mt19937 rng(31u);
+  int compared = 0;
+  for (int t = 0; t < 100; ++t) {
+    Vec<double, 4> pref;
+    auto p = random_problem<double, 4, 3>(rng, pref);
+    if (t % 2 == 0) {
+      p.J.row(2) = p.J.row(0) + 0.5 * p.J.row(1);  // implied, consistent target below
+    } else {
+      p.J.row(1).setZero();
+    }
+    // A target the preference does not meet, so that the task rows move it.
+    p.bounds.b = p.J * (0.5 * pref);
+    const DenseProblem d = dense(p);
+    Eigen::VectorXd ref;
+    const auto got = p.solve(pref);
+    if (exhaustive_optimum(d, pref, ref)) {
+      ASSERT_EQ(got.status, QpStatus::kSolved) << "trial " << t;
+      EXPECT_LE((got.x - ref).cwiseAbs().maxCoeff(), 1e-9 * (1 + ref.cwiseAbs().maxCoeff()))
+          << "trial " << t;
+      ++compared;
+    } else {
+      EXPECT_EQ(got.status, QpStatus::kInfeasible) << "trial " << t;
+    }
+    // The implied row's target off by 1e-3, or the zero row's target nonzero: nothing meets it.
+    if (t % 2 == 0)
+      p.bounds.b[2] += 1e-3;
+    else
+      p.bounds.b[1] = 1e-3;
+    EXPECT_EQ(p.solve(pref).status, QpStatus::kInfeasible) << "trial " << t;
+  }
+  EXPECT_GT(compared, 30);
+}
+
 template <typename Scalar, int N, int M>
 LimitConfig<Scalar, N> limits_of(const Problem<Scalar, N, M>& p) {
   const LeastChangeQp<Scalar, N, M>& qp = p.bounds;

@@ -43,23 +43,12 @@ class StepCounter {
              const char* label = nullptr) {
     const char* name_of_pass = label != nullptr ? label : to_string(m);
     LawT law(m, sc.arm, sc.law);
-    JointState<Arm> state;
-    state.q_rad = sc.q0_rad;
-    state.dq_radps = sc.dq0_radps;
-    typename Arm::Data plant{};
-    const auto path = sc.path();
-    In in;
-    Out out;
     LawT at_first = law;
-    for (int i = 0; i < first + kSteps; ++i) {
+    closed_loop(sc, law, first + kSteps, [&](int i, const In& in, const Out&) {
       if (i == first) at_first = law;
-      in.q_rad = state.q_rad;
-      in.dq_radps = state.dq_radps;
-      in.target = path.at(typename Arm::Scalar(i) * sc.law.period_s);
       if (i >= first) inputs_[static_cast<std::size_t>(i - first)] = in;
-      (void)law.step(in, out);
-      state = rk4_step(sc.arm, plant, state, out.torque_Nm, sc.law.period_s);
-    }
+      return true;
+    });
     board::print("stepcount_law = ");
     board::print(name_of_pass);
     board::print("\n");
@@ -86,7 +75,40 @@ class StepCounter {
     }
   }
 
+  // The first sample before `limit` whose step reports the limit stage's `status`, or -1.
+  static int first_sample_with(const Scenario<Arm>& sc, Method m, LimitStatus status, int limit) {
+    LawT law(m, sc.arm, sc.law);
+    int found = -1;
+    closed_loop(sc, law, limit, [&](int i, const In&, const Out& before) {
+      if (i > 0 && before.limit_status == status) found = i - 1;  // the step of sample i - 1
+      return found < 0;
+    });
+    return found;
+  }
+
  private:
+  // The scenario's closed loop (law + RK4 plant, no bus) for n samples. visit(i, input, output) is
+  // called before sample i's step with the output of the step before (the law as it is then) and
+  // returns false to stop.
+  template <typename Visit>
+  static void closed_loop(const Scenario<Arm>& sc, LawT& law, int n, Visit visit) {
+    JointState<Arm> state;
+    state.q_rad = sc.q0_rad;
+    state.dq_radps = sc.dq0_radps;
+    typename Arm::Data plant{};
+    const auto path = sc.path();
+    In in;
+    Out out;
+    for (int i = 0; i < n; ++i) {
+      in.q_rad = state.q_rad;
+      in.dq_radps = state.dq_radps;
+      in.target = path.at(typename Arm::Scalar(i) * sc.law.period_s);
+      if (!visit(i, in, out)) return;
+      (void)law.step(in, out);
+      state = rk4_step(sc.arm, plant, state, out.torque_Nm, sc.law.period_s);
+    }
+  }
+
   // Counted: kept out of line and fed from memory, so nothing of it is folded into the caller.
   [[gnu::noinline]] void run_interval(LawT& law, StepFn fn) {
     minorctl_mark();

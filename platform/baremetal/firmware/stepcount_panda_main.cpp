@@ -48,12 +48,18 @@ int main() {
   for (Method m : kAllMethods) g_counter.count(sc, m, kFirst, true);
   // The proposed law with the limit stage on the model's limits (issue 25): at kFirst no bound is
   // near (the stage only checks), and from sample kLimitedFirst on the speed limits bind (the
-  // stage solves; sample 115 is the first active one of this scenario, 105 of its 142 active
-  // samples scale the task).
+  // stage solves; sample 115 is the first active one of this scenario), and from the first sample
+  // whose task it must scale.
   Scenario<panda::Arm> limited = sc;
   limited.law.limits = model_limits(sc.arm.chain, ModelLimitOptions<panda::Scalar>{});
   g_counter.count(limited, Method::kProposed, kFirst, true, "proposed+limits-inactive");
   g_counter.count(limited, Method::kProposed, kLimitedFirst, true, "proposed+limits-active");
+  // The worst case: from the first step whose task the stage must scale (a bisection of solves).
+  const int scaled = decltype(g_counter)::first_sample_with(limited, Method::kProposed,
+                                                            LimitStatus::kTaskScaled, 1500);
+  print_line("stepcount_scaled_first_sample", static_cast<std::int64_t>(scaled));
+  if (scaled >= 0)
+    g_counter.count(limited, Method::kProposed, scaled, true, "proposed+limits-scaled");
   board::print("STEPCOUNT DONE\n");
   return 0;
 }

@@ -36,6 +36,14 @@ class ProposedStep {
   const Vec<Scalar, N>& desired_velocity_radps() const { return dq_d_; }
 
  private:
+  // Eq. (6): dtheta_d^{i+1} at the measured state, with out.sigma_min and out.status. Out of line,
+  // so that its frame (the pseudoinverse, the minors) is gone before the limit stage's begins.
+  [[gnu::noinline]] Vec<Scalar, N> reference_velocity(const Arm& model,
+                                                      const LawConfig<Scalar, N>& cfg,
+                                                      typename Arm::Data& data,
+                                                      const StepInput<Scalar, N, M>& in,
+                                                      StepOutput<Scalar, N>& out) const;
+
   // The limit stage on the reference (docs/theory.md, "Limits inside the law"), out of line so that
   // a step without it does not carry its frame. False when the bounds are invalid (step failed).
   [[gnu::noinline]] bool limit_reference(const LawConfig<Scalar, N>& cfg,
@@ -60,6 +68,32 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
     q_d_ = in.q_rad;
     dq_d_ = in.dq_radps;
   }
+  Vec<Scalar, N> dq_d_next = reference_velocity(model, cfg, data, in, out);  // Eq. (6)
+  const Vec<Scalar, N> ddq_d = first
+                                   ? Vec<Scalar, N>::Zero()
+                                   : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
+  out.ddq_command_radps2 = ddq_d;
+  const Vec<Scalar, N> servo =
+      ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) + cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
+  model.compute_dynamics(data, in.dq_radps);
+  Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
+  if (cfg.limits.enabled &&
+      !limit_reference(cfg, data, first, servo - ddq_d, ddq_d, tau, dq_d_next, out))
+    return out.status;
+  finish_step(cfg, tau, out);
+  if (is_fault(out.status)) return out.status;  // keep the reference where it was
+
+  q_d_ += dq_d_ * cfg.period_s;  // Eq. (8)
+  dq_d_ = dq_d_next;
+  started_ = true;
+  return out.status;
+}
+
+template <ArmModel Arm>
+auto ProposedStep<Arm>::reference_velocity(const Arm& model, const LawConfig<Scalar, N>& cfg,
+                                           typename Arm::Data& data,
+                                           const StepInput<Scalar, N, M>& in,
+                                           StepOutput<Scalar, N>& out) const -> Vec<Scalar, N> {
   model.compute_frames(data, in.q_rad);
   model.compute_kinematics(data, in.dq_radps);
   model.compute_jacobian_partials(data);
@@ -87,25 +121,7 @@ StepStatus ProposedStep<Arm>::step(const Arm& model, const LawConfig<Scalar, N>&
     dq_null =
         n > Scalar(0) ? Vec<Scalar, N>(dq_null * (dq_min_norm.norm() / n)) : Vec<Scalar, N>::Zero();
   }
-  Vec<Scalar, N> dq_d_next = dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
-  const Vec<Scalar, N> ddq_d = first
-                                   ? Vec<Scalar, N>::Zero()
-                                   : Vec<Scalar, N>((dq_d_next - dq_d_) / cfg.period_s);  // Eq. (9)
-  out.ddq_command_radps2 = ddq_d;
-  const Vec<Scalar, N> servo =
-      ddq_d + cfg.joint.kv_per_s * (dq_d_ - in.dq_radps) + cfg.joint.kp_per_s2 * (q_d_ - in.q_rad);
-  model.compute_dynamics(data, in.dq_radps);
-  Vec<Scalar, N> tau = data.mass * servo + data.bias_Nm;  // Eq. (10)
-  if (cfg.limits.enabled &&
-      !limit_reference(cfg, data, first, servo - ddq_d, ddq_d, tau, dq_d_next, out))
-    return out.status;
-  finish_step(cfg, tau, out);
-  if (is_fault(out.status)) return out.status;  // keep the reference where it was
-
-  q_d_ += dq_d_ * cfg.period_s;  // Eq. (8)
-  dq_d_ = dq_d_next;
-  started_ = true;
-  return out.status;
+  return dq_min_norm + cfg.kappa * dq_null;  // Eq. (6)
 }
 
 template <ArmModel Arm>

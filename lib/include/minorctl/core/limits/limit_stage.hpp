@@ -136,15 +136,17 @@ template <typename Scalar, int N, int M>
 [[gnu::noinline]] void solve_limits(LeastChangeQp<Scalar, N, M>& qp, const Mat<Scalar, M, N>& J,
                                     const Mat<Scalar, N, N>& mass, Vec<Scalar, N>& ddq,
                                     LimitResult<Scalar, N>& res) {
+  // One factorisation of the task rows for every solve below; ddq is the preference of each
+  // and is written only at the end.
+  LeastChangeSolver<Scalar, N, M> solver(J, mass);
   const Vec<Scalar, M> task = J * ddq;
-  const Vec<Scalar, N> preferred = ddq;
   qp.b = task;
-  QpResult<Scalar, N> sol = solve_least_change(J, mass, qp, preferred);
+  QpResult<Scalar, N> sol = solver.solve(qp, ddq);
   if (sol.status == QpStatus::kSolved) {
     res.status = LimitStatus::kActive;
   } else {
     qp.b.setZero();
-    sol = solve_least_change(J, mass, qp, preferred);
+    sol = solver.solve(qp, ddq);
     if (sol.status != QpStatus::kSolved) {
       // Not even a stopped task meets the bounds: the box alone, joint by joint.
       for (int j = 0; j < N; ++j) ddq[j] = std::fmin(qp.hi[j], std::fmax(qp.lo[j], ddq[j]));
@@ -154,19 +156,17 @@ template <typename Scalar, int N, int M>
       return;
     }
     // Feasibility is monotone in s (the feasible set is convex and holds s = 0), so bisection
-    // finds the largest feasible s to 2^-kSteps (2^-24 in float, 2^-40 in double).
+    // finds the largest feasible s to 2^-kSteps (2^-24 in float, 2^-32 ~ 2e-10 in double).
     constexpr int kSteps =
-        std::numeric_limits<Scalar>::digits < 40 ? std::numeric_limits<Scalar>::digits : 40;
+        std::numeric_limits<Scalar>::digits < 32 ? std::numeric_limits<Scalar>::digits : 32;
     Scalar s_lo = 0, s_hi = 1;
     for (int k = 0; k < kSteps; ++k) {
       const Scalar s = Scalar(0.5) * (s_lo + s_hi);
       qp.b = s * task;
-      const QpResult<Scalar, N> trial = solve_least_change(J, mass, qp, preferred);
+      const QpResult<Scalar, N> trial = solver.solve(qp, ddq);
       if (trial.status == QpStatus::kSolved) {
         s_lo = s;
-        sol.x = trial.x;
-        sol.box_active = trial.box_active;
-        sol.general_active = trial.general_active;
+        sol = trial;
       } else {
         s_hi = s;
       }
