@@ -12,8 +12,8 @@ ensure_packages() {
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
-# Packages of the host build and the unit tests.
-MINORCTL_HOST_PACKAGES=(build-essential cmake libeigen3-dev libgtest-dev libgmock-dev libcli11-dev python3 python3-numpy python3-matplotlib tshark can-utils
+# Packages of the host build and the unit tests (clang: run-tests builds the host with clang++).
+MINORCTL_HOST_PACKAGES=(build-essential clang cmake libeigen3-dev libgtest-dev libgmock-dev libcli11-dev python3 python3-numpy python3-matplotlib tshark can-utils
   liborocos-kdl-dev liburdfdom-dev nlohmann-json3-dev)
 # The scripts use Debian's interpreter, which has the Debian python3-* modules.
 MINORCTL_PYTHON=/usr/bin/python3

@@ -30,9 +30,9 @@ using Serial7Pose = SerialArm<7, 6, double>;      // ... and its orientation
 // definitions in lib/arms/ (EXTERN is `extern` or empty).
 #define MINORCTL_ARM_LAWS(EXTERN, Arm)                                               \
   EXTERN template class ::minorctl::ProposedStep<Arm>;                               \
-  EXTERN template class ::minorctl::KhatibStep<Arm>;                                 \
-  EXTERN template class ::minorctl::HollerbachSuhStep<Arm>;                          \
-  EXTERN template class ::minorctl::RdcStep<Arm>;                                    \
+  EXTERN template struct ::minorctl::KhatibStep<Arm>;                                \
+  EXTERN template struct ::minorctl::HollerbachSuhStep<Arm>;                         \
+  EXTERN template struct ::minorctl::RdcStep<Arm>;                                   \
   EXTERN template typename Arm::JointVector minorctl::forward_dynamics<Arm>(         \
       const Arm&, typename Arm::Data&, const typename Arm::JointVector&,             \
       const typename Arm::JointVector&, const typename Arm::JointVector&, unsigned); \
