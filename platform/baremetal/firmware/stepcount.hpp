@@ -43,7 +43,7 @@ class StepCounter {
              const char* label = nullptr) {
     const char* name_of_pass = label != nullptr ? label : to_string(m);
     LawT law(m, sc.arm, sc.law);
-    LawT at_first = law;
+    LawT at_first(m, sc.arm, sc.law);  // not a copy of `law` before its first step (its data unset)
     closed_loop(sc, law, first + kSteps, [&](int i, const In& in, const Out&) {
       if (i == first) at_first = law;
       if (i >= first) inputs_[static_cast<std::size_t>(i - first)] = in;
