@@ -1,4 +1,6 @@
 add_subdirectory(common)
+add_subdirectory(urdf)
+add_subdirectory(engine)
 foreach(tool sim plant ctrl impair model decode)
   if(NOT TARGET minorctl::socketcan AND NOT tool MATCHES "^(sim|model|decode)$")
     continue()

@@ -83,6 +83,11 @@ if(MINORCTL_CTRL_SPATIAL)
   # A task that leaves joint 6's range without the limit stage: with it, exit 0 and every bound
   # held; with --limits off the supervisor stops it (exit 3) on the joint position.
   hil_case(HilSpatial_panda_cia402_LimitsKeepTheRangeTheTaskLeaves spatial-limits panda:cia402:2:500)
+  # The plant's arm in MuJoCo: matches the simulator with the nominal model; with an unmodelled
+  # 1 kg payload the run tracks within the bounds, or stops on the (tightened) task-error bound.
+  if(MINORCTL_HAVE_MUJOCO)
+    hil_case(HilSpatial_panda_cia402_MujocoPlantWithAnUnmodelledPayload spatial-mujoco panda:cia402:2:500)
+  endif()
 endif()
 # The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a
 # build with toolchains/cortex-r5f.cmake under QEMU's ZCU102, its CAN0 bridged to the bus, against

@@ -47,6 +47,10 @@ Cases (docs/hil.md explains each and what it checks):
                      every sample within the quantisation bound of minorctl-sim, equal to the
                      bus-rounding model, every supervision bound held (the model's joint limits
                      among them), each bus carrying only its own joints' frames
+  spatial-mujoco A:P:B:R  the same with the plant's arm in MuJoCo (--engine mujoco), then with a
+                     1 kg payload the controller does not know: the default bounds hold (exit 0,
+                     every bound held) and a task-error bound of half the offline error is crossed
+                     (exit 3, the stop and the summary name it)
 
   firmware WHAT      the Cortex-R5F CAN master (--firmware IMAGE, run by --zynqmp-run under QEMU's ZCU102
                      with CAN0 bridged to the bus) against minorctl-plant --lockstep: WHAT is
@@ -1399,8 +1403,9 @@ def spatial_setup(h, spec, case):
     return arm, proto, buses, rate, ifaces, flags, rated
 
 
-def case_spatial(h, spec):
-    """spec arm:protocol:buses:rate, e.g. panda:cia402:2:500 or panda:mit:4:1000."""
+def case_spatial(h, spec, plant_extra=()):
+    """spec arm:protocol:buses:rate, e.g. panda:cia402:2:500 or panda:mit:4:1000. plant_extra: more
+    minorctl-plant flags (--engine mujoco: MuJoCo's arm must match the simulator's as the own one does)."""
     setup = spatial_setup(h, spec, "spatial")
     if setup is None:
         return
@@ -1417,12 +1422,14 @@ def case_spatial(h, spec):
     subprocess.run([a.bound] + arm_flags + ["--method", "proposed", "--out", h.path("bound.csv"), "--model", h.path("model.csv")]
                    + bound_flags, check=True)
     taps = [Bus(i) for i in ifaces]
-    h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), *rated, *flags, log="plant.csv")
+    h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), *rated, *flags, *plant_extra, log="plant.csv")
     rc, out, err, wall = h.run_ctrl("--lockstep", *arm_flags, "--method", "proposed", "--rate", repr(rate), "--csv", h.path("ctrl.csv"),
                                     *flags, timeout_s=600)
     prc, perr, _ = h.stop_plant()
     for t in taps:
         t.close()
+    if plant_extra:
+        check("%s engine" % plant_extra[-1] in perr, "the plant says which engine it runs (%s)" % perr.strip().splitlines()[:1])
     check(rc == 0, "minorctl-ctrl --lockstep --arm %s over %s on %d buses at %g Hz exits 0 (got %d)" % (arm, proto, buses, rate, rc))
     check("SAFE STOP" not in err, "no safe stop")
     check("supervision: every bound held" in out, "the run stays within the supervision bounds (with the model's joint limits)")
@@ -1457,6 +1464,61 @@ def case_spatial(h, spec):
     err_s = max(float(r["task_err"]) for r in sim)
     print("info: %s over %s, %d buses, %g Hz: largest task error hil %.6f m, sim %.6f m; lockstep wall time %.1f s"
           % (arm, proto, buses, rate, err_c, err_s, wall))
+
+
+def case_spatial_mujoco(h, spec):
+    """spec arm:protocol:buses:rate. The arm in MuJoCo behind minorctl-plant (--engine mujoco): with
+    the nominal model the run matches minorctl-sim's within the quantisation bound (case_spatial);
+    with a payload of 1 kg the controller does not know, the run either tracks within the
+    supervisor's bounds or stops on the one it crossed, and its summary says which: both outcomes
+    are made to happen (the default bounds, then a task-error bound below what the payload costs)."""
+    case_spatial(h, spec, plant_extra=("--engine", "mujoco"))
+    setup = spatial_setup(h, spec, "spatial-mujoco")
+    if setup is None:
+        return
+    arm, proto, buses, rate, ifaces, flags, rated = setup
+    dt = 1.0 / rate
+    arm_flags = ["--arm", arm, "--task", "position"]
+    payload = ["--engine", "mujoco", "--payload", "1"]
+    # Offline, the same run (minorctl-sim with the same plant flags): the task error the payload costs.
+    sim_dir = h.path("sim-payload")
+    subprocess.run([h.a.sim] + arm_flags + payload + ["--method", "proposed", "--dt", repr(dt), "--csv", sim_dir],
+                   check=True, stdout=subprocess.DEVNULL)
+    offline = max(float(r["task_err"]) for r in load_csv(os.path.join(sim_dir, "proposed.csv")))
+    nominal = max(float(r["task_err"]) for r in load_csv(h.path("ctrl.csv"))) if os.path.exists(h.path("ctrl.csv")) else 0
+    print("info: payload 1 kg: largest task error offline %.6f m (nominal model over CAN %.6f m)" % (offline, nominal))
+    check(offline > 2 * nominal, "the payload is a model error that shows: %.6f m against %.6f m" % (offline, nominal))
+    runs = {}
+    for name, bound in (("default", []), ("tight", ["--max-task-error", repr(offline / 2)])):
+        h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), *rated, *flags, *payload,
+                      log="plant-payload-%s.csv" % name)
+        runs[name] = h.run_ctrl("--lockstep", *arm_flags, "--method", "proposed", "--rate", repr(rate), *bound,
+                                "--csv", h.path("ctrl-payload-%s.csv" % name), *flags, timeout_s=600)
+        time.sleep(0.5)  # the safe stop's last frames reach the plant
+        prc, perr, _ = h.stop_plant()
+        check(prc == 0, "minorctl-plant exits 0 on SIGTERM (%s)" % name)
+        check("mujoco engine, model error" in perr, "the plant says it runs MuJoCo with a model error")
+    for name, (rc, out, err, _) in runs.items():
+        row = [l for l in out.splitlines() if l.startswith("proposed")]
+        status = row[0].split()[-1] if row else "-"
+        if rc == 0:
+            check("supervision: every bound held" in out and status == "ok",
+                  "%s: exit 0 only with every bound held and the row ok (%s)" % (name, status))
+            worst = max(float(r["task_err"]) for r in load_csv(h.path("ctrl-payload-%s.csv" % name)))
+            check(worst <= 0.05, "%s: the logged task error %.6f m is within the default bound" % (name, worst))
+            print("info: payload 1 kg, %s bounds: tracked, every bound held, largest task error %.6f m" % (name, worst))
+        else:
+            m = re.search(r"SAFE STOP: supervision: (.*?): joint (\d), (\S+) against the bound (\S+), at t = (\S+) s", err) or \
+                re.search(r"SAFE STOP: supervision: (task error.*?)$", err, re.M)
+            check(rc == 3 and m is not None, "%s: a stop is exit 3 naming the bound (got %d: %s)" % (name, rc, err.strip()[-300:]))
+            check("supervision: BOUND CROSSED" in out and status == "stopped",
+                  "%s: the summary says a bound was crossed and the row reads 'stopped' (%s)" % (name, status))
+            print("info: payload 1 kg, %s bounds: stopped: %s" % (name, m.group(0) if m else "?"))
+    # The default bounds hold (the payload costs a fraction of the 5 cm bound offline) and the tight
+    # one is crossed: the two outcomes, each reported as what it is.
+    check(offline < 0.05 and runs["default"][0] == 0, "with the default bounds the run tracks (offline %.6f m)" % offline)
+    check(runs["tight"][0] == 3 and "task error" in runs["tight"][2],
+          "with --max-task-error %.6f the stop names the task error" % (offline / 2))
 
 
 # The Panda's position task 16 of minorctl-sim's study (seed 1): without the limit stage the proposed
@@ -1690,6 +1752,7 @@ def main():
              "protocol": lambda: case_protocol(h, a.arg), "twobus": lambda: case_twobus(h, a.arg),
              "spatial": lambda: case_spatial(h, a.arg),
              "spatial-limits": lambda: case_spatial_limits(h, a.arg),
+             "spatial-mujoco": lambda: case_spatial_mujoco(h, a.arg),
              "firmware": lambda: case_firmware(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)

@@ -5,14 +5,13 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 QUIET)
-find_package(urdfdom QUIET)  # Debian 12: liburdfdom-dev 3.0, CMake config with urdfdom:: targets
-if(NOT nlohmann_json_FOUND OR NOT urdfdom_FOUND)
+if(NOT nlohmann_json_FOUND OR NOT TARGET minorctl_urdf)
   message(STATUS "minorctl-model left out: needs liburdfdom-dev and nlohmann-json3-dev (tools/scripts/deps.sh)")
   return()
 endif()
-add_executable(minorctl-model main.cpp urdf_chain.cpp)
+add_executable(minorctl-model main.cpp)
 target_link_libraries(minorctl-model PRIVATE minorctl::core minorctl_tools_common minorctl_policy CLI11::CLI11 nlohmann_json::nlohmann_json
-  urdfdom::urdfdom_model)
+  minorctl_urdf)
 # Line tables only and -O1, as minorctl-sim: the dispatch over N = 4..8 instantiates the spatial
 # model five times, the second heaviest compile of the tree at -O2 -g, for a tool whose runs take
 # milliseconds. The arithmetic is the same IEEE arithmetic at any -O level (no -ffast-math).

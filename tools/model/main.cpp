@@ -24,9 +24,9 @@
 #include "minorctl/models/iiwa14.hpp"
 #include "minorctl/models/panda.hpp"
 #include "minorctl/tools/command_line.hpp"
+#include "minorctl/urdf/urdf_chain.hpp"
 #include "model_header.hpp"
 #include "model_report.hpp"
-#include "urdf_chain.hpp"
 
 namespace {
 

@@ -34,10 +34,10 @@
 #include "minorctl/bus/bus_group.hpp"
 #include "minorctl/bus/drive_bus.hpp"
 #include "minorctl/canopen/simulated_drives.hpp"
+#include "minorctl/engine/engine_flags.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/mit/simulated_motors.hpp"
 #include "minorctl/odrive/simulated_axes.hpp"
-#include "minorctl/plant/arm_plant.hpp"
 #include "minorctl/platform/socketcan.hpp"
 #include "minorctl/platform/socketcan_set.hpp"
 #include "minorctl/tools/arm_choice.hpp"
@@ -70,9 +70,9 @@ struct Plant {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "the drives take double vectors");
   static constexpr int kN = Arm::kJoints;
 
-  Plant(const Arm& arm, const JointState<Arm>& initial, const bus::BusJointMap<>& joint_map,
+  Plant(std::unique_ptr<engine::PlantEngine<kN>> engine, const bus::BusJointMap<>& joint_map,
         platform::SocketCanSet& set)
-      : arm_plant(arm, initial), map(joint_map), can(set), sides(joint_map.buses()) {}
+      : arm_plant(std::move(engine)), map(joint_map), can(set), sides(joint_map.buses()) {}
 
   struct Side {
     Drives drives;
@@ -83,7 +83,7 @@ struct Plant {
     std::uint32_t sync_us = 0;
   };
 
-  plant::ArmPlant<Arm> arm_plant;
+  std::unique_ptr<engine::PlantEngine<kN>> arm_plant;  // the arm: --engine, the model error
   bus::BusJointMap<> map;
   platform::SocketCanSet& can;
   std::vector<Side> sides;
@@ -119,8 +119,8 @@ struct Plant {
     for (std::size_t b = 0; b < sides.size(); ++b)
       send_failures += static_cast<std::uint32_t>(sides[b].out.flush(can[b]));
   }
-  const Vec<double, kN>& q() const { return arm_plant.state().q_rad; }
-  const Vec<double, kN>& dq() const { return arm_plant.state().dq_radps; }
+  const Vec<double, kN>& q() const { return arm_plant->q_rad(); }
+  const Vec<double, kN>& dq() const { return arm_plant->dq_radps(); }
   // Bus b's joints of the arm's state.
   void state_on(std::size_t b, Vec<double, kN>& qb, Vec<double, kN>& dqb) const {
     qb.setZero();
@@ -172,7 +172,7 @@ struct Plant {
       map.scatter(b, tb, tau);
       braked |= map.arm_mask(b, sides[b].drives.braked_mask());
     }
-    const bool ok = arm_plant.step(tau, braked, period_s);
+    const bool ok = arm_plant->step(tau, braked, period_s);
     t_s += period_s;
     if (log) {
       std::fprintf(log, "%.6f", t_s);
@@ -473,10 +473,20 @@ int run_commanded(Plant<Arm, Drives>& p, const PlantOptions& o) {
 // The flags are checked already (main), so a bad flag never waits for a socket.
 template <typename Arm>
 int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string& arm_name,
-              tools::DriveFlags& drive_flags, const PlantFlags& f) {
+              tools::DriveFlags& drive_flags, const engine::EngineFlags& engine_flags,
+              const PlantFlags& f) {
   constexpr int kN = Arm::kJoints;
-  tools::CanBuses sockets;
   std::string error;
+  // Each drive set below gets its own engine; built here once first, so a bad --engine or model
+  // error exits 2 before a socket opens.
+  auto make_engine = [&]() {
+    return engine::make_engine(engine_flags, arm_name, arm, initial, f.period_s, error);
+  };
+  if (!make_engine()) {
+    std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
+    return 2;
+  }
+  tools::CanBuses sockets;
   if (!sockets.open(drive_flags.ifaces, error)) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
     return 1;
@@ -503,9 +513,10 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   std::string on;
   for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b)
     on += (b > 0 ? "," : "") + drive_flags.ifaces[b];
-  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s)\n", kN,
-               drive_flags.protocol_name.c_str(), on.c_str(), arm_name.c_str(),
-               lockstep ? "lockstep" : "real time", period_s);
+  std::fprintf(stderr, "minorctl-plant: %d %s drives on %s (%s, %s, period %.4f s, %s engine%s)\n",
+               kN, drive_flags.protocol_name.c_str(), on.c_str(), arm_name.c_str(),
+               lockstep ? "lockstep" : "real time", period_s, engine_flags.engine.c_str(),
+               engine_flags.model_error() ? ", model error" : "");
   char ready[320];
   std::snprintf(ready, sizeof ready, "ready pid=%ld protocol=%s iface=%s mode=%s period_s=%.6g\n",
                 static_cast<long>(getpid()), drive_flags.protocol_name.c_str(), on.c_str(),
@@ -519,7 +530,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   };
   int status = 0;
   if (drive_flags.protocol == bus::Protocol::kODrive) {
-    Plant<Arm, odrive::SimulatedAxes<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, odrive::SimulatedAxes<>> p(make_engine(), drive_flags.map, can);
     setup(p);
     for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       odrive::SimulatedAxisConfig ac;
@@ -535,7 +546,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     }
     status = run_commanded(p, o);
   } else if (drive_flags.protocol == bus::Protocol::kMit) {
-    Plant<Arm, mit::SimulatedMotors<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, mit::SimulatedMotors<>> p(make_engine(), drive_flags.map, can);
     setup(p);
     for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       mit::SimulatedMotorConfig mc;
@@ -548,7 +559,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     }
     status = run_commanded(p, o);
   } else {
-    Plant<Arm, canopen::SimulatedDrives<>> p(arm, initial, drive_flags.map, can);
+    Plant<Arm, canopen::SimulatedDrives<>> p(make_engine(), drive_flags.map, can);
     setup(p);
     for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) {
       canopen::NodeList<bus::kMaxJointsPerBus> nodes;
@@ -605,12 +616,14 @@ int main(int argc, char** argv) {
   double gravity = 9.81;
   std::vector<double> q0_deg;  // empty: the arm's default
   tools::DriveFlags drive_flags;
+  engine::EngineFlags engine_flags;
   app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")
       ->capture_default_str();
   app.add_option("--task", task_name,
                  "position | pose: whose default start the arm takes (the controller's --task)")
       ->capture_default_str();
   drive_flags.add_to(app);
+  engine_flags.add_to(app);
   app.add_flag("--lockstep", f.lockstep,
                "advance simulated time one period per cycle (CiA 402: per SYNC; odrive, mit: once "
                "every joint holds a command)");
@@ -704,7 +717,7 @@ int main(int argc, char** argv) {
       // The paper's arm and start (Sec. 4), as minorctl-ctrl and minorctl-sim take them.
       const PlanarScenario<double, 3> scenario = paper_scenario<double>(gravity);
       return run_plant(scenario.arm, initial_state<Planar3>(q0_deg, scenario.q0_rad), arm_name,
-                       drive_flags, f);
+                       drive_flags, engine_flags, f);
     }
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose: {
@@ -715,7 +728,7 @@ int main(int argc, char** argv) {
       // Along -z of the base frame, as minorctl-ctrl's --gravity (tools/scenario_flags.hpp).
       scenario.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity};
       return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name,
-                       drive_flags, f);
+                       drive_flags, engine_flags, f);
     }
   }
   return 2;

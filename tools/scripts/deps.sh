@@ -12,8 +12,10 @@ ensure_packages() {
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
-# Packages of the host build and the unit tests (clang: run-tests builds the host with clang++).
+# Packages of the host build and the unit tests (clang: run-tests builds the host with clang++;
+# libmujoco-dev: the plant's second engine, whose CMake package names libqhull-dev's headers and
+# OpenGL's, which it does not pull in itself).
 MINORCTL_HOST_PACKAGES=(build-essential clang cmake libeigen3-dev libgtest-dev libgmock-dev libcli11-dev python3 python3-numpy python3-matplotlib tshark can-utils
-  liborocos-kdl-dev liburdfdom-dev nlohmann-json3-dev)
+  liborocos-kdl-dev liburdfdom-dev nlohmann-json3-dev libmujoco-dev libqhull-dev libopengl-dev libgl-dev)
 # The scripts use Debian's interpreter, which has the Debian python3-* modules.
 MINORCTL_PYTHON=/usr/bin/python3

@@ -1,7 +1,8 @@
 // minorctl-sim: runs the control laws against the simulated arm offline and writes the results.
 // Defaults reproduce the paper's experiment (Sec. 4); --arm panda|iiwa14 with --task position|pose
 // runs the spatial arms' default scenarios (models/scenarios.hpp); --study runs the laws over a
-// seeded ensemble of tasks instead (study.hpp). Exit status: 0 done, 1 a run stopped on a fault
+// seeded ensemble of tasks instead (study.hpp). --engine mujoco and the model-error flags change
+// the plant, never the law's model (docs/engines.md). Exit status: 0 done, 1 a run stopped on a fault
 // (diverged; not in a study, where faults are a result), 2 bad flags or values.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   std::string csv_dir;
   bool summary = false;
   tools::ScenarioFlags flags;
+  engine::EngineFlags plant;
   app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc|all")
       ->capture_default_str();
   app.add_option("--arm", arm_name, "planar3 (the paper's 3R) | panda | iiwa14")
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
                  "position (tool point) | pose (position and orientation; spatial arms)")
       ->capture_default_str();
   flags.add_to(app);
+  plant.add_to(app);
   app.add_option("--csv", csv_dir, "write DIR/<method>.csv");
   app.add_flag("--summary", summary, "print the summary table on stdout");
   bool study = false;
@@ -105,6 +108,12 @@ int main(int argc, char** argv) {
     }
   }
   if (study) {
+    if (plant.changes_plant()) {
+      std::fprintf(stderr,
+                   "minorctl-sim: error: --study runs the project's own engine with the nominal "
+                   "model: --engine and the model-error flags do not apply\n");
+      return 2;
+    }
     if (!csv_dir.empty())
       request.csv_path = (std::filesystem::path(csv_dir) / "study.csv").string();
     switch (choice.kind) {
@@ -114,11 +123,11 @@ int main(int argc, char** argv) {
     }
   }
   switch (choice.kind) {
-    case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, methods, csv_dir, summary);
+    case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, plant, methods, csv_dir, summary);
     case tools::ArmKind::kSerial7Position:
-      return sim::run_serial7<3>(arm_name, flags, methods, csv_dir, summary);
+      return sim::run_serial7<3>(arm_name, flags, plant, methods, csv_dir, summary);
     case tools::ArmKind::kSerial7Pose:
-      return sim::run_serial7<6>(arm_name, flags, methods, csv_dir, summary);
+      return sim::run_serial7<6>(arm_name, flags, plant, methods, csv_dir, summary);
   }
   return 2;
 }

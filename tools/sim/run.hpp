@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "minorctl/arms/compiled_arms.hpp"
+#include "minorctl/engine/engine_flags.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/models/scenarios.hpp"
 #include "minorctl/tools/arm_choice.hpp"
@@ -28,17 +29,28 @@ struct RunResult {
   Vec<double, Arm::kJoints> max_q_rad = Vec<double, Arm::kJoints>::Constant(-INFINITY);
   Vec<double, Arm::kJoints> max_abs_dq_radps = Vec<double, Arm::kJoints>::Zero();
   double min_task_scale = 1;  // the limit stage's smallest s (1: the task was always met whole)
+  bool diverged = false;      // the plant's arm diverged (the run stopped there)
 };
 
+// One law against `plant`, an engine at the scenario's start (engine::make_engine); the law keeps
+// the scenario's nominal model whatever the plant's is.
 template <ArmModel Arm>
-RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
+RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method,
+                       engine::PlantEngine<Arm::kJoints>& plant, std::FILE* csv) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   RunResult<Arm> res;
   res.summary.mask = sc.arm.minor_mask();
   if (csv) std::fprintf(csv, "%s\n", tools::csv_header<N, M>().c_str());
   typename Arm::Data d;
-  simulate(sc, method, [&](const Sample<Arm>& s) {
+  const auto step_plant = [&](JointState<Arm>& state, const typename Arm::JointVector& torque_Nm) {
+    res.diverged = !plant.step(torque_Nm, 0, sc.law.period_s);
+    res.summary.stopped = res.summary.stopped || res.diverged;  // the table must not say ok
+    state.q_rad = plant.q_rad();
+    state.dq_radps = plant.dq_radps();
+    return !res.diverged;
+  };
+  simulate_with(sc, method, step_plant, [&](const Sample<Arm>& s) {
     const tools::RunRow<N, M> row =
         make_row(sc.arm, d, s.t_s, s.state.q_rad, s.state.dq_radps, s.output.torque_Nm,
                  s.input.target.position_m, s.output.status);
@@ -48,9 +60,9 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
     res.max_abs_dq_radps = res.max_abs_dq_radps.cwiseMax(row.dq_radps.cwiseAbs());
     res.min_task_scale = std::min(res.min_task_scale, static_cast<double>(s.output.task_scale));
     if (csv) std::fprintf(csv, "%s\n", tools::csv_row(row).c_str());
+    res.fault_t_s = s.t_s;
     if (is_fault(s.output.status)) {
       res.faulted = true;
-      res.fault_t_s = s.t_s;
       res.fault_status = s.output.status;
     }
     return true;
@@ -58,14 +70,36 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
   return res;
 }
 
+// The same against the project's own engine with the nominal model (the study's runs).
+template <ArmModel Arm>
+RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
+  JointState<Arm> start;
+  start.q_rad = sc.q0_rad;
+  start.dq_radps = sc.dq0_radps;
+  engine::OwnEngine<Arm> plant(sc.arm, start, {});
+  return run_one(sc, method, plant, csv);
+}
+
 // Runs every method on one arm's scenario; prints the summary; the exit status.
 template <ArmModel Arm>
-int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
+int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
+            const engine::EngineFlags& plant_flags, const std::vector<Method>& methods,
             const std::string& csv_dir, bool summary, const char* arm_name) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   std::string error;
   if (!flags.build(sc, error)) {
+    std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
+    return 2;
+  }
+  // The plant of every run: the scenario's arm and start, the flags' engine and model error.
+  JointState<Arm> start;
+  start.q_rad = sc.q0_rad;
+  start.dq_radps = sc.dq0_radps;
+  const auto make_plant = [&](std::string& why) {
+    return engine::make_engine(plant_flags, arm_name, sc.arm, start, sc.law.period_s, why);
+  };
+  if (!make_plant(error)) {  // checked before any run or file
     std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
     return 2;
   }
@@ -100,9 +134,16 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags, const std::vect
         return 2;
       }
     }
-    const RunResult<Arm> r = run_one(sc, m, csv);
+    const auto plant = make_plant(error);
+    const RunResult<Arm> r = run_one(sc, m, *plant, csv);
     if (csv) std::fclose(csv);
-    if (r.faulted) {
+    if (r.diverged) {
+      std::fprintf(stderr,
+                   "minorctl-sim: %s: stopped at t = %.3f s: the plant's arm diverged (%s engine); "
+                   "%d samples written\n",
+                   to_string(m), r.fault_t_s, plant->name(), r.summary.samples);
+      exit_status = 1;
+    } else if (r.faulted) {
       std::fprintf(
           stderr,
           "minorctl-sim: %s: stopped at t = %.3f s: %s (the torque diverged); %d samples written\n",
@@ -148,20 +189,23 @@ struct StudyRequest;  // study.hpp: --study and its flags
 // translation unit per task dimension (run_serial7_m3.cpp: M = 3 position, run_serial7_m6.cpp:
 // M = 6 pose) instantiates the templates of run_serial7.hpp once for both, `arm` choosing the
 // scenario ("panda" or "iiwa14").
-int run_planar3(const tools::ScenarioFlags& flags, const std::vector<Method>& methods,
-                const std::string& csv_dir, bool summary);
+int run_planar3(const tools::ScenarioFlags& flags, const engine::EngineFlags& plant,
+                const std::vector<Method>& methods, const std::string& csv_dir, bool summary);
 template <int M>
 int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
-                const std::vector<Method>& methods, const std::string& csv_dir, bool summary);
+                const engine::EngineFlags& plant, const std::vector<Method>& methods,
+                const std::string& csv_dir, bool summary);
 // minorctl-sim --study on each arm type (study.hpp).
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
 template <int M>
 int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
                   const StudyRequest& request);
 extern template int run_serial7<3>(const std::string&, const tools::ScenarioFlags&,
-                                   const std::vector<Method>&, const std::string&, bool);
+                                   const engine::EngineFlags&, const std::vector<Method>&,
+                                   const std::string&, bool);
 extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&,
-                                   const std::vector<Method>&, const std::string&, bool);
+                                   const engine::EngineFlags&, const std::vector<Method>&,
+                                   const std::string&, bool);
 extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&,
                                      const StudyRequest&);
 extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&,

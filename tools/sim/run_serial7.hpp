@@ -8,8 +8,10 @@ namespace minorctl::sim {
 
 template <int M>
 int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
-                const std::vector<Method>& methods, const std::string& csv_dir, bool summary) {
-  return run_all(tools::serial7_scenario<M>(arm), flags, methods, csv_dir, summary, arm.c_str());
+                const engine::EngineFlags& plant, const std::vector<Method>& methods,
+                const std::string& csv_dir, bool summary) {
+  return run_all(tools::serial7_scenario<M>(arm), flags, plant, methods, csv_dir, summary,
+                 arm.c_str());
 }
 
 template <int M>

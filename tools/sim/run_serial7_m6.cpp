@@ -4,7 +4,8 @@
 namespace minorctl::sim {
 
 template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&,
-                            const std::vector<Method>&, const std::string&, bool);
+                            const engine::EngineFlags&, const std::vector<Method>&,
+                            const std::string&, bool);
 template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 
 }  // namespace minorctl::sim

@@ -28,17 +28,19 @@ using Serial7Pose = SerialArm<7, 6, double>;      // ... and its orientation
 
 // The templates compiled per arm type, written once for the declarations below and the
 // definitions in lib/arms/ (EXTERN is `extern` or empty).
-#define MINORCTL_ARM_LAWS(EXTERN, Arm)                                               \
-  EXTERN template class ::minorctl::ProposedStep<Arm>;                               \
-  EXTERN template struct ::minorctl::KhatibStep<Arm>;                                \
-  EXTERN template struct ::minorctl::HollerbachSuhStep<Arm>;                         \
-  EXTERN template struct ::minorctl::RdcStep<Arm>;                                   \
-  EXTERN template typename Arm::JointVector minorctl::forward_dynamics<Arm>(         \
-      const Arm&, typename Arm::Data&, const typename Arm::JointVector&,             \
-      const typename Arm::JointVector&, const typename Arm::JointVector&, unsigned); \
-  EXTERN template ::minorctl::JointState<Arm> minorctl::rk4_step<Arm>(               \
-      const Arm&, typename Arm::Data&, ::minorctl::JointState<Arm>,                  \
-      const typename Arm::JointVector&, typename Arm::Scalar, unsigned)
+#define MINORCTL_ARM_LAWS(EXTERN, Arm)                                              \
+  EXTERN template class ::minorctl::ProposedStep<Arm>;                              \
+  EXTERN template struct ::minorctl::KhatibStep<Arm>;                               \
+  EXTERN template struct ::minorctl::HollerbachSuhStep<Arm>;                        \
+  EXTERN template struct ::minorctl::RdcStep<Arm>;                                  \
+  EXTERN template typename Arm::JointVector minorctl::forward_dynamics<Arm>(        \
+      const Arm&, typename Arm::Data&, const typename Arm::JointVector&,            \
+      const typename Arm::JointVector&, const typename Arm::JointVector&, unsigned, \
+      const ::minorctl::JointTerms<Arm>*);                                          \
+  EXTERN template ::minorctl::JointState<Arm> minorctl::rk4_step<Arm>(              \
+      const Arm&, typename Arm::Data&, ::minorctl::JointState<Arm>,                 \
+      const typename Arm::JointVector&, typename Arm::Scalar, unsigned,             \
+      const ::minorctl::JointTerms<Arm>*)
 // A run's row (in the arm's scalar: double for these).
 #define MINORCTL_ARM_ROW(EXTERN, Arm)                                                      \
   EXTERN template ::minorctl::RunRow<Arm::kJoints, Arm::kTaskDim> minorctl::make_row<Arm>( \

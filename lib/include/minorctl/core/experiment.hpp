@@ -57,16 +57,16 @@ struct Sample {
   StepOutput<typename Arm::Scalar, Arm::kJoints> output{};
 };
 
-// Runs one law over the scenario: at each sample the law sees the plant state, its torque is held
-// over the sample by RK4. sink(const Sample<Arm>&) is called for every sample and may return false
-// to stop. The loop stops at the first fault status (the sink sees that sample). Returns the worst
-// status met.
-template <ArmModel Arm, typename Sink>
-StepStatus simulate(const Scenario<Arm>& sc, Method method, Sink&& sink) {
+// Runs one law over the scenario against a plant: at each sample the law sees the state the plant
+// reports, and plant(state, torque) advances it one sample under that torque, held (false: the
+// plant diverged; the loop stops). sink(const Sample<Arm>&) is called for every sample and may
+// return false to stop. The loop stops at the first fault status (the sink sees that sample).
+// Returns the worst status met.
+template <ArmModel Arm, typename Plant, typename Sink>
+StepStatus simulate_with(const Scenario<Arm>& sc, Method method, Plant&& plant, Sink&& sink) {
   using Scalar = typename Arm::Scalar;
   AnyLaw<Arm> law(method, sc.arm, sc.law);
   const StraightLineTrajectory<Scalar, Arm::kTaskDim> path = sc.path();
-  typename Arm::Data plant;
   Sample<Arm> s;
   s.state.q_rad = sc.q0_rad;
   s.state.dq_radps = sc.dq0_radps;
@@ -82,9 +82,22 @@ StepStatus simulate(const Scenario<Arm>& sc, Method method, Sink&& sink) {
     worst_status = worst(worst_status, st);
     if (!sink(static_cast<const Sample<Arm>&>(s))) break;
     if (is_fault(st)) break;
-    s.state = rk4_step(sc.arm, plant, s.state, s.output.torque_Nm, sc.law.period_s);
+    if (!plant(s.state, static_cast<const typename Arm::JointVector&>(s.output.torque_Nm))) break;
   }
   return worst_status;
+}
+
+// The same against the scenario's own arm, integrated by RK4 (the project's plant).
+template <ArmModel Arm, typename Sink>
+StepStatus simulate(const Scenario<Arm>& sc, Method method, Sink&& sink) {
+  typename Arm::Data plant;
+  return simulate_with(
+      sc, method,
+      [&](JointState<Arm>& state, const typename Arm::JointVector& torque_Nm) {
+        state = rk4_step(sc.arm, plant, state, torque_Nm, sc.law.period_s);
+        return true;
+      },
+      static_cast<Sink&&>(sink));
 }
 
 }  // namespace minorctl

@@ -9,7 +9,9 @@
 
 namespace minorctl::plant {
 
-template <typename Arm>
+// kJointTerms: the plant adds armature and friction (set_joint_terms; a host plant whose model is
+// wrong on purpose, tools/engine). Off, the image's plant compiles without them.
+template <typename Arm, bool kJointTerms = false>
 class ArmPlant {
  public:
   using Scalar = typename Arm::Scalar;
@@ -23,10 +25,18 @@ class ArmPlant {
   std::uint64_t steps() const { return steps_; }
   std::uint32_t divergences() const { return divergences_; }
 
+  // Armature and friction the model leaves out (core/rk4.hpp); none until set.
+  void set_joint_terms(const JointTerms<Arm>& terms)
+    requires kJointTerms
+  {
+    terms_ = terms;
+  }
+
   // One period; braked_mask bit j: joint j's brake holds it.
   bool step(const JointVector& torque_Nm, unsigned braked_mask, Scalar period_s) {
     ++steps_;
-    const JointState<Arm> next = rk4_step(arm_, data_, state_, torque_Nm, period_s, braked_mask);
+    const JointState<Arm> next = rk4_step(arm_, data_, state_, torque_Nm, period_s, braked_mask,
+                                          kJointTerms ? &terms_ : nullptr);
     if (next.q_rad.allFinite() && next.dq_radps.allFinite()) {
       state_ = next;
       return true;
@@ -40,6 +50,7 @@ class ArmPlant {
   const Arm& arm_;             // the model, shared: the caller keeps it
   typename Arm::Data data_{};  // the integrator's workspace
   JointState<Arm> state_;
+  JointTerms<Arm> terms_{};  // zero: the model's own dynamics
   std::uint64_t steps_ = 0;
   std::uint32_t divergences_ = 0;
 };

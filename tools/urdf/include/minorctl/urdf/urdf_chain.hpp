@@ -49,6 +49,12 @@ struct FlatChain {
 // URDF, unknown link, tip not below base, a joint minorctl cannot model).
 bool read_urdf_chain(const std::string& path, const std::string& base, const std::string& tip,
                      FlatChain& out, std::string& error);
+// The same from the URDF's text; label names it in messages.
+bool read_urdf_chain_text(const std::string& text, const std::string& label,
+                          const std::string& base, const std::string& tip, FlatChain& out,
+                          std::string& error);
+// The file's text; false with a message when it is missing or unreadable.
+bool read_urdf_text(const std::string& path, std::string& text, std::string& error);
 
 // The chain as the library's constexpr description (the caller checks joints.size() == N).
 template <int N>
