@@ -26,11 +26,7 @@ class ArmPlant {
   std::uint32_t divergences() const { return divergences_; }
 
   // Armature and friction the model leaves out (core/rk4.hpp); none until set.
-  void set_joint_terms(const JointTerms<Arm>& terms)
-    requires kJointTerms
-  {
-    terms_ = terms;
-  }
+  void set_joint_terms(const JointTerms<Arm>& terms) requires kJointTerms { terms_ = terms; }
 
   // One period; braked_mask bit j: joint j's brake holds it.
   bool step(const JointVector& torque_Nm, unsigned braked_mask, Scalar period_s) {
