@@ -289,7 +289,7 @@ def ctrl_counter(out, name):
 
 
 # ---------------------------------------------------------------------------------------------
-def compare_with_bound(sim, ctrl, bound, model, n, cols, method, dt):
+def compare_with_bound(sim, ctrl, bound, model, n, cols, method, dt, same_plant=True):
     """Sample by sample: |ctrl - sim| <= B_i = 2 * (running max of the ensemble envelope), and the
     run equals the bus-rounding model. For the baselines only over the prefix where that bound is
     below 2 % of the running peak |tau| (beyond it they are chaotic: the ensemble itself spreads as
@@ -327,6 +327,11 @@ def compare_with_bound(sim, ctrl, bound, model, n, cols, method, dt):
     else:
         check(prefix >= 5, "%s: at least 5 samples before the loop turns chaotic (got %d)" % (method, prefix))
     check(all(worst[k][0] <= 1.0 for k in cols), "%s: |hil - sim| <= bound at every compared sample" % method)
+    if not same_plant:
+        # Another engine (MuJoCo) agrees with the model's to ~1e-12, not to the bit: a rounding to the
+        # bus's increments can go the other way, so only the bound above applies.
+        print("info: %s: against the bus-rounding model (the own engine) max rel diff %.2g" % (method, max_model))
+        return
     check(max_model <= 1e-6, "%s: the run equals the bus-rounding model over the compared samples (max rel diff %.2g)"
           % (method, max_model))
 
@@ -1459,7 +1464,7 @@ def case_spatial(h, spec, plant_extra=()):
     check(len(ctrl) == n + hold, "ctrl CSV has the trajectory's %d samples plus %d of hold (got %d)" % (n, hold, len(ctrl)))
     n = min(n, len(ctrl))
     cols = ["%s%d" % (c, j) for c in ("q", "dq", "tau") for j in range(1, 8)]
-    compare_with_bound(sim, ctrl, bound, model, n, cols, "proposed", dt)
+    compare_with_bound(sim, ctrl, bound, model, n, cols, "proposed", dt, same_plant=not plant_extra)
     err_c = max(float(r["task_err"]) for r in ctrl[:n])
     err_s = max(float(r["task_err"]) for r in sim)
     print("info: %s over %s, %d buses, %g Hz: largest task error hil %.6f m, sim %.6f m; lockstep wall time %.1f s"
