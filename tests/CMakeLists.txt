@@ -26,7 +26,7 @@ endfunction()
 add_library(minorctl_test_support INTERFACE)
 target_include_directories(minorctl_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(area support core can canopen bus odrive mit plant engine supervision socketcan hil target zynqmp fuzz tools)
+foreach(area support core can canopen bus odrive mit plant engine supervision socketcan hil target zynqmp fuzz tools urdf)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -10,7 +10,7 @@ endif()
 # The effect of the frames' quantisation on the closed loop, measured on the simulator.
 find_package(CLI11 REQUIRED)
 add_executable(hil-quantisation-bound quantisation_bound.cpp)
-target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl::arms minorctl_tools_common minorctl_policy CLI11::CLI11)
+target_link_libraries(hil-quantisation-bound PRIVATE minorctl::core minorctl::arms minorctl_tools_common minorctl_urdf_arm minorctl_policy CLI11::CLI11)
 # -O1 and line tables, as minorctl-sim: three arm types' laws at -O2 triple the compile time, and
 # -O1 computes the same IEEE arithmetic (the Panda's 819-run ensemble takes seconds either way).
 target_compile_options(hil-quantisation-bound PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-g1 -O1>)
@@ -83,6 +83,15 @@ if(MINORCTL_CTRL_SPATIAL)
   # A task that leaves joint 6's range without the limit stage: with it, exit 0 and every bound
   # held; with --limits off the supervisor stops it (exit 3) on the joint position.
   hil_case(HilSpatial_panda_cia402_LimitsKeepTheRangeTheTaskLeaves spatial-limits panda:cia402:2:500)
+  # A 7-joint arm this project does not ship (tests/urdf/arm7.urdf), run by every program with
+  # --urdf --base --tip --q0 --accel, no code written: the spatial case's checks, on the own engine
+  # and with MuJoCo loading the same URDF in the plant.
+  if(TARGET minorctl_urdf)
+    hil_case(HilUrdfArm_arm7_cia402_500Hz_MatchesSimulator spatial arm7:cia402:1:500)
+    if(MINORCTL_HAVE_MUJOCO)
+      hil_case(HilUrdfArm_arm7_cia402_MujocoPlantMatchesSimulator spatial-mujoco-nominal arm7:cia402:1:500)
+    endif()
+  endif()
   # The plant's arm in MuJoCo: matches the simulator with the nominal model; with an unmodelled
   # 1 kg payload the run tracks within the bounds, or stops on the (tightened) task-error bound.
   if(MINORCTL_HAVE_MUJOCO)

@@ -42,7 +42,8 @@ Cases (docs/hil.md explains each and what it checks):
                      WHAT is lockstep (every column of the run equals the one-bus run, bit for
                      bit; each bus carries only its own joints' frames; the summary has a line per
                      bus) or plant-killed (the safe stop names the bus and reaches both buses)
-  spatial A:P:B:R    the 7-joint arm A (panda, iiwa14), tool-point task, over protocol P on B buses
+  spatial A:P:B:R    the 7-joint arm A (panda, iiwa14, or arm7: tests/urdf/arm7.urdf through --urdf in
+                     every program), tool-point task, over protocol P on B buses
                      (the bus, vcan5, vcan6, vcan7; the joints split in order) at R Hz in lockstep:
                      every sample within the quantisation bound of minorctl-sim, equal to the
                      bus-rounding model, every supervision bound held (the model's joint limits
@@ -51,6 +52,8 @@ Cases (docs/hil.md explains each and what it checks):
                      1 kg payload the controller does not know: the default bounds hold (exit 0,
                      every bound held) and a task-error bound of half the offline error is crossed
                      (exit 3, the stop and the summary name it)
+  spatial-mujoco-nominal A:P:B:R  the spatial case with the plant's arm in MuJoCo (for arm7: MuJoCo
+                     loading the user's URDF)
 
   firmware WHAT      the Cortex-R5F CAN master (--firmware IMAGE, run by --zynqmp-run under QEMU's ZCU102
                      with CAN0 bridged to the bus) against minorctl-plant --lockstep: WHAT is
@@ -1380,7 +1383,21 @@ def case_twobus(h, spec):
 MORE_IFACES = ["vcan5", "vcan6", "vcan7"]  # buses 1..3 (bus 0 is the closed-loop bus)
 # The torque quantum of CiA 402 is a per-mille of the rated torque (0x6076): the drives of the
 # Panda's joints are rated at their joints' limits (87 N m j1-j4, 12 N m j5-j7).
-SPATIAL_RATED_TORQUE = {"panda": "87,87,87,87,12,12,12", "iiwa14": "320,320,176,176,110,40,40"}
+SPATIAL_RATED_TORQUE = {"panda": "87,87,87,87,12,12,12", "iiwa14": "320,320,176,176,110,40,40",
+                        "arm7": "39,39,39,39,9,9,9"}
+# The spatial cases' arm7: tests/urdf/arm7.urdf, a 7-joint arm this project does not ship, run with
+# --urdf by every program, no code written; its start and line from tools/scripts/choose-start.py
+# --urdf (seed 1), as the shipped arms' default scenarios were chosen.
+URDF_ARM7 = ["--urdf", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "urdf", "arm7.urdf"),
+             "--base", "world", "--tip", "tool_frame", "--q0", "-82.403,9.431,51.165,37.231,-31.576,-10.921,2.126"]
+URDF_ARM7_LINE = ["--accel", "0.03162,-0.17503,-0.13322"]
+
+
+def spatial_arm_flags(arm):
+    """(the simulator's and controller's flags for the arm's position task, the plant's)."""
+    if arm == "arm7":
+        return URDF_ARM7 + URDF_ARM7_LINE + ["--task", "position"], URDF_ARM7
+    return ["--arm", arm, "--task", "position"], ["--arm", arm]
 # The planar cases' flags, but the MIT motors with the AK80-9's own ranges (the Panda needs 14 N m).
 SPATIAL_PROTOCOL = {**PROTOCOL_FLAGS, "mit": ["--protocol", "mit", "--mit-preset", "ak80-9"]}
 AK80_9_RANGES = "12.5,50,18"
@@ -1417,7 +1434,7 @@ def case_spatial(h, spec, plant_extra=()):
     arm, proto, buses, rate, ifaces, flags, rated = setup
     a = h.a
     dt = 1.0 / rate
-    arm_flags = ["--arm", arm, "--task", "position"]
+    arm_flags, plant_arm = spatial_arm_flags(arm)
     sim_dir = h.path("sim")
     subprocess.run([a.sim] + arm_flags + ["--method", "proposed", "--dt", repr(dt), "--csv", sim_dir], check=True,
                    stdout=subprocess.DEVNULL)
@@ -1427,7 +1444,7 @@ def case_spatial(h, spec, plant_extra=()):
     subprocess.run([a.bound] + arm_flags + ["--method", "proposed", "--out", h.path("bound.csv"), "--model", h.path("model.csv")]
                    + bound_flags, check=True)
     taps = [Bus(i) for i in ifaces]
-    h.start_plant("--lockstep", "--arm", arm, "--period", repr(dt), *rated, *flags, *plant_extra, log="plant.csv")
+    h.start_plant("--lockstep", *plant_arm, "--period", repr(dt), *rated, *flags, *plant_extra, log="plant.csv")
     rc, out, err, wall = h.run_ctrl("--lockstep", *arm_flags, "--method", "proposed", "--rate", repr(rate), "--csv", h.path("ctrl.csv"),
                                     *flags, timeout_s=600)
     prc, perr, _ = h.stop_plant()
@@ -1758,6 +1775,7 @@ def main():
              "spatial": lambda: case_spatial(h, a.arg),
              "spatial-limits": lambda: case_spatial_limits(h, a.arg),
              "spatial-mujoco": lambda: case_spatial_mujoco(h, a.arg),
+             "spatial-mujoco-nominal": lambda: case_spatial(h, a.arg, plant_extra=("--engine", "mujoco")),
              "firmware": lambda: case_firmware(h, a.arg)}
     if a.case not in cases:
         print("unknown case " + a.case)

@@ -3,7 +3,8 @@
 // quantisation bound").
 //
 // The arm and its scenario are minorctl-sim's (tools/arm_choice.hpp): --arm planar3 (the paper's
-// 3R arm, the default), panda or iiwa14 (7 joints, --task position or pose). N below is the arm's
+// 3R arm, the default), panda or iiwa14 (7 joints, --task position or pose), or a 7-joint arm from
+// a URDF (--urdf FILE --base LINK --tip LINK, with --q0 and --accel). N below is the arm's
 // number of joints.
 //
 // The lockstep loop differs from minorctl-sim in three ways only:
@@ -58,6 +59,7 @@
 #include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/command_line.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
+#include "minorctl/urdf/read_arm.hpp"
 
 namespace {
 
@@ -489,6 +491,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--task", choice.task, "position|pose (pose: spatial arms only)")
       ->capture_default_str();
+  app.add_option("--urdf", choice.urdf, "a 7-joint arm from this URDF instead of --arm");
+  app.add_option("--base", choice.base, "with --urdf: the chain's base link");
+  app.add_option("--tip", choice.tip, "with --urdf: the chain's tip link");
   app.add_option("--method", o.method_name, "proposed|khatib|hollerbach-suh|rdc")
       ->capture_default_str();
   app.add_option("--out", o.out_path, "CSV of the envelope")->required();
@@ -515,15 +520,16 @@ int main(int argc, char** argv) {
   o.flags.add_to(app);
   if (const auto status = tools::parse_command_line(app, argc, argv, "hil-quantisation-bound"))
     return *status;
+  choice.arm_given = app.count("--arm") > 0;
   std::string error;
-  if (!choice.build(error)) {
+  if (!choice.build(error) || !tools::read_urdf_arm(choice, error)) {
     std::fprintf(stderr, "hil-quantisation-bound: error: %s\n", error.c_str());
     return 2;
   }
   switch (choice.kind) {
     case tools::ArmKind::kPlanar3: return bound(paper_scenario<double>(), o);
-    case tools::ArmKind::kSerial7Position: return bound(tools::serial7_scenario<3>(choice.arm), o);
-    case tools::ArmKind::kSerial7Pose: return bound(tools::serial7_scenario<6>(choice.arm), o);
+    case tools::ArmKind::kSerial7Position: return bound(tools::serial7_scenario<3>(choice), o);
+    case tools::ArmKind::kSerial7Pose: return bound(tools::serial7_scenario<6>(choice), o);
   }
   return 2;
 }

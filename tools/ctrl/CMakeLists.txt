@@ -13,5 +13,5 @@ if(MINORCTL_CTRL_SPATIAL)
   set_source_files_properties(run_serial7_m3.cpp run_serial7_m6.cpp PROPERTIES COMPILE_OPTIONS
     "$<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:RelWithDebInfo,Debug>>:-g1>")
 endif()
-target_link_libraries(minorctl-ctrl PRIVATE minorctl::core minorctl::arms::planar3 minorctl::socketcan minorctl_tools_common minorctl_policy CLI11::CLI11)
+target_link_libraries(minorctl-ctrl PRIVATE minorctl::core minorctl::arms::planar3 minorctl::socketcan minorctl_tools_common minorctl_urdf_arm minorctl_policy CLI11::CLI11)
 install(TARGETS minorctl-ctrl)

@@ -1,6 +1,7 @@
 // minorctl-ctrl: the controller of an arm (--arm planar3|panda|iiwa14, --task position|pose: the
 // scenario of tools/arm_choice.hpp), over CiA 402, ODrive CAN Simple or MIT-mode drives
-// (--protocol), on one CAN bus or several (--iface vcan0,vcan1 --buses 0,0,1: one cycle serves
+// (--protocol; or --urdf FILE --base LINK --tip LINK, a 7-joint arm read at start, given --q0 and
+// --accel), on one CAN bus or several (--iface vcan0,vcan1 --buses 0,0,1: one cycle serves
 // every bus). bus::ControllerSequence runs it: bring-up (CiA 402: boot-up, SDO configuration, NMT
 // start), enabling while the controller holds the arm, then the chosen law at the control rate
 // (feedback in, law, torques out), hold, a ramp of the torque to zero, disable. Any fault gives
@@ -20,6 +21,7 @@
 #include <string>
 
 #include "minorctl/tools/command_line.hpp"
+#include "minorctl/urdf/read_arm.hpp"
 #include "run.hpp"
 
 int main(int argc, char** argv) {
@@ -46,6 +48,12 @@ int main(int argc, char** argv) {
   app.add_option("--task", o.arm.task,
                  "position (tool point) | pose (position and orientation; spatial arms)")
       ->capture_default_str();
+  app.add_option(
+      "--urdf", o.arm.urdf,
+      "a 7-joint arm from this URDF instead of --arm (with --base, --tip, --q0, --accel; "
+      "the plant's must match)");
+  app.add_option("--base", o.arm.base, "with --urdf: the chain's base link");
+  app.add_option("--tip", o.arm.tip, "with --urdf: the chain's tip link, its frame the tool");
   app.add_option("--method", method_name, "proposed|khatib|hollerbach-suh|rdc")
       ->capture_default_str();
   app.add_option("--rate", o.rate_hz, "control rate in Hz")
@@ -110,8 +118,9 @@ int main(int argc, char** argv) {
                  method_name.c_str());
     return 2;
   }
+  o.arm.arm_given = app.count("--arm") > 0;
   std::string error;
-  if (!o.arm.build(error)) {
+  if (!o.arm.build(error) || !tools::read_urdf_arm(o.arm, error)) {
     std::fprintf(stderr, "minorctl-ctrl: error: %s\n", error.c_str());
     return 2;
   }
@@ -124,9 +133,9 @@ int main(int argc, char** argv) {
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose:
       std::fprintf(stderr,
-                   "minorctl-ctrl: error: --arm %s: built without the spatial arms "
+                   "minorctl-ctrl: error: %s: built without the spatial arms "
                    "(MINORCTL_CTRL_SPATIAL=OFF)\n",
-                   o.arm.arm.c_str());
+                   o.arm.name().c_str());
       return 2;
 #endif
   }

@@ -601,7 +601,7 @@ int run_arm(CtrlOptions& o, Scenario<Arm> sc) {
 int run_planar3(CtrlOptions& o);
 template <int M>
 int run_serial7(CtrlOptions& o) {
-  return run_arm(o, tools::serial7_scenario<M>(o.arm.arm));
+  return run_arm(o, tools::serial7_scenario<M>(o.arm));
 }
 extern template int run_serial7<3>(CtrlOptions&);
 extern template int run_serial7<6>(CtrlOptions&);

@@ -6,6 +6,8 @@
 //                per joint; each starts at its default scenario's pose for --task position|pose
 //                (tools/arm_choice.hpp), with --gravity along -y (planar) or -z (spatial), as
 //                minorctl-ctrl's.
+//   --urdf FILE --base LINK --tip LINK : a 7-joint arm read from a URDF in place of --arm (the
+//                controller's same flags), started at --q0 (it has no default).
 //   --lockstep : simulated time advances one period per cycle. CiA 402: TPDO1 with the state at
 //                t_k at a SYNC, then wait for every operational node's RPDO1 (wall-clock
 //                timeout), then integrate; with several buses, once every bus had its SYNC and
@@ -46,6 +48,7 @@
 #include "minorctl/tools/cycle_timing.hpp"
 #include "minorctl/tools/drive_flags.hpp"
 #include "minorctl/tools/node_flags.hpp"
+#include "minorctl/urdf/read_arm.hpp"
 
 namespace {
 
@@ -622,6 +625,12 @@ int main(int argc, char** argv) {
   app.add_option("--task", task_name,
                  "position | pose: whose default start the arm takes (the controller's --task)")
       ->capture_default_str();
+  tools::ArmChoice choice;
+  app.add_option("--urdf", choice.urdf,
+                 "a 7-joint arm from this URDF instead of --arm (with --base, --tip and --q0; the "
+                 "controller's flags)");
+  app.add_option("--base", choice.base, "with --urdf: the chain's base link");
+  app.add_option("--tip", choice.tip, "with --urdf: the chain's tip link");
   drive_flags.add_to(app);
   engine_flags.add_to(app);
   app.add_flag("--lockstep", f.lockstep,
@@ -684,9 +693,11 @@ int main(int argc, char** argv) {
   // A file left by an earlier run must not pass for this one's readiness.
   if (!f.ready_path.empty()) std::remove(f.ready_path.c_str());
   // Every flag is checked here, before a socket opens.
-  tools::ArmChoice choice{arm_name, task_name};
+  choice.arm = arm_name;
+  choice.task = task_name;
+  choice.arm_given = app.count("--arm") > 0;
   std::string error;
-  if (!choice.build(error) ||
+  if (!choice.build(error) || !tools::read_urdf_arm(choice, error) ||
       !drive_flags.build(static_cast<std::size_t>(choice.joints()), error)) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
     return 2;
@@ -695,7 +706,11 @@ int main(int argc, char** argv) {
   if (!q0_deg.empty() && q0_deg.size() != joints) {
     std::fprintf(stderr,
                  "minorctl-plant: error: --q0: %zu angles needed (one per joint of %s), got %zu\n",
-                 joints, arm_name.c_str(), q0_deg.size());
+                 joints, choice.name().c_str(), q0_deg.size());
+    return 2;
+  }
+  if (choice.from_urdf() && q0_deg.empty()) {
+    std::fprintf(stderr, "minorctl-plant: error: the arm has no default start pose: give --q0\n");
     return 2;
   }
   for (double v : q0_deg) {
@@ -708,7 +723,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "minorctl-plant: error: --rated-torque: 1 value (every drive) or %zu (one per "
                  "joint of %s), got %zu\n",
-                 joints, arm_name.c_str(), f.rated_torque_Nm.size());
+                 joints, choice.name().c_str(), f.rated_torque_Nm.size());
     return 2;
   }
 
@@ -722,12 +737,14 @@ int main(int argc, char** argv) {
     case tools::ArmKind::kSerial7Position:
     case tools::ArmKind::kSerial7Pose: {
       // The dynamics do not depend on the task; the start does (models/scenarios.hpp).
-      Scenario<Serial7> scenario = tools::serial7_scenario<3>(arm_name);
+      Scenario<Serial7> scenario = tools::serial7_scenario<3>(choice);
       if (choice.kind == tools::ArmKind::kSerial7Pose)
-        scenario.q0_rad = tools::serial7_scenario<6>(arm_name).q0_rad;
+        scenario.q0_rad = tools::serial7_scenario<6>(choice).q0_rad;
       // Along -z of the base frame, as minorctl-ctrl's --gravity (tools/scenario_flags.hpp).
       scenario.arm.chain.gravity_mps2 = {0.0, 0.0, -gravity};
-      return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), arm_name,
+      if (choice.from_urdf())  // MuJoCo loads the same file (--engine mujoco)
+        engine_flags.urdf = {choice.urdf_text, choice.urdf, choice.base, choice.tip};
+      return run_plant(scenario.arm, initial_state<Serial7>(q0_deg, scenario.q0_rad), choice.name(),
                        drive_flags, engine_flags, f);
     }
   }

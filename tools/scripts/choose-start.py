@@ -5,8 +5,10 @@ watches the model's joint limits) lets the run through.
 
   choose-start.py --sim build/tools/sim/minorctl-sim --arm panda --task position [--tries 300] [--seed 1]
                   [--max-torque 14.4]
+  choose-start.py --sim ... --urdf arm.urdf --base LINK --tip LINK [--task position|pose]   (your arm)
 
-Each candidate: q0 uniform inside each joint's range less 15 % of it at both ends, a line
+Each candidate: q0 uniform inside each joint's range less 15 % of it at both ends (a continuous
+joint, which has no range: in [-pi, pi]), a line
 direction uniform on the sphere, the scenario's 0.5 m in 3 s (|a| = 4 L / T^2). It is kept when
 the proposed law, at 500 Hz and at 1 kHz, keeps every joint 0.1 rad inside its range, below 70 %
 of its speed limit and 50 % of its torque limit (and below --max-torque N m, for drives whose
@@ -24,8 +26,8 @@ import sys
 import tempfile
 
 
-def run(sim, arm, task, q0_deg, accel, dt, out):
-    r = subprocess.run([sim, "--arm", arm, "--task", task, "--method", "proposed", "--dt", repr(dt),
+def run(sim, arm_flags, q0_deg, accel, dt, out):
+    r = subprocess.run([sim] + arm_flags + ["--method", "proposed", "--dt", repr(dt),
                         "--q0", ",".join("%.6f" % v for v in q0_deg), "--accel", ",".join("%.9f" % a for a in accel),
                         "--csv", out], capture_output=True, text=True)
     if r.returncode != 0:
@@ -55,22 +57,32 @@ def main():
     ap.add_argument("--sim", required=True)
     ap.add_argument("--arm", default="panda")
     ap.add_argument("--task", default="position")
+    ap.add_argument("--urdf", help="a 7-joint arm from this URDF instead of --arm (with --base, --tip)")
+    ap.add_argument("--base")
+    ap.add_argument("--tip")
     ap.add_argument("--tries", type=int, default=300)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--max-torque", type=float, default=math.inf, help="N m, every joint")
     a = ap.parse_args()
     rng = random.Random(a.seed)
+    arm_flags = (["--urdf", a.urdf, "--base", a.base or "", "--tip", a.tip or ""] if a.urdf else ["--arm", a.arm]) \
+        + ["--task", a.task]
     length_m, duration_s = 0.5, 3.0
     amag = 4 * length_m / duration_s ** 2
     with tempfile.TemporaryDirectory() as tmp:
         # The limits, from a run of the default scenario.
-        first = run(a.sim, a.arm, a.task, [0] * 7, [0, 0, 0], 0.002, tmp)
+        first = run(a.sim, arm_flags, [0] * 7, [0, 0, 0], 0.002, tmp)
+        if first is None:
+            print("minorctl-sim does not run %s" % " ".join(arm_flags))
+            return 2
         lim = list(csv.DictReader(open(os.path.join(tmp, "limits.csv"))))
         del first
         for k in range(a.tries):
             q0 = []
             for l in lim:
                 lo, hi = float(l["q_min"]), float(l["q_max"])
+                if math.isinf(hi - lo):
+                    lo, hi = -math.pi, math.pi
                 w = 0.15 * (hi - lo)
                 q0.append(math.degrees(rng.uniform(lo + w, hi - w)))
             d = [rng.gauss(0, 1) for _ in range(3)]
@@ -79,7 +91,7 @@ def main():
             ok = True
             report = []
             for dt in (0.002, 0.001):
-                r = run(a.sim, a.arm, a.task, q0, accel, dt, tmp)
+                r = run(a.sim, arm_flags, q0, accel, dt, tmp)
                 if r is None:
                     ok = False
                     break

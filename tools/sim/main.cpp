@@ -1,6 +1,7 @@
 // minorctl-sim: runs the control laws against the simulated arm offline and writes the results.
 // Defaults reproduce the paper's experiment (Sec. 4); --arm panda|iiwa14 with --task position|pose
-// runs the spatial arms' default scenarios (models/scenarios.hpp); --study runs the laws over a
+// runs the spatial arms' default scenarios (models/scenarios.hpp); --urdf FILE --base LINK --tip LINK
+// runs a 7-joint arm read from a URDF instead (with --q0 and --accel); --study runs the laws over a
 // seeded ensemble of tasks instead (study.hpp). --engine mujoco and the model-error flags change
 // the plant, never the law's model (docs/engines.md). Exit status: 0 done, 1 a run stopped on a fault
 // (diverged; not in a study, where faults are a result), 2 bad flags or values.
@@ -14,6 +15,7 @@
 
 #include "minorctl/tools/arm_choice.hpp"
 #include "minorctl/tools/command_line.hpp"
+#include "minorctl/urdf/read_arm.hpp"
 #include "study.hpp"
 
 int main(int argc, char** argv) {
@@ -35,6 +37,12 @@ int main(int argc, char** argv) {
   app.add_option("--task", task_name,
                  "position (tool point) | pose (position and orientation; spatial arms)")
       ->capture_default_str();
+  tools::ArmChoice choice;
+  app.add_option(
+      "--urdf", choice.urdf,
+      "a 7-joint arm from this URDF instead of --arm (with --base, --tip, --q0, --accel)");
+  app.add_option("--base", choice.base, "with --urdf: the chain's base link");
+  app.add_option("--tip", choice.tip, "with --urdf: the chain's tip link, its frame the tool");
   flags.add_to(app);
   plant.add_to(app);
   app.add_option("--csv", csv_dir, "write DIR/<method>.csv");
@@ -92,9 +100,11 @@ int main(int argc, char** argv) {
     }
     methods.push_back(m);
   }
-  tools::ArmChoice choice{arm_name, task_name};
+  choice.arm = arm_name;
+  choice.task = task_name;
+  choice.arm_given = app.count("--arm") > 0;
   std::string error;
-  if (!choice.build(error)) {
+  if (!choice.build(error) || !tools::read_urdf_arm(choice, error)) {
     std::fprintf(stderr, "minorctl-sim: error: %s\n", error.c_str());
     return 2;
   }
@@ -106,6 +116,15 @@ int main(int argc, char** argv) {
                    ec.message().c_str());
       return 2;
     }
+  }
+  if (choice.from_urdf()) {
+    if (study) {
+      std::fprintf(stderr,
+                   "minorctl-sim: error: --study draws its tasks for the shipped arms "
+                   "(--arm): not with --urdf\n");
+      return 2;
+    }
+    plant.urdf = {choice.urdf_text, choice.urdf, choice.base, choice.tip};  // for --engine mujoco
   }
   if (study) {
     if (plant.changes_plant()) {
@@ -125,9 +144,9 @@ int main(int argc, char** argv) {
   switch (choice.kind) {
     case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, plant, methods, csv_dir, summary);
     case tools::ArmKind::kSerial7Position:
-      return sim::run_serial7<3>(arm_name, flags, plant, methods, csv_dir, summary);
+      return sim::run_serial7<3>(choice, flags, plant, methods, csv_dir, summary);
     case tools::ArmKind::kSerial7Pose:
-      return sim::run_serial7<6>(arm_name, flags, plant, methods, csv_dir, summary);
+      return sim::run_serial7<6>(choice, flags, plant, methods, csv_dir, summary);
   }
   return 2;
 }

@@ -188,11 +188,11 @@ struct StudyRequest;  // study.hpp: --study and its flags
 // The entry points, one per arm type. The Panda and the iiwa 14 are both SerialArm<7, M>: one
 // translation unit per task dimension (run_serial7_m3.cpp: M = 3 position, run_serial7_m6.cpp:
 // M = 6 pose) instantiates the templates of run_serial7.hpp once for both, `arm` choosing the
-// scenario ("panda" or "iiwa14").
+// scenario (--arm panda or iiwa14, or a --urdf arm).
 int run_planar3(const tools::ScenarioFlags& flags, const engine::EngineFlags& plant,
                 const std::vector<Method>& methods, const std::string& csv_dir, bool summary);
 template <int M>
-int run_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
+int run_serial7(const tools::ArmChoice& arm, const tools::ScenarioFlags& flags,
                 const engine::EngineFlags& plant, const std::vector<Method>& methods,
                 const std::string& csv_dir, bool summary);
 // minorctl-sim --study on each arm type (study.hpp).
@@ -200,10 +200,10 @@ int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request
 template <int M>
 int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
                   const StudyRequest& request);
-extern template int run_serial7<3>(const std::string&, const tools::ScenarioFlags&,
+extern template int run_serial7<3>(const tools::ArmChoice&, const tools::ScenarioFlags&,
                                    const engine::EngineFlags&, const std::vector<Method>&,
                                    const std::string&, bool);
-extern template int run_serial7<6>(const std::string&, const tools::ScenarioFlags&,
+extern template int run_serial7<6>(const tools::ArmChoice&, const tools::ScenarioFlags&,
                                    const engine::EngineFlags&, const std::vector<Method>&,
                                    const std::string&, bool);
 extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&,

@@ -2,6 +2,7 @@
 #include "minorctl/urdf/urdf_chain.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -57,7 +59,8 @@ using BodyInertia = tools::BodyInertia;
 // turns the inertia into the link axes, I_link = R I R^T.
 BodyInertia link_inertia(const urdf::Link& link) {
   BodyInertia b;
-  if (!link.inertial) return b;
+  // A massless link carries no inertia (check_link): MuJoCo's model gets no inertial for it.
+  if (!link.inertial || !(link.inertial->mass > 0)) return b;
   const urdf::Inertial& in = *link.inertial;
   const RigidPose o = pose_of(in.origin);
   M3 I;
@@ -66,6 +69,37 @@ BodyInertia link_inertia(const urdf::Link& link) {
   b.com_m = o.p;
   b.inertia_kgm2 = o.R * I * o.R.transpose();
   return b;
+}
+
+// A link's inertial as the file gives it, before any folding, so the message names the link the
+// user wrote: a mass that is NaN or negative, an inertia that is not finite or, for a link with
+// mass, not positive semi-definite. Zero principal moments pass (a thin rod about its own axis, a
+// point mass: the paper's links are such rods); a massless link's inertia is ignored (link_inertia).
+bool check_link(const urdf::Link& link, std::string& error) {
+  if (!link.inertial) return true;
+  const urdf::Inertial& in = *link.inertial;
+  if (!std::isfinite(in.mass) || in.mass < 0) {
+    error = "link " + link.name + ": mass " + std::to_string(in.mass) +
+            " kg is not a finite value of at least 0";
+    return false;
+  }
+  M3 I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) {
+    error = "link " + link.name + ": the inertia has a number that is not finite";
+    return false;
+  }
+  if (!(in.mass > 0)) return true;
+  const V3 moments = Eigen::SelfAdjointEigenSolver<M3>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  // Rounding in the file's digits may leave a zero moment slightly below 0.
+  if (moments.minCoeff() < -1e-9 * std::max(moments.cwiseAbs().maxCoeff(), 1e-300)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.6g, %.6g, %.6g", moments[0], moments[1], moments[2]);
+    error = "link " + link.name +
+            ": the inertia is not positive semi-definite (principal moments " + buf + " kg m^2)";
+    return false;
+  }
+  return true;
 }
 
 BodyInertia combined(const BodyInertia& a, const BodyInertia& b_local, const RigidPose& pose) {
@@ -81,6 +115,38 @@ const char* type_name(int type) {
   }
 }
 
+// urdfdom rejects a mass or an inertia that is not a number (a NaN, an inf) without naming the
+// link; this names the first link whose inertial has one, or returns "".
+std::string link_with_bad_number(const std::string& text) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return "";
+  auto is_number = [](const char* v) {
+    if (!v) return true;  // absent: urdfdom says so itself
+    char* end = nullptr;
+    const double x = std::strtod(v, &end);
+    return end != v && *end == '\0' && std::isfinite(x);
+  };
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
+    const TiXmlElement* in = link->FirstChildElement("inertial");
+    if (!in) continue;
+    const char* name = link->Attribute("name") ? link->Attribute("name") : "?";
+    if (const TiXmlElement* m = in->FirstChildElement("mass");
+        m && !is_number(m->Attribute("value")))
+      return std::string("link ") + name + ": mass '" + m->Attribute("value") + "' is not a number";
+    if (const TiXmlElement* i = in->FirstChildElement("inertia")) {
+      for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
+        if (!is_number(i->Attribute(a)))
+          return std::string("link ") + name + ": inertia " + a + " '" + i->Attribute(a) +
+                 "' is not a number";
+      }
+    }
+  }
+  return "";
+}
+
 // The URDF's tree; false with a one-line message. urdfdom goes on past some errors (an
 // unparsable inertial is dropped): any error is fatal here.
 bool parse_model(const std::string& text, const std::string& label,
@@ -93,6 +159,8 @@ bool parse_model(const std::string& text, const std::string& label,
     model.reset();
   }
   if (!model || !log.first.empty()) {
+    error = link_with_bad_number(text);
+    if (!error.empty()) return false;
     error = "--urdf " + label + ": not a valid URDF" +
             (log.first.empty() ? "" : " (" + log.first + ")");
     std::replace(error.begin(), error.end(), '\n', ' ');
@@ -189,6 +257,7 @@ bool flatten(const urdf::ModelInterface& model_ref,
   for (const auto& joint : chain) {
     const RigidPose origin = pose_of(joint->parent_to_joint_origin_transform);
     const urdf::LinkConstSharedPtr child = model->getLink(joint->child_link_name);
+    if (!check_link(*child, error)) return false;
     const BodyInertia child_inertia = link_inertia(*child);
     if (joint->type == urdf::Joint::FIXED) {
       since_moving = since_moving.then(origin);

@@ -44,8 +44,8 @@ garbage = os.path.join(tmp.name, "garbage.urdf")
 with open(garbage, "w") as f:
     f.write("<robot name='x'><link name='a'/><joint name='j' type='revolute'>\n")
 
-# The Panda with one bad mass: urdfdom drops an unparsable inertial and goes on; a negative mass
-# parses.
+# The Panda with one bad mass: urdfdom rejects an unparsable one without naming the link, and a
+# negative one parses; either way the message names the link.
 with open(panda) as f:
     panda_text = f.read()
 bad_mass = {}
@@ -92,9 +92,9 @@ bad = [
     ("pose task on 5 joints", ["--urdf", panda, "--base", "panda_link0", "--tip", "panda_link5", "--task", "pose",
                                "--eval", "--q=0,0,0,0,0"], "more than 6"),
     ("mass not a number", ["--urdf", bad_mass["nan"], "--base", "panda_link0", "--tip", "panda_link8", "--minors"],
-     "not a float"),
+     "link panda_link1: mass 'nan' is not a number"),
     ("negative mass", ["--urdf", bad_mass["negative"], "--base", "panda_link0", "--tip", "panda_link8", "--minors"],
-     "negative mass"),
+     "link panda_link1: mass -1.000000 kg is not a finite value of at least 0"),
     ("prismatic joint", ["--urdf", prismatic, "--base", "base", "--tip", "l2", "--minors"], "prismatic"),
     ("--header without --name", panda_chain + ["--header", out_hpp], "--name"),
     ("--name not an identifier", panda_chain + ["--name", "9lives", "--header", out_hpp], "identifier"),

@@ -1,7 +1,8 @@
 #pragma once
 // The scenario and gain flags shared by minorctl-sim and minorctl-ctrl (GNU style, CLI11).
 // Defaults reproduce the paper's experiment (Sec. 4); on a spatial arm (minorctl-sim --arm) the
-// start pose and the line default to the arm's scenario (models/scenarios.hpp) unless given.
+// start pose and the line default to the arm's scenario (models/scenarios.hpp) unless given; a
+// --urdf arm has neither, so both must be given.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <string>
@@ -148,6 +149,16 @@ struct ScenarioFlags {
     }
     const bool q0_given = kPlanar || (q0_option != nullptr && q0_option->count() > 0);
     const bool accel_given = kPlanar || (accel_option != nullptr && accel_option->count() > 0);
+    // An arm without a default start or line (NaN: a --urdf arm) needs them from the flags.
+    const bool need_q0 = !q0_given && !sc.q0_rad.allFinite();
+    const bool need_accel = !accel_given && !sc.accel_mps2.allFinite();
+    if (need_q0 || need_accel) {
+      error = std::string("the arm has no default ") +
+              (need_q0 && need_accel ? "start pose and line: give --q0 and --accel"
+               : need_q0             ? "start pose: give --q0"
+                                     : "line: give --accel");
+      return false;
+    }
     if (q0_given && static_cast<int>(q0_deg.size()) != N) {
       error = "--q0: the arm has " + std::to_string(N) + " joints, got " +
               std::to_string(q0_deg.size()) + " angles";

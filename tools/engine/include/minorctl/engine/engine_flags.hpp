@@ -32,11 +32,14 @@ struct EngineFlags {
   double noise_Nm = 0;
   std::uint64_t noise_seed = 1;
   int delay_cycles = 0;
+  // Not a flag: the arm's URDF when the program read one (--urdf, tools/arm_choice.hpp); MuJoCo
+  // loads it in place of the shipped arm's (shipped_urdf).
+  UrdfArm urdf;
 
   void add_to(CLI::App& app) {
     app.add_option("--engine", engine,
                    "the plant's engine: own (the project's model and RK4) | mujoco (MuJoCo loading "
-                   "the arm's URDF; panda, iiwa14)")
+                   "the arm's URDF; panda, iiwa14 or --urdf)")
         ->capture_default_str()
         ->check(CLI::IsMember({"own", "mujoco"}));
     // The model errors: docs/engines.md. The controller keeps the nominal model.
@@ -158,8 +161,9 @@ const std::array<double, 3>& arm_gravity(const SerialArm<N, M, double>& arm) {
   return arm.chain.gravity_mps2;
 }
 
-// The plant of arm_name (its URDF for MuJoCo: shipped_urdf), nominal model `arm`, at `initial`,
-// with the flags' error; nullptr with a one-line message in error.
+// The plant of arm_name (its URDF for MuJoCo: flags.urdf if the program read one, else
+// shipped_urdf), nominal model `arm`, at `initial`, with the flags' error; nullptr with a
+// one-line message in error.
 template <typename Arm>
 std::unique_ptr<PlantEngine<Arm::kJoints>> make_engine(const EngineFlags& flags,
                                                        const std::string& arm_name, const Arm& arm,
@@ -170,8 +174,8 @@ std::unique_ptr<PlantEngine<Arm::kJoints>> make_engine(const EngineFlags& flags,
   if (!flags.build(e, error)) return nullptr;
   std::unique_ptr<PlantEngine<N>> p;
   if (flags.engine == "mujoco") {
-    UrdfArm urdf;
-    if (!shipped_urdf(arm_name, urdf)) {
+    UrdfArm urdf = flags.urdf;
+    if (urdf.text.empty() && !shipped_urdf(arm_name, urdf)) {
       error = "--engine mujoco: no URDF for --arm " + arm_name;
       return nullptr;
     }

@@ -7,7 +7,9 @@
 // frame, so the link's inertial goes with the joint; fixed joints before a revolute joint are
 // folded into its origin, fixed joints after the last one make the tool frame, and the inertia of
 // a link hung on a fixed joint is added to the moving link it is welded to (dropped when it is
-// welded to the base).
+// welded to the base). Every link on the path is checked as the file gives it: a NaN or negative
+// mass, or, for a link with mass, an inertia that is not positive semi-definite is an error naming
+// the link (zero moments pass: thin rods, point masses); a massless link's inertia is ignored.
 #include <string>
 #include <vector>
 
