@@ -92,6 +92,19 @@ for p in "${programs[@]:1}"; do
   check "$prog without the start: exit 2 naming the flags ($(head -c 200 "$tmp/err"))" "[ $rc -eq 2 ] && grep -q -- '$missing' $tmp/err"
 done
 
+# An inertia that is positive definite but no rigid body's (A + B < C): the own engine runs it,
+# MuJoCo refuses it, in one line naming the link.
+triangle=$(variant triangle 's/ixx="0.011088" ixy="0.000005" ixz="0" iyy="0.001072" iyz="-0.000691" izz="0.011255"/ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.01"/')
+"$sim" --urdf "$triangle" "${chain[@]}" --q0 "$q0" --accel "$accel" --method proposed --duration 0.2 > "$tmp/out" 2> "$tmp/err"; rc=$?
+check "A + B < C: the own engine runs it (exit $rc)" "[ $rc -eq 0 ]"
+for p in "${programs[@]:0:2}"; do
+  # shellcheck disable=SC2046
+  "$p" --urdf "$triangle" "${chain[@]}" --engine mujoco $(extra "$p") > "$tmp/out" 2> "$tmp/err"; rc=$?
+  if grep -q 'has no MuJoCo' "$tmp/err"; then continue; fi
+  check "$(basename "$p"): A + B < C in MuJoCo: exit 2, one line naming the link ($(head -c 300 "$tmp/err"))" \
+    "[ $rc -eq 2 ] && [ \$(wc -l < $tmp/err) -eq 1 ] && grep -q 'A + B >= C.*half_arm_1_link' $tmp/err"
+done
+
 # What passes: zero principal moments (a thin rod about its axis), a massless link with an inertia
 # (ignored), the test arm itself, on both engines.
 rod=$(variant rod 's/ixx="0.008147" ixy="-0.000001" ixz="0" iyy="0.000631" iyz="-0.0005" izz="0.008316"/ixx="0.008" ixy="0" ixz="0" iyy="0" iyz="0" izz="0.008"/')
@@ -109,7 +122,7 @@ check "the test arm: the proposed law tracks within 2 mm, status ok" \
 check "the test arm: limits.csv from the URDF (joint 1 continuous, joint 2 +-2.41 rad, 39 N m)" \
   "grep -q '^1,-inf,inf,1.39,39$' $tmp/own/limits.csv && grep -q '^2,-2.41,2.41,1.39,39$' $tmp/own/limits.csv"
 "$sim" --urdf "$urdf" "${chain[@]}" --q0 "$q0" --accel "$accel" --method proposed --engine mujoco --csv "$tmp/mj" > "$tmp/mj.out" 2> "$tmp/err"; rc=$?
-if grep -q 'needs libmujoco-dev\|built without' "$tmp/err"; then
+if grep -q 'has no MuJoCo' "$tmp/err"; then
   echo "skip: this build has no MuJoCo ($(head -c 200 "$tmp/err"))"
 else
   check "the test arm in MuJoCo: exit 0 ($(head -c 200 "$tmp/err"))" "[ $rc -eq 0 ]"

@@ -3,6 +3,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -84,6 +85,8 @@ std::unique_ptr<MujocoArm> MujocoArm::load(const std::string& mjcf,
   mj_deleteVFS(vfs.get());
   if (!impl->m) {
     error = std::string("MuJoCo could not load the arm: ") + message;
+    // One line: MuJoCo names the body (the URDF's link) on a line of its own.
+    std::replace(error.begin(), error.end(), '\n', ' ');
     return nullptr;
   }
   if (static_cast<std::size_t>(impl->m->nv) != joint_names.size()) {
