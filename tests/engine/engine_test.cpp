@@ -5,7 +5,9 @@
 // the drive's effects against their closed forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "minorctl/arms/compiled_arms.hpp"
@@ -55,10 +57,12 @@ std::unique_ptr<engine::MujocoEngine<7>> mujoco(const char* name, const Arm& arm
   return m;
 }
 
+// The largest differences are printed for docs/engines.md; the test asserts the tolerance.
 void expect_same_dynamics(const char* name, const Arm& model, engine::MujocoArm& mj, double tol,
                           int states, std::uint64_t seed) {
   SplitMix64 rng(seed);
   Arm::Data d;
+  double worst_M = 0, worst_bias = 0;
   for (int k = 0; k < states; ++k) {
     const V q = random_in(rng, -2.5, 2.5);
     const V dq = random_in(rng, -2, 2);
@@ -69,7 +73,11 @@ void expect_same_dynamics(const char* name, const Arm& model, engine::MujocoArm&
     mj.dynamics(q.data(), dq.data(), M.data(), bias.data());  // symmetric: row- or column-major
     EXPECT_LE((M - d.mass).cwiseAbs().maxCoeff(), tol) << name << " state " << k;
     EXPECT_LE((bias - d.bias_Nm).cwiseAbs().maxCoeff(), tol) << name << " state " << k;
+    worst_M = std::max(worst_M, (M - d.mass).cwiseAbs().maxCoeff());
+    worst_bias = std::max(worst_bias, (bias - d.bias_Nm).cwiseAbs().maxCoeff());
   }
+  std::printf("measured: %s, %d states: max |M - M_model| %.1e, max |bias - bias_model| %.1e N m\n",
+              name, states, worst_M, worst_bias);
 }
 
 TEST(MujocoEngine, MassMatrixAndBiasEqualTheModelAtRandomStates) {
@@ -109,6 +117,9 @@ TEST(MujocoEngine, OneSecondOfRk4AgreesWithTheProjectsPlant) {
       worst = std::max(worst, (own.q_rad() - mj->q_rad()).cwiseAbs().maxCoeff());
     }
     EXPECT_LE(worst, 1e-9) << c.name;
+    std::printf(
+        "measured: %s, 1 s of RK4 at 1 ms: max |q - q_own| %.1e rad, the arm moved %.2f rad\n",
+        c.name, worst, (own.q_rad() - q0).cwiseAbs().maxCoeff());
     EXPECT_GT((own.q_rad() - q0).cwiseAbs().maxCoeff(), 0.1) << c.name << ": the arm moved";
   }
 }

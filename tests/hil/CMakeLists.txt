@@ -96,6 +96,12 @@ if(MINORCTL_CTRL_SPATIAL)
   # 1 kg payload the run tracks within the bounds, or stops on the (tightened) task-error bound.
   if(MINORCTL_HAVE_MUJOCO)
     hil_case(HilSpatial_panda_cia402_MujocoPlantWithAnUnmodelledPayload spatial-mujoco panda:cia402:2:500)
+    # docs/results.md, "the proposed law over CAN against MuJoCo's arm": the doc is what the runs print.
+    add_test(NAME RobustnessHilDocMatchesController
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-robustness.py
+        --sim $<TARGET_FILE:minorctl-sim> --hil ${CMAKE_BINARY_DIR} --hil-only --check)
+    set_tests_properties(RobustnessHilDocMatchesController PROPERTIES LABELS hil SKIP_RETURN_CODE 77
+      RESOURCE_LOCK minorctl_hil_bus TIMEOUT 300)
   endif()
 endif()
 # The firmware as the CAN master (tools/scripts/firmware-hil runs these): the Cortex-R5F image of a

@@ -12,6 +12,12 @@ if(TARGET minorctl-sim)
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-study.py --sim $<TARGET_FILE:minorctl-sim> --arm ${arm} --check)
     set_tests_properties(StudyDocMatchesSimulator_${arm} PROPERTIES LABELS study)
   endforeach()
+  # docs/results.md, "A plant that is not the controller": both engines, so only where MuJoCo is built.
+  if(MINORCTL_HAVE_MUJOCO)
+    add_test(NAME RobustnessDocMatchesSimulator
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/make-robustness.py --sim $<TARGET_FILE:minorctl-sim> --check --jobs 1)
+    set_tests_properties(RobustnessDocMatchesSimulator PROPERTIES LABELS sim)
+  endif()
   add_test(NAME SimCliContract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:minorctl-sim>)
   set_tests_properties(SimCliContract PROPERTIES LABELS sim)
 endif()

@@ -12,10 +12,11 @@ traceback.
 """
 import argparse
 import os
-import re
 import subprocess
 import sys
 import tempfile
+
+import doc_blocks  # next to this script
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DOC = os.path.join(ROOT, "docs", "results.md")
@@ -111,11 +112,11 @@ def main():
     text = open(DOC).read()
     new = text
     for name, body in blocks(args.sim).items():
-        pat = re.compile(r"(<!-- BEGIN %s -->\n)(.*?)(<!-- END %s -->)" % (re.escape(name), re.escape(name)), re.S)
-        if not pat.search(new):
+        try:
+            new = doc_blocks.replace_block(new, name, body)
+        except doc_blocks.MissingBlock:
             print("make-results: docs/results.md has no block " + name, file=sys.stderr)
             return 1
-        new = pat.sub(lambda m: m.group(1) + body + m.group(3), new)
     if args.check:
         if new != text:
             print("make-results: docs/results.md differs from what minorctl-sim prints now; run tools/scripts/make-results.py --sim ...", file=sys.stderr)

@@ -23,7 +23,8 @@ import subprocess
 import sys
 import tempfile
 
-import run_data  # next to this script
+import doc_blocks  # next to this script
+import run_data
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DOC = os.path.join(ROOT, "docs", "results.md")
@@ -61,10 +62,10 @@ def study(binary, arm, task, extra, csv_dir=None):
 
 
 def replace_block(text, name, body):
-    pat = re.compile(r"(<!-- BEGIN %s -->\n)(.*?)(<!-- END %s -->)" % (re.escape(name), re.escape(name)), re.S)
-    if not pat.search(text):
+    try:
+        return doc_blocks.replace_block(text, name, body)
+    except doc_blocks.MissingBlock:
         raise SystemExit("make-study: docs/results.md has no block " + name)
-    return pat.sub(lambda m: m.group(1) + body + m.group(3), text)
 
 
 def variant_flags(name):

@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   plant.add_to(app);
   app.add_option("--csv", csv_dir, "write DIR/<method>.csv");
   app.add_flag("--summary", summary, "print the summary table on stdout");
+  bool bounds = false;
+  app.add_flag("--bounds", bounds,
+               "check every run against minorctl-ctrl's default supervision bounds (and the arm's "
+               "joint limits), print a line per run with the bounds it crossed; exit 4 if one was");
   bool study = false;
   sim::StudyRequest request;
   request.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -141,12 +145,13 @@ int main(int argc, char** argv) {
       case tools::ArmKind::kSerial7Pose: return sim::study_serial7<6>(arm_name, flags, request);
     }
   }
+  const sim::RunOutputs outputs{csv_dir, summary, bounds};
   switch (choice.kind) {
-    case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, plant, methods, csv_dir, summary);
+    case tools::ArmKind::kPlanar3: return sim::run_planar3(flags, plant, methods, outputs);
     case tools::ArmKind::kSerial7Position:
-      return sim::run_serial7<3>(choice, flags, plant, methods, csv_dir, summary);
+      return sim::run_serial7<3>(choice, flags, plant, methods, outputs);
     case tools::ArmKind::kSerial7Pose:
-      return sim::run_serial7<6>(choice, flags, plant, methods, csv_dir, summary);
+      return sim::run_serial7<6>(choice, flags, plant, methods, outputs);
   }
   return 2;
 }

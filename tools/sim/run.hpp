@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,9 @@
 #include "minorctl/engine/engine_flags.hpp"
 #include "minorctl/minorctl.hpp"
 #include "minorctl/models/scenarios.hpp"
+#include "minorctl/supervision/supervision_bounds.hpp"
 #include "minorctl/tools/arm_choice.hpp"
+#include "minorctl/tools/bound_tally.hpp"
 #include "minorctl/tools/run_log.hpp"
 #include "minorctl/tools/scenario_flags.hpp"
 
@@ -30,19 +33,48 @@ struct RunResult {
   Vec<double, Arm::kJoints> max_abs_dq_radps = Vec<double, Arm::kJoints>::Zero();
   double min_task_scale = 1;  // the limit stage's smallest s (1: the task was always met whole)
   bool diverged = false;      // the plant's arm diverged (the run stopped there)
+  std::string crossed;        // with bounds: what the run crossed (tools::BoundTally), "" none
 };
+
+// What a run writes: --csv DIR, --summary, --bounds (every run against minorctl-ctrl's default
+// supervision bounds and the arm's joint limits, offline: the run goes on, the line says what it
+// crossed and the exit status is 4, as an unsupervised minorctl-ctrl run's).
+struct RunOutputs {
+  std::string csv_dir;
+  bool summary = false;
+  bool bounds = false;
+};
+
+// minorctl-ctrl's default supervision bounds at the scenario's period, tightened to the arm's joint
+// limits where the model has them (the spatial arms), as minorctl-ctrl builds them.
+template <ArmModel Arm>
+SupervisionLimits<double, Arm::kJoints> default_bounds(const Scenario<Arm>& sc) {
+  constexpr int N = Arm::kJoints;
+  SupervisionLimits<double, N> limits;
+  std::string error;
+  (void)tools::SupervisionFlags{}.build<N>(sc.law.period_s, limits, error);  // defaults: valid
+  if constexpr (requires { sc.arm.chain.joints; }) {
+    std::array<JointLimits<double>, static_cast<std::size_t>(N)> model{};
+    for (int j = 0; j < N; ++j) model[static_cast<std::size_t>(j)] = sc.arm.chain.joints[j].limits;
+    within_joint_limits(limits, model);
+  }
+  return limits;
+}
 
 // One law against `plant`, an engine at the scenario's start (engine::make_engine); the law keeps
 // the scenario's nominal model whatever the plant's is.
 template <ArmModel Arm>
 RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method,
-                       engine::PlantEngine<Arm::kJoints>& plant, std::FILE* csv) {
+                       engine::PlantEngine<Arm::kJoints>& plant, std::FILE* csv,
+                       const SupervisionLimits<double, Arm::kJoints>* bounds = nullptr) {
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   RunResult<Arm> res;
   res.summary.mask = sc.arm.minor_mask();
   if (csv) std::fprintf(csv, "%s\n", tools::csv_header<N, M>().c_str());
   typename Arm::Data d;
+  std::optional<tools::BoundTally<N>> tally;
+  if (bounds) tally.emplace(*bounds);
   const auto step_plant = [&](JointState<Arm>& state, const typename Arm::JointVector& torque_Nm) {
     res.diverged = !plant.step(torque_Nm, 0, sc.law.period_s);
     res.summary.stopped = res.summary.stopped || res.diverged;  // the table must not say ok
@@ -59,6 +91,7 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method,
     res.max_q_rad = res.max_q_rad.cwiseMax(row.q_rad);
     res.max_abs_dq_radps = res.max_abs_dq_radps.cwiseMax(row.dq_radps.cwiseAbs());
     res.min_task_scale = std::min(res.min_task_scale, static_cast<double>(s.output.task_scale));
+    if (tally) tally->check(row, s.output, sc.law.period_s);
     if (csv) std::fprintf(csv, "%s\n", tools::csv_row(row).c_str());
     res.fault_t_s = s.t_s;
     if (is_fault(s.output.status)) {
@@ -67,6 +100,7 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method,
     }
     return true;
   });
+  if (tally) res.crossed = tally->crossed(sc.law.period_s);
   return res;
 }
 
@@ -84,7 +118,9 @@ RunResult<Arm> run_one(const Scenario<Arm>& sc, Method method, std::FILE* csv) {
 template <ArmModel Arm>
 int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
             const engine::EngineFlags& plant_flags, const std::vector<Method>& methods,
-            const std::string& csv_dir, bool summary, const char* arm_name) {
+            const RunOutputs& outputs, const char* arm_name) {
+  const std::string& csv_dir = outputs.csv_dir;
+  const bool summary = outputs.summary;
   constexpr int N = Arm::kJoints;
   constexpr int M = Arm::kTaskDim;
   std::string error;
@@ -123,6 +159,7 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
   }
   int exit_status = 0;
   std::vector<std::pair<std::string, tools::RunSummary<N, M>>> table;
+  std::vector<std::pair<std::string, std::string>> crossed;  // --bounds
   for (Method m : methods) {
     std::FILE* csv = nullptr;
     if (!csv_dir.empty()) {
@@ -135,7 +172,8 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
       }
     }
     const auto plant = make_plant(error);
-    const RunResult<Arm> r = run_one(sc, m, *plant, csv);
+    const SupervisionLimits<double, N> bounds = default_bounds(sc);
+    const RunResult<Arm> r = run_one(sc, m, *plant, csv, outputs.bounds ? &bounds : nullptr);
     if (csv) std::fclose(csv);
     if (r.diverged) {
       std::fprintf(stderr,
@@ -151,6 +189,7 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
       exit_status = 1;
     }
     table.emplace_back(to_string(m), r.summary);
+    if (outputs.bounds) crossed.emplace_back(to_string(m), r.crossed);
   }
   if (summary) {
     const auto& mask = sc.arm.minor_mask();
@@ -180,6 +219,10 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
       }
     }
   }
+  for (const auto& [name, what] : crossed) {
+    std::printf("bounds: %s: %s\n", name.c_str(), what.empty() ? "every bound held" : what.c_str());
+    if (!what.empty() && exit_status == 0) exit_status = 4;
+  }
   return exit_status;
 }
 
@@ -190,11 +233,11 @@ struct StudyRequest;  // study.hpp: --study and its flags
 // M = 6 pose) instantiates the templates of run_serial7.hpp once for both, `arm` choosing the
 // scenario (--arm panda or iiwa14, or a --urdf arm).
 int run_planar3(const tools::ScenarioFlags& flags, const engine::EngineFlags& plant,
-                const std::vector<Method>& methods, const std::string& csv_dir, bool summary);
+                const std::vector<Method>& methods, const RunOutputs& outputs);
 template <int M>
 int run_serial7(const tools::ArmChoice& arm, const tools::ScenarioFlags& flags,
                 const engine::EngineFlags& plant, const std::vector<Method>& methods,
-                const std::string& csv_dir, bool summary);
+                const RunOutputs& outputs);
 // minorctl-sim --study on each arm type (study.hpp).
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request);
 template <int M>
@@ -202,10 +245,10 @@ int study_serial7(const std::string& arm, const tools::ScenarioFlags& flags,
                   const StudyRequest& request);
 extern template int run_serial7<3>(const tools::ArmChoice&, const tools::ScenarioFlags&,
                                    const engine::EngineFlags&, const std::vector<Method>&,
-                                   const std::string&, bool);
+                                   const RunOutputs&);
 extern template int run_serial7<6>(const tools::ArmChoice&, const tools::ScenarioFlags&,
                                    const engine::EngineFlags&, const std::vector<Method>&,
-                                   const std::string&, bool);
+                                   const RunOutputs&);
 extern template int study_serial7<3>(const std::string&, const tools::ScenarioFlags&,
                                      const StudyRequest&);
 extern template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&,

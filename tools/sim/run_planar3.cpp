@@ -4,8 +4,8 @@
 namespace minorctl::sim {
 
 int run_planar3(const tools::ScenarioFlags& flags, const engine::EngineFlags& plant,
-                const std::vector<Method>& methods, const std::string& csv_dir, bool summary) {
-  return run_all(paper_scenario<double>(), flags, plant, methods, csv_dir, summary, "planar3");
+                const std::vector<Method>& methods, const RunOutputs& outputs) {
+  return run_all(paper_scenario<double>(), flags, plant, methods, outputs, "planar3");
 }
 
 int study_planar3(const tools::ScenarioFlags& flags, const StudyRequest& request) {

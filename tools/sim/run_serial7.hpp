@@ -9,8 +9,8 @@ namespace minorctl::sim {
 template <int M>
 int run_serial7(const tools::ArmChoice& arm, const tools::ScenarioFlags& flags,
                 const engine::EngineFlags& plant, const std::vector<Method>& methods,
-                const std::string& csv_dir, bool summary) {
-  return run_all(tools::serial7_scenario<M>(arm), flags, plant, methods, csv_dir, summary,
+                const RunOutputs& outputs) {
+  return run_all(tools::serial7_scenario<M>(arm), flags, plant, methods, outputs,
                  arm.name().c_str());
 }
 

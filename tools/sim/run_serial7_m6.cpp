@@ -5,7 +5,7 @@ namespace minorctl::sim {
 
 template int run_serial7<6>(const tools::ArmChoice&, const tools::ScenarioFlags&,
                             const engine::EngineFlags&, const std::vector<Method>&,
-                            const std::string&, bool);
+                            const RunOutputs&);
 template int study_serial7<6>(const std::string&, const tools::ScenarioFlags&, const StudyRequest&);
 
 }  // namespace minorctl::sim

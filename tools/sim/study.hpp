@@ -177,7 +177,7 @@ StudyOutcome run_variant(const Scenario<Arm>& sc, const Variant& v) {
   constexpr int N = Arm::kJoints;
   const RunResult<Arm> r = run_one(sc, v.method, nullptr);
   StudyOutcome o;
-  o.fault = r.faulted;
+  o.fault = r.faulted || r.diverged;  // a diverged plant is the run's fault too
   o.flip = r.summary.minor_sign_changed;
   o.peak_tau_Nm = r.summary.peak_tau_norm_Nm;
   o.rms_tau_Nm = r.summary.rms_tau_norm_Nm();
