@@ -66,8 +66,9 @@ foreach(proto cia402 odrive mit)
   hil_case(HilLateFirstReply_${proto}_RunEqualsTheUndelayedOne late-first-reply ${proto})
   hil_case(HilLateFirstReply_${proto}_PastTheTimeoutStopsNamingTheNode late-first-reply ${proto}:0.3)
 endforeach()
-# ODrive axes send heartbeats unasked: one just before the hold (every 2 ms here) ends the bring-up,
-# and the 0.3 s silence after it is a heartbeat lost, exit 3, before any cycle of the law.
+# ODrive axes send heartbeats unasked: one before the hold (every 2 ms here, the hold from the
+# controller's 7th frame, its first after every axis's heartbeat came) ends the bring-up, and the
+# 0.3 s silence after it is a heartbeat lost, exit 3, before any cycle of the law.
 hil_case(HilLateFirstReply_odrive_HeartbeatBeforeTheHoldThenSilenceStopsTheRun late-first-reply odrive:0.3:0.002)
 # Two buses (vcan3 and vcan5): joints 1-2 on one, joint 3 on the other, for every protocol.
 foreach(proto cia402 odrive mit)

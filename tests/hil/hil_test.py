@@ -1236,10 +1236,14 @@ def case_late_first_reply(h, spec):
 
 
 def case_late_first_reply_stops(h, proto, delay, heartbeat=""):
-    """HEARTBEAT (ODrive, s): the axes' heartbeat period, short enough that one comes before the hold
-    begins; the run must then stop on the silence after it (exit 3), never run on."""
+    """HEARTBEAT (ODrive, s): the axes' heartbeat period; the hold begins at the controller's first
+    frame after its start burst (Clear_Errors and Set_Controller_Mode to each of the 3 axes: 6
+    frames), which it sends only once every axis's heartbeat came, so a heartbeat before the hold
+    is certain (with the hold from the first frame it was a race: the controller's socket opens
+    just before it sends); the run must then stop on the silence after it (exit 3), never run on."""
     flags = PROTOCOL_FLAGS[proto]
-    h.start_plant("--lockstep", *flags, "--first-reply-delay", delay, *(("--heartbeat", heartbeat) if heartbeat else ()))
+    hold = ("--heartbeat", heartbeat, "--hold-from-frame", "7") if heartbeat else ()
+    h.start_plant("--lockstep", *flags, "--first-reply-delay", delay, *hold)
     rc, out, err, wall = h.run_ctrl("--lockstep", "--method", "proposed", *flags)
     prc, perr, nodes = h.stop_plant()
     lost = re.search(r"SAFE STOP: node (\d+): heartbeat lost \(detail 0x([0-9A-F]+)\)", err)

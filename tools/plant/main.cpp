@@ -96,14 +96,17 @@ struct Plant {
   double period_s = 0.002;
   std::uint32_t send_failures = 0;
 
-  // --first-reply-delay: from the first frame received, for delay_us, every frame the drives
-  // send is held, then all of them go out at once, in order (a slow drive or simulator at start).
+  // --first-reply-delay: from the hold_from_frame-th frame received (--hold-from-frame, default
+  // the first), for delay_us, every frame the drives send is held, then all of them go out at
+  // once, in order (a slow drive or simulator at start).
   std::uint32_t first_reply_delay_us = 0;
+  std::uint32_t hold_from_frame = 1;
+  std::uint32_t frames_heard = 0;
   bool heard = false;
   std::uint32_t heard_us = 0;
   std::vector<std::pair<std::size_t, can::Frame>> held;
   void on_received(std::uint32_t at_us) {
-    if (heard) return;
+    if (heard || ++frames_heard < hold_from_frame) return;
     heard = true;
     heard_us = at_us;
   }
@@ -225,6 +228,7 @@ struct PlantFlags {
   double estimate_period_s = 0;
   double run_for_s = 0;
   double first_reply_delay_s = 0;
+  std::uint32_t hold_from_frame = 1;
   std::string log_path;
   std::string ready_path;
 };
@@ -530,6 +534,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     p.period_s = period_s;
     p.log = log;
     p.first_reply_delay_us = static_cast<std::uint32_t>(f.first_reply_delay_s * 1e6);
+    p.hold_from_frame = f.hold_from_frame;
   };
   int status = 0;
   if (drive_flags.protocol == bus::Protocol::kODrive) {
@@ -681,6 +686,11 @@ int main(int argc, char** argv) {
                  "receive, then send them all, in order (a drive or simulator slow at start)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--hold-from-frame", f.hold_from_frame,
+                 "with --first-reply-delay: the hold begins at the K-th frame received, not the "
+                 "first (the drives answer the controller's first K-1 frames in time)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 1000000u));
   app.add_option("--log", f.log_path, "CSV of the plant state, one row per integration step");
   app.add_option("--ready-file", f.ready_path,
                  "readiness for callers: PATH is removed at start and, once the drives are on the "

@@ -90,7 +90,7 @@ REMEDY_CONDITIONS = {"planar3": (("payload 3 kg", ["--payload", "3"]), ("Coulomb
                                ("Coulomb 5 % of limit", ["--coulomb", share_of_limits(0.05)]))}
 
 # Over CAN, the proposed law on the Panda against MuJoCo: the conditions of this subset.
-HIL_CONDITIONS = ("nominal", "payload 1 kg", "payload 3 kg", "Coulomb 5 % of limit")
+HIL_CONDITIONS = ("nominal", "payload 3 kg", "Coulomb 5 % of limit")  # 1 kg: HilSpatial_..._MujocoPlant...
 HIL_FLAGS = ["--lockstep", "--arm", "panda", "--task", "position", "--rate", "500"]
 HIL_PLANT = ["--lockstep", "--arm", "panda", "--task", "position", "--period", "0.002",
              "--rated-torque", ",".join("%g" % t for t in PANDA_LIMITS_NM), "--engine", "mujoco"]
