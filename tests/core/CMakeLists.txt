@@ -72,7 +72,7 @@ if(orocos_kdl_FOUND)
 endif()
 if(MINORCTL_KDL_LIBRARY AND MINORCTL_KDL_INCLUDE_DIR)
   minorctl_core_test(core_serial_arm_kdl_test LABEL unit SOURCES serial_arm_kdl_test.cpp
-    LIBS ${MINORCTL_KDL_LIBRARY})
+    LIBS ${MINORCTL_KDL_LIBRARY} minorctl_test_support)
   target_include_directories(core_serial_arm_kdl_test SYSTEM PRIVATE ${MINORCTL_KDL_INCLUDE_DIR})
   target_include_directories(core_serial_arm_kdl_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/include)
 else()

@@ -14,12 +14,6 @@
 
 #include <Eigen/Dense>
 #include <kdl/chain.hpp>
-#include <kdl/chaindynparam.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
-#include <kdl/jacobian.hpp>
-#include <kdl/jntarray.hpp>
-#include <kdl/jntspaceinertiamatrix.hpp>
 #include <memory>
 #include <random>
 #include <string>
@@ -28,6 +22,7 @@
 #include "minorctl/models/panda.hpp"
 #include "minorctl/tools/kdl_chain.hpp"
 #include "spatial_test_support.hpp"
+#include "support/kdl_solvers.hpp"
 
 namespace minorctl::test {
 namespace {
@@ -35,69 +30,11 @@ namespace {
 constexpr int kStates = 256;
 constexpr double kTolerance = 1e-10;
 
-// The KDL side: the chain and its solvers, which keep a reference to the chain (so the object is
-// neither copied nor moved).
+// The KDL side: the chain built from the same SerialChain, and its solvers.
 template <int N>
-class KdlArm {
- public:
+struct KdlArm : KdlSolvers<N> {
   explicit KdlArm(const SerialChain<N, double>& c)
-      : chain_(tools::kdl_chain<N>(c)),
-        dyn_(chain_, tools::kdl_gravity<N>(c)),
-        jac_solver_(chain_),
-        fk_solver_(chain_),
-        q_(N),
-        dq_(N),
-        out_(N),
-        mass_(N),
-        jac_(N) {}
-  KdlArm(const KdlArm&) = delete;
-  KdlArm& operator=(const KdlArm&) = delete;
-
-  unsigned joints() const { return chain_.getNrOfJoints(); }
-  unsigned segments() const { return chain_.getNrOfSegments(); }
-
-  Eigen::MatrixXd mass(const Vec<double, N>& q) {
-    q_.data = q;
-    EXPECT_GE(dyn_.JntToMass(q_, mass_), 0);
-    return mass_.data;
-  }
-  Eigen::VectorXd coriolis(const Vec<double, N>& q, const Vec<double, N>& dq) {
-    q_.data = q;
-    dq_.data = dq;
-    EXPECT_GE(dyn_.JntToCoriolis(q_, dq_, out_), 0);
-    return out_.data;
-  }
-  Eigen::VectorXd gravity(const Vec<double, N>& q) {
-    q_.data = q;
-    EXPECT_GE(dyn_.JntToGravity(q_, out_), 0);
-    return out_.data;
-  }
-  Eigen::MatrixXd jacobian(const Vec<double, N>& q) {
-    q_.data = q;
-    EXPECT_GE(jac_solver_.JntToJac(q_, jac_), 0);
-    return jac_.data;
-  }
-  // The tool pose as a 3 x 4 matrix [R p].
-  Eigen::Matrix<double, 3, 4> tool_pose(const Vec<double, N>& q) {
-    q_.data = q;
-    KDL::Frame f;
-    EXPECT_GE(fk_solver_.JntToCart(q_, f), 0);
-    Eigen::Matrix<double, 3, 4> T;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) T(r, c) = f.M(r, c);
-      T(r, 3) = f.p(r);
-    }
-    return T;
-  }
-
- private:
-  KDL::Chain chain_;
-  KDL::ChainDynParam dyn_;
-  KDL::ChainJntToJacSolver jac_solver_;
-  KDL::ChainFkSolverPos_recursive fk_solver_;
-  KDL::JntArray q_, dq_, out_;
-  KDL::JntSpaceInertiaMatrix mass_;
-  KDL::Jacobian jac_;
+      : KdlSolvers<N>(tools::kdl_chain<N>(c), tools::kdl_gravity<N>(c)) {}
 };
 
 struct Worst {

@@ -12,7 +12,7 @@ if(orocos_kdl_FOUND AND MINORCTL_KDL_PARSER_LIBRARY AND MINORCTL_KDL_PARSER_INCL
   find_library(MINORCTL_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl)
   find_path(MINORCTL_KDL_INCLUDE_DIR kdl/chaindynparam.hpp HINTS ${orocos_kdl_INCLUDE_DIRS})
   minorctl_add_test(urdf_arm_kdl_test LABEL unit SOURCES urdf_arm_kdl_test.cpp
-    LIBS minorctl_urdf_arm ${MINORCTL_KDL_PARSER_LIBRARY} ${MINORCTL_KDL_LIBRARY})
+    LIBS minorctl_urdf_arm ${MINORCTL_KDL_PARSER_LIBRARY} ${MINORCTL_KDL_LIBRARY} minorctl_test_support)
   target_include_directories(urdf_arm_kdl_test SYSTEM PRIVATE ${MINORCTL_KDL_PARSER_INCLUDE_DIR} ${MINORCTL_KDL_INCLUDE_DIR})
   target_compile_definitions(urdf_arm_kdl_test PRIVATE MINORCTL_TEST_URDF="${CMAKE_CURRENT_SOURCE_DIR}/arm7.urdf")
 else()

@@ -17,12 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <kdl/chain.hpp>
-#include <kdl/chaindynparam.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
-#include <kdl/jacobian.hpp>
-#include <kdl/jntarray.hpp>
-#include <kdl/jntspaceinertiamatrix.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <memory>
@@ -30,6 +24,7 @@
 #include <string>
 
 #include "minorctl/urdf/read_arm.hpp"
+#include "support/kdl_solvers.hpp"
 
 namespace minorctl::test {
 namespace {
@@ -51,62 +46,6 @@ tools::ArmChoice read_test_arm() {
   EXPECT_TRUE(tools::read_urdf_arm(choice, error)) << error;
   return choice;
 }
-
-// KDL's side, from the file itself; its solvers keep a reference to the chain (so not copied).
-class KdlFromUrdf {
- public:
-  explicit KdlFromUrdf(const KDL::Chain& chain)
-      : chain_(chain),
-        dyn_(chain_, KDL::Vector(0, 0, -9.81)),
-        jac_solver_(chain_),
-        fk_solver_(chain_),
-        q_(7),
-        dq_(7),
-        out_(7),
-        mass_(7),
-        jac_(7) {}
-  KdlFromUrdf(const KdlFromUrdf&) = delete;
-  KdlFromUrdf& operator=(const KdlFromUrdf&) = delete;
-
-  Eigen::MatrixXd mass(const Vec<double, 7>& q) {
-    q_.data = q;
-    EXPECT_GE(dyn_.JntToMass(q_, mass_), 0);
-    return mass_.data;
-  }
-  Eigen::VectorXd bias(const Vec<double, 7>& q, const Vec<double, 7>& dq) {
-    q_.data = q;
-    dq_.data = dq;
-    EXPECT_GE(dyn_.JntToCoriolis(q_, dq_, out_), 0);
-    Eigen::VectorXd c = out_.data;
-    EXPECT_GE(dyn_.JntToGravity(q_, out_), 0);
-    return c + out_.data;
-  }
-  Eigen::MatrixXd jacobian(const Vec<double, 7>& q) {
-    q_.data = q;
-    EXPECT_GE(jac_solver_.JntToJac(q_, jac_), 0);
-    return jac_.data;
-  }
-  Eigen::Matrix<double, 3, 4> tool_pose(const Vec<double, 7>& q) {
-    q_.data = q;
-    KDL::Frame f;
-    EXPECT_GE(fk_solver_.JntToCart(q_, f), 0);
-    Eigen::Matrix<double, 3, 4> T;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) T(r, c) = f.M(r, c);
-      T(r, 3) = f.p(r);
-    }
-    return T;
-  }
-
- private:
-  const KDL::Chain& chain_;
-  KDL::ChainDynParam dyn_;
-  KDL::ChainJntToJacSolver jac_solver_;
-  KDL::ChainFkSolverPos_recursive fk_solver_;
-  KDL::JntArray q_, dq_, out_;
-  KDL::JntSpaceInertiaMatrix mass_;
-  KDL::Jacobian jac_;
-};
 
 template <typename A, typename B>
 double relative_error(const A& a, const B& b) {
@@ -147,7 +86,7 @@ TEST(UrdfArmKdl, KinematicsAndDynamicsMatchKdlParserAtRandomStates) {
   ASSERT_TRUE(tree.getChain(kBase, kTip, chain));
   ASSERT_EQ(chain.getNrOfJoints(), 7u);
   ASSERT_EQ(chain.getNrOfSegments(), 12u);  // 7 moving joints and 5 fixed ones on the path
-  KdlFromUrdf kdl(chain);
+  KdlSolvers<7> kdl(chain, KDL::Vector(0, 0, -9.81));
   SerialChain<7, double> c = arm.chain;
   c.gravity_mps2 = {0.0, 0.0, -9.81};
   const SerialArm<7, 6, double> pose(c, arm.pose_mask);

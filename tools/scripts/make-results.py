@@ -117,13 +117,9 @@ def main():
         except doc_blocks.MissingBlock:
             print("make-results: docs/results.md has no block " + name, file=sys.stderr)
             return 1
+    status = doc_blocks.check_or_write(DOC, text, new, args.check, "make-results.py", "minorctl-sim")
     if args.check:
-        if new != text:
-            print("make-results: docs/results.md differs from what minorctl-sim prints now; run tools/scripts/make-results.py --sim ...", file=sys.stderr)
-            return 1
-        print("docs/results.md matches minorctl-sim")
-        return 0
-    open(DOC, "w").write(new)
+        return status
     # The plotting scripts name a run with no or partial data themselves (and draw the rest).
     plotted = True
     for g, d in (("9.81", "g9.81"), ("0", "g0")):

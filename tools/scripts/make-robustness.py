@@ -254,15 +254,8 @@ def main():
     except doc_blocks.MissingBlock as e:
         print("make-robustness: docs/results.md has no block %s" % e, file=sys.stderr)
         return 1
-    if args.check:
-        if new != text:
-            print("make-robustness: docs/results.md differs from what minorctl-sim prints now; "
-                  "run tools/scripts/make-robustness.py --sim ...", file=sys.stderr)
-            return 1
-        print("docs/results.md matches minorctl-sim (robustness)")
-        return 0
-    open(DOC, "w").write(new)
-    return 0
+    return doc_blocks.check_or_write(DOC, text, new, args.check, "make-robustness.py",
+                                     "minorctl-sim and minorctl-ctrl (robustness)")
 
 
 if __name__ == "__main__":

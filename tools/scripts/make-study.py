@@ -202,15 +202,9 @@ def main():
             if key not in NO_FIGURES:
                 drawn &= plots(args.sim, arm, task, extra, key, out, csv_path)
         new = replace_block(new, "study-" + key, "```\n" + out + "```\n")
-    if args.check:
-        if new != text:
-            print("make-study: docs/results.md differs from what minorctl-sim --study prints now; "
-                  "run tools/scripts/make-study.py --sim ...", file=sys.stderr)
-            return 1
-        print("docs/results.md matches minorctl-sim --study")
-        return 0
-    open(DOC, "w").write(new)
-    return 0 if drawn else 1
+    if doc_blocks.check_or_write(DOC, text, new, args.check, "make-study.py", "minorctl-sim --study"):
+        return 1
+    return 0 if args.check or drawn else 1
 
 
 if __name__ == "__main__":
