@@ -39,7 +39,7 @@ struct EngineFlags {
   void add_to(CLI::App& app) {
     app.add_option("--engine", engine,
                    "the plant's engine: own (the project's model and RK4) | mujoco (MuJoCo loading "
-                   "the arm's URDF; panda, iiwa14 or --urdf)")
+                   "the arm's URDF: every shipped arm, or --urdf)")
         ->capture_default_str()
         ->check(CLI::IsMember({"own", "mujoco"}));
     // The model errors: docs/engines.md. The controller keeps the nominal model.
