@@ -38,6 +38,5 @@ const double* MujocoArm::dq_radps() const { std::abort(); }
 std::uint32_t MujocoArm::divergences() const { std::abort(); }
 void MujocoArm::dynamics(const double*, const double*, double*, double*) { std::abort(); }
 void MujocoArm::acceleration(const double*, const double*, const double*, double*) { std::abort(); }
-const std::string& MujocoArm::last_warning() const { std::abort(); }
 
 }  // namespace minorctl::engine

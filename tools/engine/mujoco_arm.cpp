@@ -8,20 +8,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
+#include <mutex>  // std::call_once
 
 #include "minorctl/urdf/mjcf.hpp"
-#include "minorctl/urdf/urdf_chain.hpp"
 
 namespace minorctl::engine {
 namespace {
 
-std::mutex g_warning_mutex;
-std::string g_warning;  // MuJoCo's hooks take no context: the last warning of any model
-void on_warning(const char* msg) {
-  std::lock_guard<std::mutex> lock(g_warning_mutex);
-  g_warning = msg;
-}
+// MuJoCo's warnings (a divergence among them) are read from mjData's counters (step()); the hook
+// only keeps MuJoCo from printing them and appending them to a MUJOCO_LOG.TXT in the working
+// directory.
+void on_warning(const char*) {}
 // MuJoCo's errors are not recoverable (it goes on after the hook returns): say so and stop.
 [[noreturn]] void on_error(const char* msg) {
   std::fprintf(stderr, "minorctl: error: MuJoCo: %s\n", msg);
@@ -45,7 +42,6 @@ struct MujocoArm::Impl {
   std::vector<double> q, dq, last_q;
   std::uint32_t divergences = 0;
   int bad_qacc_seen = 0;
-  std::string warning;
   ~Impl() {
     if (scratch) mj_deleteData(scratch);
     if (d) mj_deleteData(d);
@@ -194,23 +190,16 @@ void MujocoArm::acceleration(const double* q_rad, const double* dq_radps, const 
 std::unique_ptr<MujocoArm> load_mujoco_arm(const MujocoSetup& setup, int joints,
                                            std::string& error) {
   const UrdfArm& u = setup.urdf;
-  tools::FlatChain flat;
-  if (!tools::read_urdf_chain_text(u.text, u.label, u.base, u.tip, flat, error)) return nullptr;
-  if (static_cast<int>(flat.joints.size()) != joints) {
-    error = u.label + ": " + std::to_string(flat.joints.size()) + " moving joints from " + u.base +
-            " to " + u.tip + ", the arm has " + std::to_string(joints);
-    return nullptr;
-  }
   tools::MjcfOptions o;
+  o.joints = joints;
   o.gravity_mps2 = setup.gravity_mps2;
   o.timestep_s = setup.period_s;
   o.mass_scale = setup.mass_scale;
   o.payload_kg = setup.payload_kg;
   o.payload_offset_m = setup.payload_offset_m;  // in the tool frame, the tip link's
   std::string mjcf;
-  if (!tools::write_mjcf(u.text, u.label, u.base, u.tip, o, mjcf, error)) return nullptr;
   std::vector<std::string> names;
-  for (const auto& j : flat.joints) names.push_back(j.name);
+  if (!tools::write_mjcf(u.text, u.label, u.base, u.tip, o, mjcf, names, error)) return nullptr;
   std::unique_ptr<MujocoArm> arm = MujocoArm::load(mjcf, names, error);
   if (!arm) return nullptr;
   const std::vector<double> zero(names.size(), 0.0);
@@ -220,12 +209,6 @@ std::unique_ptr<MujocoArm> load_mujoco_arm(const MujocoSetup& setup, int joints,
   arm->set_joint_terms(or_zero(setup.armature_kgm2), or_zero(setup.viscous_Nmsprad),
                        or_zero(setup.coulomb_Nm));
   return arm;
-}
-
-const std::string& MujocoArm::last_warning() const {
-  std::lock_guard<std::mutex> lock(g_warning_mutex);
-  impl_->warning = g_warning;
-  return impl_->warning;
 }
 
 }  // namespace minorctl::engine

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -484,12 +485,11 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
               const PlantFlags& f) {
   constexpr int kN = Arm::kJoints;
   std::string error;
-  // Each drive set below gets its own engine; built here once first, so a bad --engine or model
-  // error exits 2 before a socket opens.
-  auto make_engine = [&]() {
-    return engine::make_engine(engine_flags, arm_name, arm, initial, f.period_s, error);
-  };
-  if (!make_engine()) {
+  // Built before a socket opens, so a bad --engine or model error exits 2 first; the Plant of the
+  // protocol below takes it.
+  std::unique_ptr<engine::PlantEngine<kN>> arm_engine =
+      engine::make_engine(engine_flags, arm_name, arm, initial, f.period_s, error);
+  if (!arm_engine) {
     std::fprintf(stderr, "minorctl-plant: error: %s\n", error.c_str());
     return 2;
   }
@@ -538,7 +538,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
   };
   int status = 0;
   if (drive_flags.protocol == bus::Protocol::kODrive) {
-    Plant<Arm, odrive::SimulatedAxes<>> p(make_engine(), drive_flags.map, can);
+    Plant<Arm, odrive::SimulatedAxes<>> p(std::move(arm_engine), drive_flags.map, can);
     setup(p);
     for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       odrive::SimulatedAxisConfig ac;
@@ -554,7 +554,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     }
     status = run_commanded(p, o);
   } else if (drive_flags.protocol == bus::Protocol::kMit) {
-    Plant<Arm, mit::SimulatedMotors<>> p(make_engine(), drive_flags.map, can);
+    Plant<Arm, mit::SimulatedMotors<>> p(std::move(arm_engine), drive_flags.map, can);
     setup(p);
     for (std::size_t j = 0; j < static_cast<std::size_t>(kN); ++j) {
       mit::SimulatedMotorConfig mc;
@@ -567,7 +567,7 @@ int run_plant(const Arm& arm, const JointState<Arm>& initial, const std::string&
     }
     status = run_commanded(p, o);
   } else {
-    Plant<Arm, canopen::SimulatedDrives<>> p(make_engine(), drive_flags.map, can);
+    Plant<Arm, canopen::SimulatedDrives<>> p(std::move(arm_engine), drive_flags.map, can);
     setup(p);
     for (std::size_t b = 0; b < drive_flags.ifaces.size(); ++b) {
       canopen::NodeList<bus::kMaxJointsPerBus> nodes;

@@ -158,6 +158,7 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
     }
   }
   int exit_status = 0;
+  const SupervisionLimits<double, N> bounds = default_bounds(sc);  // --bounds
   std::vector<std::pair<std::string, tools::RunSummary<N, M>>> table;
   std::vector<std::pair<std::string, std::string>> crossed;  // --bounds
   for (Method m : methods) {
@@ -172,7 +173,6 @@ int run_all(Scenario<Arm> sc, const tools::ScenarioFlags& flags,
       }
     }
     const auto plant = make_plant(error);
-    const SupervisionLimits<double, N> bounds = default_bounds(sc);
     const RunResult<Arm> r = run_one(sc, m, *plant, csv, outputs.bounds ? &bounds : nullptr);
     if (csv) std::fclose(csv);
     if (r.diverged) {

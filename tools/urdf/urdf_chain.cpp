@@ -362,13 +362,20 @@ std::string inertial_element(const BodyInertia& b) {
 
 bool write_mjcf(const std::string& text, const std::string& label, const std::string& base,
                 const std::string& tip, const MjcfOptions& o, std::string& mjcf,
-                std::string& error) {
+                std::vector<std::string>& joint_names, std::string& error) {
   urdf::ModelInterfaceSharedPtr model;
   std::vector<urdf::JointConstSharedPtr> chain;
   FlatChain flat;  // the same checks as the project's own model of the chain
   if (!parse_model(text, label, model, error) ||
       !path_joints(*model, label, base, tip, chain, error) || !flatten(*model, chain, flat, error))
     return false;
+  if (o.joints > 0 && static_cast<int>(flat.joints.size()) != o.joints) {
+    error = label + ": " + std::to_string(flat.joints.size()) + " moving joints from " + base +
+            " to " + tip + ", the arm has " + std::to_string(o.joints);
+    return false;
+  }
+  joint_names.clear();
+  for (const FlatJoint& j : flat.joints) joint_names.push_back(j.name);
   if (!o.mass_scale.empty() && o.mass_scale.size() != flat.joints.size()) {
     error = "the mass scales: one per moving joint (" + std::to_string(flat.joints.size()) +
             "), got " + std::to_string(o.mass_scale.size());

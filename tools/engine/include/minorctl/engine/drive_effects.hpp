@@ -39,7 +39,6 @@ class DriveEffects final : public PlantEngine<N> {
       applied[j] *= 1.0 + e_.ripple * std::sin(e_.ripple_periods * q[j]);
       if (e_.noise_Nm > 0) applied[j] += e_.noise_Nm * normal();
     }
-    last_applied_ = applied;
     const bool ok = inner_->step(applied, braked_mask, period_s);
     quantise();
     return ok;
@@ -48,8 +47,6 @@ class DriveEffects final : public PlantEngine<N> {
   const Vector& dq_radps() const override { return inner_->dq_radps(); }
   std::uint32_t divergences() const override { return inner_->divergences(); }
   const char* name() const override { return inner_->name(); }
-  const PlantEngine<N>& inner() const { return *inner_; }
-  const Vector& last_applied_Nm() const { return last_applied_; }
 
  private:
   void quantise() {
@@ -67,7 +64,6 @@ class DriveEffects final : public PlantEngine<N> {
   SplitMix64 rng_;
   std::deque<Vector> history_;
   Vector q_ = Vector::Zero();
-  Vector last_applied_ = Vector::Zero();
 };
 
 }  // namespace minorctl::engine

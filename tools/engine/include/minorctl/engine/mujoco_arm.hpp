@@ -66,8 +66,6 @@ class MujocoArm {
                 double* bias_Nm);
   void acceleration(const double* q_rad, const double* dq_radps, const double* tau_Nm,
                     double* ddq_radps2);
-  // MuJoCo's warnings since load (its log file is never written: the hook is set).
-  const std::string& last_warning() const;
 
   struct Impl;
 

@@ -12,6 +12,7 @@
 namespace minorctl::tools {
 
 struct MjcfOptions {
+  int joints = 0;  // the moving joints the chain must have (0: any)
   std::array<double, 3> gravity_mps2{0, 0, -9.81};  // in the base frame
   double timestep_s = 0.001;
   // Model error on purpose (engine/model_error.hpp): one scale per moving joint's link (and the
@@ -22,8 +23,9 @@ struct MjcfOptions {
 };
 
 // false with a one-line message (the same as read_urdf_chain_text's for a bad URDF or chain).
+// joint_names: the moving joints base to tip, as MuJoCo's model names them.
 bool write_mjcf(const std::string& urdf_text, const std::string& label, const std::string& base,
                 const std::string& tip, const MjcfOptions& options, std::string& mjcf,
-                std::string& error);
+                std::vector<std::string>& joint_names, std::string& error);
 
 }  // namespace minorctl::tools
